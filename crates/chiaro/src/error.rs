@@ -1,0 +1,37 @@
+//! The one error type of the library: every failure is one line that says what
+//! went wrong, where (file, key, line) and why.
+
+use std::path::Path;
+
+/// A failure the user can act on, printed as one line.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A scene file or override that does not describe a valid scene.
+    #[error("scene {where_}: {why}")]
+    Scene { where_: String, why: String },
+    /// A model, patch or image file that cannot be read.
+    #[error("{path}: {why}")]
+    File { path: String, why: String },
+    /// A request that breaks a resource limit or a precondition.
+    #[error("{0}")]
+    Invalid(String),
+}
+
+impl Error {
+    /// A problem with a scene, at `where_` (a file, a key, a line).
+    pub fn scene(where_: impl Into<String>, why: impl Into<String>) -> Self {
+        Error::Scene { where_: where_.into(), why: why.into() }
+    }
+
+    /// A problem with the file at `path`.
+    pub fn file(path: &Path, why: impl std::fmt::Display) -> Self {
+        Error::File { path: path.display().to_string(), why: why.to_string() }
+    }
+
+    /// A precondition or resource limit that the request breaks.
+    pub fn invalid(why: impl Into<String>) -> Self {
+        Error::Invalid(why.into())
+    }
+}
+
+pub type Result<T, E = Error> = std::result::Result<T, E>;

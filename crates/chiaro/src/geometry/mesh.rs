@@ -1,0 +1,93 @@
+//! The triangle mesh every shape and every importer produces, and the
+//! renderer consumes: indexed triangles with optional per-vertex normals and
+//! UVs, and optional per-triangle material ids into the file's own materials.
+
+use glam::{Vec2, Vec3};
+
+/// A material as a model file (MTL) describes it: colours per channel.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FileMaterial {
+    pub name: String,
+    /// Ka: ambient reflectance per channel.
+    pub ambient: Vec3,
+    /// Kd: diffuse reflectance per channel.
+    pub diffuse: Vec3,
+    /// Ks: specular reflectance per channel.
+    pub specular: Vec3,
+    /// Ns: the shininess exponent n.
+    pub shininess: f32,
+    /// d (or 1 − Tr): opacity K.
+    pub opacity: f32,
+    /// map_Kd, resolved against the file's folder.
+    pub diffuse_texture: Option<std::path::PathBuf>,
+}
+
+impl FileMaterial {
+    /// The documented default for files without materials: a mid grey plastic.
+    pub const DEFAULT_GREY: FileMaterial = FileMaterial {
+        name: String::new(),
+        ambient: Vec3::splat(0.6),
+        diffuse: Vec3::splat(0.6),
+        specular: Vec3::splat(0.3),
+        shininess: 32.0,
+        opacity: 1.0,
+        diffuse_texture: None,
+    };
+}
+
+/// Indexed triangles in an object's own coordinates.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct TriMesh {
+    pub positions: Vec<Vec3>,
+    /// Per-vertex unit normals: empty, or one per position.
+    pub normals: Vec<Vec3>,
+    /// Per-vertex texture coordinates: empty, or one per position.
+    pub uvs: Vec<Vec2>,
+    /// Counter-clockwise (seen from outside) vertex indices.
+    pub triangles: Vec<[u32; 3]>,
+    /// Per-triangle index into `materials`: empty (all 0), or one per triangle.
+    pub triangle_materials: Vec<u32>,
+    /// The materials the file brings; empty when it brings none.
+    pub materials: Vec<FileMaterial>,
+}
+
+impl TriMesh {
+    /// The geometric (unnormalised, area-weighted ×2) normal of triangle `t`.
+    pub fn face_normal_area2(&self, t: usize) -> Vec3 {
+        let [a, b, c] = self.triangles[t].map(|i| self.positions[i as usize]);
+        (b - a).cross(c - a)
+    }
+
+    /// Axis-aligned bounds (min, max) of the positions; None when empty.
+    pub fn bounds(&self) -> Option<(Vec3, Vec3)> {
+        let first = *self.positions.first()?;
+        Some(self.positions.iter().fold((first, first), |(lo, hi), &p| (lo.min(p), hi.max(p))))
+    }
+
+    /// Appends `other`, offsetting its indices and material ids.
+    pub fn append(&mut self, other: &TriMesh) {
+        let base = self.positions.len() as u32;
+        let mat_base = self.materials.len() as u32;
+        let had_normals = !self.normals.is_empty() || self.positions.is_empty();
+        let had_uvs = !self.uvs.is_empty() || self.positions.is_empty();
+        self.positions.extend_from_slice(&other.positions);
+        if had_normals && !other.normals.is_empty() {
+            self.normals.extend_from_slice(&other.normals);
+        } else {
+            self.normals.clear();
+        }
+        if had_uvs && !other.uvs.is_empty() {
+            self.uvs.extend_from_slice(&other.uvs);
+        } else {
+            self.uvs.clear();
+        }
+        if !self.triangle_materials.is_empty() || !other.triangle_materials.is_empty() {
+            self.triangle_materials.resize(self.triangles.len(), 0);
+            let ids = (0..other.triangles.len())
+                .map(|t| mat_base + other.triangle_materials.get(t).copied().unwrap_or(0));
+            self.triangle_materials.extend(ids);
+        }
+        self.triangles.extend(other.triangles.iter().map(|t| t.map(|i| i + base)));
+        self.materials.extend_from_slice(&other.materials);
+    }
+}

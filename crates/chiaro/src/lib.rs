@@ -1,0 +1,8 @@
+//! chiaro: a fast CPU renderer for the visual realism of CAD and geometric
+//! models. See ARCHITECTURE.md for the pipeline and where each stage lives.
+
+pub mod error;
+pub mod geometry;
+pub mod scene;
+
+pub use error::{Error, Result};
