@@ -1,9 +1,12 @@
 //! chiaro: a fast CPU renderer for the visual realism of CAD and geometric
 //! models. See ARCHITECTURE.md for the pipeline and where each stage lives.
 
+pub mod camera;
 pub mod error;
 pub mod geometry;
 pub mod import;
+pub mod lighting;
+pub mod pipeline;
 pub mod scene;
 
 pub use error::{Error, Result};

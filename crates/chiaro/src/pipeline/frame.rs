@@ -1,0 +1,110 @@
+//! The frame: everything one render reads, prepared once and shared by every
+//! stage: image settings, camera, lights, and the draws (object meshes placed
+//! in the world, with their materials and shading algorithm).
+
+use crate::camera::Camera;
+use crate::geometry::TriMesh;
+use crate::lighting::{LightSet, ShadeMaterial};
+use crate::scene::{OutputEncoding, Shading};
+use glam::{Affine3A, Mat3, Vec3};
+use std::sync::Arc;
+
+/// One object ready to draw.
+#[derive(Clone, Debug)]
+pub struct Draw {
+    /// Object-space mesh with one unit normal per vertex.
+    pub mesh: Arc<TriMesh>,
+    pub world_from_object: Affine3A,
+    /// Inverse transpose of the linear part: carries normals to world space.
+    pub normal_from_object: Mat3,
+    /// The transform mirrors (negative determinant): screen winding flips.
+    pub flips_winding: bool,
+    pub shading: Shading,
+    /// Indexed by `mesh.triangle_materials` (or 0).
+    pub materials: Vec<ShadeMaterial>,
+    /// Gouraud: the material of each vertex (empty: material 0 for all).
+    pub vertex_materials: Vec<u32>,
+    pub cull_backfaces: bool,
+}
+
+impl Draw {
+    /// Places `mesh` (which must carry one normal per vertex) in the world.
+    /// Gouraud lights vertices, so a vertex shared by triangles of different
+    /// materials is split into one vertex per material.
+    pub fn new(mesh: Arc<TriMesh>, world_from_object: Affine3A, shading: Shading, materials: Vec<ShadeMaterial>) -> Draw {
+        let linear = Mat3::from(world_from_object.matrix3);
+        let (mesh, vertex_materials) = if shading == Shading::Gouraud && !mesh.triangle_materials.is_empty() {
+            let (split, ids) = split_vertices_by_material(&mesh);
+            (Arc::new(split), ids)
+        } else {
+            (mesh, Vec::new())
+        };
+        Draw {
+            mesh,
+            world_from_object,
+            normal_from_object: linear.inverse().transpose(),
+            flips_winding: linear.determinant() < 0.0,
+            shading,
+            materials,
+            vertex_materials,
+            cull_backfaces: false,
+        }
+    }
+
+    #[inline]
+    pub fn material_of_triangle(&self, t: usize) -> usize {
+        self.mesh.triangle_materials.get(t).copied().unwrap_or(0) as usize
+    }
+
+    #[inline]
+    pub fn material_of_vertex(&self, v: usize) -> usize {
+        self.vertex_materials.get(v).copied().unwrap_or(0) as usize
+    }
+}
+
+/// Image size, sampling and output encoding.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Target {
+    pub width: u32,
+    pub height: u32,
+    pub samples: u32,
+    pub background: Vec3,
+    pub output: OutputEncoding,
+}
+
+/// Everything one render reads.
+#[derive(Clone, Debug)]
+pub struct Frame {
+    pub target: Target,
+    pub camera: Camera,
+    pub lights: LightSet,
+    pub draws: Vec<Draw>,
+}
+
+/// A copy of `mesh` in which every vertex belongs to triangles of one
+/// material only, and the material id of each vertex.
+fn split_vertices_by_material(mesh: &TriMesh) -> (TriMesh, Vec<u32>) {
+    let mut out = TriMesh { triangles: Vec::with_capacity(mesh.triangles.len()), ..TriMesh::default() };
+    out.triangle_materials = mesh.triangle_materials.clone();
+    out.materials = mesh.materials.clone();
+    let mut remap: std::collections::HashMap<(u32, u32), u32> = std::collections::HashMap::new();
+    let mut vertex_materials = Vec::new();
+    for (t, tri) in mesh.triangles.iter().enumerate() {
+        let m = mesh.triangle_materials.get(t).copied().unwrap_or(0);
+        let new_tri = tri.map(|v| {
+            *remap.entry((v, m)).or_insert_with(|| {
+                out.positions.push(mesh.positions[v as usize]);
+                if !mesh.normals.is_empty() {
+                    out.normals.push(mesh.normals[v as usize]);
+                }
+                if !mesh.uvs.is_empty() {
+                    out.uvs.push(mesh.uvs[v as usize]);
+                }
+                vertex_materials.push(m);
+                (out.positions.len() - 1) as u32
+            })
+        });
+        out.triangles.push(new_tri);
+    }
+    (out, vertex_materials)
+}

@@ -1,0 +1,154 @@
+//! The per-frame pipeline, one module per stage (data flows one way):
+//!
+//! frame (prepared draws, camera, lights)
+//!   → vertex (transform; Gouraud lighting)
+//!   → assemble (cull, clip against near plane and guard band, setup, bin)
+//!   → per tile, in parallel: raster (coverage, depth → triangle ids)
+//!     → shade (eq. 7 once per visible triangle and pixel) → resolve (AA, encoding)
+//!   → image
+//!
+//! Every stage runs over fixed-size work items in a fixed order, so the
+//! image is bit-identical for any number of threads.
+
+pub mod assemble;
+pub mod bin;
+pub mod clip;
+pub mod frame;
+pub mod raster;
+pub mod resolve;
+pub mod samples;
+pub mod setup;
+pub mod shade;
+pub mod vertex;
+
+use assemble::{assemble_chunk, ChunkRange, SetupChunk, TRI_CHUNK};
+use bin::{TileGrid, TILE};
+use frame::Frame;
+use raster::{rasterize_triangle, TileBuffers, TileRect};
+use rayon::prelude::*;
+use samples::SamplePattern;
+use setup::Viewport;
+use shade::{shade_tile, triangle_id, ShadeInputs};
+use std::time::{Duration, Instant};
+use vertex::{run_vertex_stage, DrawVertices};
+
+/// How long each stage took, and how much work there was.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct FrameStats {
+    pub triangles: usize,
+    /// Triangles (and clipped pieces) that reached rasterisation.
+    pub triangles_setup: usize,
+    pub vertex_ms: f64,
+    pub setup_ms: f64,
+    /// Wall time of the tile pass (raster + shade + resolve).
+    pub tiles_ms: f64,
+    /// CPU time summed over threads inside the tile pass.
+    pub raster_cpu_ms: f64,
+    pub shade_cpu_ms: f64,
+    pub total_ms: f64,
+}
+
+/// An 8-bit RGB image, rows top to bottom.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct RgbImage {
+    pub width: u32,
+    pub height: u32,
+    pub pixels: Vec<u8>,
+}
+
+/// Renders one frame.
+pub fn render_frame(frame: &Frame) -> (RgbImage, FrameStats) {
+    let start = Instant::now();
+    let mut stats = FrameStats { triangles: frame.draws.iter().map(|d| d.mesh.triangles.len()).sum(), ..Default::default() };
+    let verts: Vec<DrawVertices> = frame.draws.iter().map(|d| run_vertex_stage(frame, d)).collect();
+    let t_vertex = Instant::now();
+    let pattern = SamplePattern::new(frame.target.samples);
+    let grid = TileGrid::new(frame.target.width, frame.target.height);
+    let chunks = assemble_frame(frame, &verts, &pattern, &grid);
+    stats.triangles_setup = chunks.iter().map(|c| c.tris.len()).sum();
+    let t_setup = Instant::now();
+    let inputs = ShadeInputs { frame, chunks: &chunks, verts: &verts };
+    let (image, raster, shade) = match pattern.len() {
+        4 => render_tiles::<4>(&inputs, &grid, &pattern),
+        8 => render_tiles::<8>(&inputs, &grid, &pattern),
+        16 => render_tiles::<16>(&inputs, &grid, &pattern),
+        _ => render_tiles::<1>(&inputs, &grid, &pattern),
+    };
+    let end = Instant::now();
+    stats.vertex_ms = ms(t_vertex - start);
+    stats.setup_ms = ms(t_setup - t_vertex);
+    stats.tiles_ms = ms(end - t_setup);
+    stats.raster_cpu_ms = ms(raster);
+    stats.shade_cpu_ms = ms(shade);
+    stats.total_ms = ms(end - start);
+    (image, stats)
+}
+
+fn ms(d: Duration) -> f64 {
+    d.as_secs_f64() * 1e3
+}
+
+/// Cuts every draw into fixed chunks of triangles and assembles them in parallel.
+fn assemble_frame(frame: &Frame, verts: &[DrawVertices], pattern: &SamplePattern, grid: &TileGrid) -> Vec<SetupChunk> {
+    let mut ranges = Vec::new();
+    for (d, draw) in frame.draws.iter().enumerate() {
+        let n = draw.mesh.triangles.len();
+        for first in (0..n).step_by(TRI_CHUNK) {
+            ranges.push(ChunkRange { draw: d as u32, first: first as u32, end: (first + TRI_CHUNK).min(n) as u32 });
+        }
+    }
+    let base = Viewport::new(frame.target.width, frame.target.height, pattern);
+    ranges
+        .par_iter()
+        .map(|r| {
+            let draw = &frame.draws[r.draw as usize];
+            let vp = Viewport { cull_backfaces: draw.cull_backfaces, flips_winding: draw.flips_winding, ..base };
+            assemble_chunk(*r, &draw.mesh.triangles, &verts[r.draw as usize], &vp, grid)
+        })
+        .collect()
+}
+
+/// Rasterises and shades every tile in parallel, then assembles the image.
+fn render_tiles<const N: usize>(
+    inputs: &ShadeInputs,
+    grid: &TileGrid,
+    pattern: &SamplePattern,
+) -> (RgbImage, Duration, Duration) {
+    let offsets: [(i32, i32); N] = pattern.offsets[..N].try_into().expect("pattern has N samples");
+    let tiles: Vec<(Vec<u8>, Duration, Duration)> = (0..grid.count())
+        .into_par_iter()
+        .map_init(
+            || TileBuffers::new(TILE, N),
+            |buf, t| {
+                let [x0, y0, x1, y1] = grid.rect(t);
+                let rect = TileRect { x0, y0, x1, y1, pitch: TILE };
+                let start = Instant::now();
+                buf.clear();
+                for (c, chunk) in inputs.chunks.iter().enumerate() {
+                    for &i in chunk.bins.tile(t) {
+                        let tri = &chunk.tris[i as usize];
+                        rasterize_triangle::<N>(tri, triangle_id(c, i as usize), &rect, &offsets, buf);
+                    }
+                }
+                let rastered = Instant::now();
+                let mut out = vec![0u8; ((x1 - x0) * (y1 - y0) * 3) as usize];
+                shade_tile::<N>(inputs, &rect, &offsets, buf, &mut out);
+                (out, rastered - start, rastered.elapsed())
+            },
+        )
+        .collect();
+    let (w, h) = (grid.width as usize, grid.height as usize);
+    let mut pixels = vec![0u8; w * h * 3];
+    let (mut raster, mut shade) = (Duration::ZERO, Duration::ZERO);
+    for (t, (out, r, s)) in tiles.iter().enumerate() {
+        let [x0, y0, x1, y1] = grid.rect(t);
+        let row_bytes = ((x1 - x0) * 3) as usize;
+        for (k, y) in (y0..y1).enumerate() {
+            let dst = (y as usize * w + x0 as usize) * 3;
+            pixels[dst..dst + row_bytes].copy_from_slice(&out[k * row_bytes..(k + 1) * row_bytes]);
+        }
+        raster += *r;
+        shade += *s;
+    }
+    (RgbImage { width: w as u32, height: h as u32, pixels }, raster, shade)
+}

@@ -1,0 +1,111 @@
+//! Rasterisation of one tile: consumes the tile's binned triangles in
+//! submission order; produces the tile's visibility buffer — for every
+//! sample the depth and the id of the nearest triangle covering it.
+//! Coverage is exact (integer edge functions, top-left rule); depth is a
+//! plane per triangle, nearer = greater (reversed depth).
+
+use super::samples::SUBPIXEL;
+use super::setup::TriSetup;
+
+/// Id of a sample no triangle covers.
+pub const NO_TRIANGLE: u32 = u32::MAX;
+
+/// Depth and triangle id per sample of one tile, `samples` per pixel.
+pub struct TileBuffers {
+    pub depth: Vec<f32>,
+    pub ids: Vec<u32>,
+}
+
+impl TileBuffers {
+    pub fn new(tile_px: u32, samples: usize) -> TileBuffers {
+        let n = (tile_px * tile_px) as usize * samples;
+        TileBuffers { depth: vec![0.0; n], ids: vec![NO_TRIANGLE; n] }
+    }
+
+    /// Depth 0 is the far plane: everything nearer passes.
+    pub fn clear(&mut self) {
+        self.depth.fill(0.0);
+        self.ids.fill(NO_TRIANGLE);
+    }
+}
+
+/// Where a tile lies and how its buffers are laid out.
+#[derive(Clone, Copy, Debug)]
+pub struct TileRect {
+    pub x0: u32,
+    pub y0: u32,
+    /// Exclusive ends.
+    pub x1: u32,
+    pub y1: u32,
+    /// Row pitch of the buffers, in pixels.
+    pub pitch: u32,
+}
+
+/// Rasterises `tri` (id `id`) into the tile: the depth test keeps the
+/// nearest (greatest) depth; ties go to the triangle drawn first.
+#[inline]
+pub fn rasterize_triangle<const N: usize>(
+    tri: &TriSetup,
+    id: u32,
+    rect: &TileRect,
+    offsets: &[(i32, i32); N],
+    buf: &mut TileBuffers,
+) {
+    cover_samples(tri, rect, offsets, |slot, z| {
+        if z > buf.depth[slot] && z <= 1.0 {
+            buf.depth[slot] = z;
+            buf.ids[slot] = id;
+        }
+    });
+}
+
+/// Calls `visit(slot, z)` for every sample of the tile that `tri` covers,
+/// for a pattern of N samples whose offsets from the pixel corner are
+/// `offsets`; slot = (row · pitch + column) · N + sample.
+#[inline(always)]
+pub fn cover_samples<const N: usize>(
+    tri: &TriSetup,
+    rect: &TileRect,
+    offsets: &[(i32, i32); N],
+    mut visit: impl FnMut(usize, f32),
+) {
+    let x0 = tri.bbox[0].max(rect.x0);
+    let y0 = tri.bbox[1].max(rect.y0);
+    let x1 = tri.bbox[2].min(rect.x1 - 1);
+    let y1 = tri.bbox[3].min(rect.y1 - 1);
+    if x0 > x1 || y0 > y1 {
+        return;
+    }
+    // E at sample s of a pixel = E at the pixel corner + a·ox_s + b·oy_s.
+    let mut edge_offset = [[0i64; 3]; N];
+    let mut depth_offset = [0f32; N];
+    for (s, &(ox, oy)) in offsets.iter().enumerate() {
+        for (i, e) in tri.edges.iter().enumerate() {
+            edge_offset[s][i] = e.a * ox as i64 + e.b * oy as i64;
+        }
+        depth_offset[s] = (tri.dz_dx * ox as f32 + tri.dz_dy * oy as f32) / SUBPIXEL as f32;
+    }
+    let step = tri.edges.map(|e| e.a * SUBPIXEL);
+    for y in y0..=y1 {
+        let y_fixed = y as i64 * SUBPIXEL;
+        let mut e_row = tri.edges.map(|e| e.at(x0 as i64 * SUBPIXEL, y_fixed));
+        let z_row = tri.z_origin + tri.dz_dy * (y - tri.bbox[1]) as f32;
+        let row = ((y - rect.y0) * rect.pitch) as usize;
+        for x in x0..=x1 {
+            let z_pixel = z_row + tri.dz_dx * (x - tri.bbox[0]) as f32;
+            let base = (row + (x - rect.x0) as usize) * N;
+            for s in 0..N {
+                let e0 = e_row[0] + edge_offset[s][0];
+                let e1 = e_row[1] + edge_offset[s][1];
+                let e2 = e_row[2] + edge_offset[s][2];
+                // Inside when no edge function is negative (sign bit of the OR).
+                if (e0 | e1 | e2) >= 0 {
+                    visit(base + s, z_pixel + depth_offset[s]);
+                }
+            }
+            for i in 0..3 {
+                e_row[i] += step[i];
+            }
+        }
+    }
+}

@@ -1,0 +1,59 @@
+//! Sample positions inside a pixel, in fixed point (`SUBPIXEL` units per
+//! pixel, from the pixel's top-left corner): the centre for 1 sample, the
+//! standard rotated patterns of Direct3D for 4, 8 and 16.
+
+/// Sub-pixel precision: 8 bits, as Direct3D and llvmpipe.
+pub const SUBPIXEL_BITS: u32 = 8;
+pub const SUBPIXEL: i64 = 1 << SUBPIXEL_BITS;
+const HALF: i32 = 1 << (SUBPIXEL_BITS - 1);
+/// The standard patterns are given in 1/16 pixel from the pixel centre.
+const SIXTEENTH: i32 = (1 << SUBPIXEL_BITS) / 16;
+
+const PATTERN_1: [(i32, i32); 1] = [(0, 0)];
+const PATTERN_4: [(i32, i32); 4] = [(-2, -6), (6, -2), (-6, 2), (2, 6)];
+const PATTERN_8: [(i32, i32); 8] = [(1, -3), (-1, 3), (5, 1), (-3, -5), (-5, 5), (-7, -1), (3, 7), (7, -7)];
+const PATTERN_16: [(i32, i32); 16] = [
+    (1, 1), (-1, -3), (-3, 2), (4, -1), (-5, -2), (2, 5), (5, 3), (3, -5),
+    (-2, 6), (0, -7), (-4, -6), (-6, 4), (-8, 0), (7, -4), (6, 7), (-7, -8),
+];
+
+/// The sample counts chiaro supports.
+pub const SUPPORTED_SAMPLES: [u32; 4] = [1, 4, 8, 16];
+
+/// The positions of `count` samples (one of `SUPPORTED_SAMPLES`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SamplePattern {
+    /// (x, y) offsets from the pixel's top-left corner, in 1/SUBPIXEL pixel.
+    pub offsets: Vec<(i32, i32)>,
+}
+
+impl SamplePattern {
+    pub fn new(count: u32) -> SamplePattern {
+        let base: &[(i32, i32)] = match count {
+            4 => &PATTERN_4,
+            8 => &PATTERN_8,
+            16 => &PATTERN_16,
+            _ => &PATTERN_1,
+        };
+        let offsets = base.iter().map(|&(x, y)| (HALF + x * SIXTEENTH, HALF + y * SIXTEENTH)).collect();
+        SamplePattern { offsets }
+    }
+
+    pub fn len(&self) -> usize {
+        self.offsets.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.offsets.is_empty()
+    }
+
+    /// Smallest and largest offset along x and y: ((min_x, max_x), (min_y, max_y)).
+    pub fn extent(&self) -> ((i32, i32), (i32, i32)) {
+        let xs = self.offsets.iter().map(|o| o.0);
+        let ys = self.offsets.iter().map(|o| o.1);
+        (
+            (xs.clone().min().unwrap_or(HALF), xs.max().unwrap_or(HALF)),
+            (ys.clone().min().unwrap_or(HALF), ys.max().unwrap_or(HALF)),
+        )
+    }
+}

@@ -1,0 +1,78 @@
+//! Vertex stage: consumes a draw's object-space mesh and the frame's camera
+//! and lights; produces world-space positions and normals, clip-space
+//! positions and, for Gouraud draws, the eq. 7 intensity at every vertex for
+//! both sides of the surface. Runs in parallel over fixed chunks of vertices.
+
+use super::frame::{Draw, Frame};
+use crate::lighting::illuminate;
+use crate::scene::Shading;
+use glam::{Vec3, Vec4};
+use rayon::prelude::*;
+
+/// Vertices per parallel work item (fixed, so results never depend on threads).
+const VERTEX_CHUNK: usize = 4096;
+
+/// The vertex stage's output for one draw, indexed like the mesh's vertices.
+#[derive(Default)]
+pub struct DrawVertices {
+    pub p_world: Vec<Vec3>,
+    pub n_world: Vec<Vec3>,
+    pub clip: Vec<Vec4>,
+    /// Gouraud: intensity with the normal as given, and with it flipped.
+    pub color_front: Vec<Vec3>,
+    pub color_back: Vec<Vec3>,
+}
+
+/// Transforms (and for Gouraud, lights) every vertex of `draw`.
+pub fn run_vertex_stage(frame: &Frame, draw: &Draw) -> DrawVertices {
+    let mesh = &draw.mesh;
+    let n = mesh.positions.len();
+    let mut out = DrawVertices {
+        p_world: vec![Vec3::ZERO; n],
+        n_world: vec![Vec3::ZERO; n],
+        clip: vec![Vec4::ZERO; n],
+        ..Default::default()
+    };
+    let clip_from_world = frame.camera.clip_from_world;
+    out.p_world
+        .par_chunks_mut(VERTEX_CHUNK)
+        .zip(out.n_world.par_chunks_mut(VERTEX_CHUNK))
+        .zip(out.clip.par_chunks_mut(VERTEX_CHUNK))
+        .enumerate()
+        .for_each(|(c, ((p_out, n_out), clip_out))| {
+            let base = c * VERTEX_CHUNK;
+            for i in 0..p_out.len() {
+                let p = draw.world_from_object.transform_point3(mesh.positions[base + i]);
+                p_out[i] = p;
+                n_out[i] = (draw.normal_from_object * mesh.normals[base + i]).normalize_or_zero();
+                clip_out[i] = clip_from_world * p.extend(1.0);
+            }
+        });
+    if draw.shading == Shading::Gouraud {
+        light_vertices(frame, draw, &mut out);
+    }
+    out
+}
+
+/// Eq. 7 at each vertex, with its own normal and with the flipped one (the
+/// side a back-facing triangle shows).
+fn light_vertices(frame: &Frame, draw: &Draw, out: &mut DrawVertices) {
+    let n = out.p_world.len();
+    out.color_front = vec![Vec3::ZERO; n];
+    out.color_back = vec![Vec3::ZERO; n];
+    let (p_world, n_world) = (&out.p_world, &out.n_world);
+    out.color_front
+        .par_chunks_mut(VERTEX_CHUNK)
+        .zip(out.color_back.par_chunks_mut(VERTEX_CHUNK))
+        .enumerate()
+        .for_each(|(c, (front, back))| {
+            let base = c * VERTEX_CHUNK;
+            for i in 0..front.len() {
+                let (p, nrm) = (p_world[base + i], n_world[base + i]);
+                let v = frame.camera.to_viewer(p);
+                let material = &draw.materials[draw.material_of_vertex(base + i)];
+                front[i] = illuminate(p, nrm, v, material, &frame.lights);
+                back[i] = illuminate(p, -nrm, v, material, &frame.lights);
+            }
+        });
+}
