@@ -1,1 +1,182 @@
-fn main() {}
+//! The `chiaro` command: render a scene (or the built-in demo) to PNG, print
+//! what a model holds, or benchmark a scene. Every failure is one line on
+//! stderr and a non-zero exit status.
+
+use chiaro::output::write_png;
+use chiaro::pipeline::FrameStats;
+use chiaro::render::Renderer;
+use chiaro::scene::{demo_scene, load_scene, Scene};
+use clap::{Args, Parser, Subcommand};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(name = "chiaro", version, about = "A fast CPU renderer for CAD and geometric models")]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Render a scene (without SCENE, the built-in demo) to a PNG file.
+    Render {
+        #[command(flatten)]
+        scene: SceneArgs,
+        /// The PNG file to write.
+        #[arg(short, long, default_value = "out.png")]
+        output: PathBuf,
+    },
+    /// Print what a model file holds: counts, bounds, attributes, defects.
+    Info {
+        /// A mesh file (.obj, .stl, .ply).
+        model: PathBuf,
+    },
+    /// Load a scene once, render it repeatedly, print milliseconds per frame.
+    Bench {
+        #[command(flatten)]
+        scene: SceneArgs,
+        /// Frames to time (after two warm-up frames).
+        #[arg(long, default_value_t = 20)]
+        frames: usize,
+        /// Print one JSON object instead of text.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+#[derive(Args)]
+struct SceneArgs {
+    /// A scene file (.toml or .json).
+    scene: Option<PathBuf>,
+    /// Image width in pixels (same as --set image.width=W).
+    #[arg(long)]
+    width: Option<u32>,
+    /// Image height in pixels (same as --set image.height=H).
+    #[arg(long)]
+    height: Option<u32>,
+    /// Override a scene value: a dotted path and a value, e.g. camera.fov=30.
+    #[arg(long = "set", value_name = "PATH=VALUE")]
+    overrides: Vec<String>,
+    /// Worker threads (default: one per core).
+    #[arg(long)]
+    threads: Option<usize>,
+}
+
+impl SceneArgs {
+    fn load(&self) -> chiaro::Result<Scene> {
+        let mut overrides = self.overrides.clone();
+        overrides.extend(self.width.map(|w| format!("image.width={w}")));
+        overrides.extend(self.height.map(|h| format!("image.height={h}")));
+        match &self.scene {
+            Some(path) => load_scene(path, &overrides),
+            None => demo_scene(&overrides),
+        }
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let command = cli.command.unwrap_or(Command::Render {
+        scene: SceneArgs { scene: None, width: None, height: None, overrides: Vec::new(), threads: None },
+        output: PathBuf::from("out.png"),
+    });
+    match run(command) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("chiaro: error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run(command: Command) -> chiaro::Result<()> {
+    match command {
+        Command::Render { scene, output } => with_threads(scene.threads, || render(&scene, &output)),
+        Command::Info { model } => {
+            let mesh = chiaro::import::load_mesh(&model)?;
+            print!("{}", chiaro::import::mesh_info(&mesh));
+            Ok(())
+        }
+        Command::Bench { scene, frames, json } => with_threads(scene.threads, || bench(&scene, frames, json)),
+    }
+}
+
+/// Runs `f` on a pool of `threads` workers (or rayon's default pool).
+fn with_threads(threads: Option<usize>, f: impl FnOnce() -> chiaro::Result<()> + Send) -> chiaro::Result<()> {
+    match threads {
+        None => f(),
+        Some(n) => rayon::ThreadPoolBuilder::new()
+            .num_threads(n.max(1))
+            .build()
+            .map_err(|e| chiaro::Error::invalid(format!("cannot start {n} threads: {e}")))?
+            .install(f),
+    }
+}
+
+fn render(args: &SceneArgs, output: &Path) -> chiaro::Result<()> {
+    let scene = args.load()?;
+    let renderer = Renderer::new(&scene)?;
+    let (image, stats) = renderer.render();
+    write_png(&image, output)?;
+    println!(
+        "{}: {}x{} px, {} samples, {} triangles, {:.1} ms",
+        output.display(),
+        image.width,
+        image.height,
+        scene.image.samples,
+        stats.triangles,
+        stats.total_ms
+    );
+    Ok(())
+}
+
+fn bench(args: &SceneArgs, frames: usize, json: bool) -> chiaro::Result<()> {
+    const WARMUP_FRAMES: usize = 2;
+    let scene = args.load()?;
+    let renderer = Renderer::new(&scene)?;
+    for _ in 0..WARMUP_FRAMES {
+        renderer.render();
+    }
+    let stats: Vec<FrameStats> = (0..frames.max(1)).map(|_| renderer.render().1).collect();
+    let pick = |f: fn(&FrameStats) -> f64| median(stats.iter().map(f).collect());
+    let totals: Vec<f64> = stats.iter().map(|s| s.total_ms).collect();
+    let (min, max) = totals.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), &t| (lo.min(t), hi.max(t)));
+    let report = serde_json::json!({
+        "median_ms": pick(|s| s.total_ms),
+        "min_ms": min,
+        "max_ms": max,
+        "frames": stats.len(),
+        "triangles": renderer.triangle_count(),
+        "width": scene.image.width,
+        "height": scene.image.height,
+        "samples": scene.image.samples,
+        "threads": rayon::current_num_threads(),
+        "stages_median_ms": {
+            "vertex": pick(|s| s.vertex_ms),
+            "setup": pick(|s| s.setup_ms),
+            "tiles": pick(|s| s.tiles_ms),
+            "raster_cpu": pick(|s| s.raster_cpu_ms),
+            "shade_cpu": pick(|s| s.shade_cpu_ms),
+        },
+    });
+    if json {
+        println!("{report}");
+    } else {
+        let st = &report["stages_median_ms"];
+        println!(
+            "{} frames of {}x{} ({} samples, {} triangles, {} threads): median {:.2} ms, min {:.2}, max {:.2}\n  \
+             stages (median ms): vertex {:.2}, setup+bin {:.2}, tiles {:.2} (CPU: raster {:.2}, shade {:.2})",
+            stats.len(), scene.image.width, scene.image.height, scene.image.samples, renderer.triangle_count(),
+            rayon::current_num_threads(), report["median_ms"].as_f64().unwrap_or(0.0), min, max,
+            st["vertex"].as_f64().unwrap_or(0.0), st["setup"].as_f64().unwrap_or(0.0), st["tiles"].as_f64().unwrap_or(0.0),
+            st["raster_cpu"].as_f64().unwrap_or(0.0), st["shade_cpu"].as_f64().unwrap_or(0.0)
+        );
+    }
+    Ok(())
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}

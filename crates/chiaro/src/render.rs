@@ -1,0 +1,125 @@
+//! The library's front door: consumes a `Scene`; builds every object's
+//! geometry once (in parallel), places it in the world with its materials,
+//! sets up camera and lights, and renders frames of it.
+
+use crate::camera::{Bounds, Camera};
+use crate::geometry::{build_shape, object_transform, TriMesh};
+use crate::lighting::{LightSet, ShadeMaterial};
+use crate::pipeline::frame::{Draw, Frame, Target};
+use crate::pipeline::samples::SUPPORTED_SAMPLES;
+use crate::pipeline::{render_frame, FrameStats, RgbImage};
+use crate::scene::{Material, Object, Scene};
+use crate::{Error, Result};
+use rayon::prelude::*;
+use std::sync::Arc;
+
+/// The most triangles one scene may hold.
+pub const MAX_SCENE_TRIANGLES: usize = 100_000_000;
+/// The largest image edge in pixels, and the most pixels an image may have.
+pub const MAX_IMAGE_EDGE: u32 = 16_384;
+pub const MAX_IMAGE_PIXELS: u64 = 64 * 1024 * 1024;
+
+/// A scene loaded and ready to render, any number of times.
+pub struct Renderer {
+    frame: Frame,
+    bounds: Option<Bounds>,
+}
+
+impl Renderer {
+    /// Builds the geometry of every object and prepares the frame.
+    pub fn new(scene: &Scene) -> Result<Renderer> {
+        let target = target_of(scene)?;
+        let draws: Vec<Draw> = scene
+            .objects
+            .par_iter()
+            .enumerate()
+            .map(|(i, object)| prepare_draw(scene, i, object))
+            .collect::<Result<_>>()?;
+        let triangles: usize = draws.iter().map(|d| d.mesh.triangles.len()).sum();
+        if triangles > MAX_SCENE_TRIANGLES {
+            return Err(Error::invalid(format!(
+                "scene has {triangles} triangles, more than the limit of {MAX_SCENE_TRIANGLES}"
+            )));
+        }
+        let bounds = world_bounds(&draws);
+        let camera = Camera::new(&scene.camera, target.width as f32 / target.height as f32, bounds)?;
+        let frame = Frame { target, camera, lights: LightSet::new(&scene.lights), draws };
+        Ok(Renderer { frame, bounds })
+    }
+
+    /// Renders one frame.
+    pub fn render(&self) -> (RgbImage, FrameStats) {
+        render_frame(&self.frame)
+    }
+
+    pub fn frame(&self) -> &Frame {
+        &self.frame
+    }
+
+    /// World-space bounds of everything drawn (None for an empty scene).
+    pub fn bounds(&self) -> Option<Bounds> {
+        self.bounds
+    }
+
+    pub fn triangle_count(&self) -> usize {
+        self.frame.draws.iter().map(|d| d.mesh.triangles.len()).sum()
+    }
+}
+
+/// Image settings, checked against the limits.
+fn target_of(scene: &Scene) -> Result<Target> {
+    let im = &scene.image;
+    if im.width == 0 || im.height == 0 || im.width > MAX_IMAGE_EDGE || im.height > MAX_IMAGE_EDGE {
+        return Err(Error::invalid(format!(
+            "image size {}x{} is outside 1..={MAX_IMAGE_EDGE} pixels per edge",
+            im.width, im.height
+        )));
+    }
+    if im.width as u64 * im.height as u64 > MAX_IMAGE_PIXELS {
+        return Err(Error::invalid(format!("image of {}x{} has more than {MAX_IMAGE_PIXELS} pixels", im.width, im.height)));
+    }
+    if !SUPPORTED_SAMPLES.contains(&im.samples) {
+        return Err(Error::invalid(format!("samples = {} is not one of {SUPPORTED_SAMPLES:?}", im.samples)));
+    }
+    Ok(Target { width: im.width, height: im.height, samples: im.samples, background: im.background, output: im.output })
+}
+
+/// Builds object `index`'s mesh and places it with its materials.
+fn prepare_draw(scene: &Scene, index: usize, object: &Object) -> Result<Draw> {
+    let mesh: TriMesh = build_shape(&object.shape, object.normals, object.crease_angle_deg)?;
+    let materials = match &object.material {
+        Some(name) => {
+            let m = scene
+                .materials
+                .get(name)
+                .ok_or_else(|| Error::scene(format!("objects.{index}.material"), format!("no material named `{name}`")))?;
+            vec![ShadeMaterial::from_scene(m)]
+        }
+        None if !mesh.materials.is_empty() => mesh.materials.iter().map(ShadeMaterial::from_file).collect(),
+        None => vec![ShadeMaterial::from_scene(&Material::DEFAULT)],
+    };
+    let mut mesh = mesh;
+    if object.material.is_some() {
+        mesh.triangle_materials.clear();
+    }
+    let world_from_object = object_transform(object.position, object.rotation_deg, object.scale);
+    let shading = object.shading.unwrap_or(scene.render.shading);
+    let mut draw = Draw::new(Arc::new(mesh), world_from_object, shading, materials);
+    draw.cull_backfaces = scene.render.cull_backfaces;
+    Ok(draw)
+}
+
+/// The box around every draw's world-space vertices.
+fn world_bounds(draws: &[Draw]) -> Option<Bounds> {
+    draws
+        .par_iter()
+        .filter_map(|d| {
+            let first = d.world_from_object.transform_point3(*d.mesh.positions.first()?);
+            let b = d.mesh.positions.iter().fold(Bounds { min: first, max: first }, |b, &p| {
+                let q = d.world_from_object.transform_point3(p);
+                Bounds { min: b.min.min(q), max: b.max.max(q) }
+            });
+            Some(b)
+        })
+        .reduce_with(|a, b| Bounds { min: a.min.min(b.min), max: a.max.max(b.max) })
+}

@@ -1,0 +1,191 @@
+//! Analytic tests of the illumination model and the shading algorithms:
+//! rendered pixels against eq. 7 computed in closed form from the true
+//! surface normal (DESIGN.md §1), on orthographic views of spheres and planes.
+
+use chiaro::pipeline::RgbImage;
+use chiaro::render::Renderer;
+use chiaro::scene::{parse_scene, SceneFormat};
+use glam::Vec3;
+use std::path::Path;
+
+fn render(toml: &str, overrides: &[&str]) -> RgbImage {
+    let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+    let scene = parse_scene(toml, SceneFormat::Toml, Path::new("."), "test scene", &overrides).expect("scene parses");
+    Renderer::new(&scene).expect("scene loads").render().0
+}
+
+fn pixel(img: &RgbImage, x: u32, y: u32) -> Vec3 {
+    let i = ((y * img.width + x) * 3) as usize;
+    Vec3::new(img.pixels[i] as f32, img.pixels[i + 1] as f32, img.pixels[i + 2] as f32) / 255.0
+}
+
+/// A unit sphere seen along −z by an orthographic camera whose image is
+/// 2.5 units high, lit by one directional light (and an ambient one).
+const SPHERE: &str = r#"
+[image]
+width = 200
+height = 200
+background = [0, 0, 0]
+[camera]
+eye = [0, 0, 10]
+target = [0, 0, 0]
+projection = "orthographic"
+view_height = 2.5
+near = 1.0
+far = 20.0
+[[lights]]
+type = "ambient"
+intensity = [0.2, 0.2, 0.2]
+[[lights]]
+type = "directional"
+direction = [-1, -1, -2]
+intensity = [0.9, 0.8, 0.7]
+[materials.m]
+color = [0.8, 0.5, 0.3]
+ka = 0.3
+kd = 0.6
+ks = 0.5
+shininess = 20
+[[objects]]
+shape = "sphere"
+radius = 1.0
+segments = 256
+material = "m"
+normals = "exact"
+"#;
+
+/// Eq. 7 in closed form for the SPHERE scene at the unit normal n.
+fn sphere_expected(n: Vec3) -> Vec3 {
+    let (c, ka, kd, ks, shininess) = (Vec3::new(0.8, 0.5, 0.3), 0.3, 0.6, 0.5, 20.0f32);
+    let (ia, il) = (Vec3::splat(0.2), Vec3::new(0.9, 0.8, 0.7));
+    let l = -Vec3::new(-1.0, -1.0, -2.0).normalize();
+    let v = Vec3::Z;
+    let n_dot_l = n.dot(l);
+    let mut i = ia * ka * c;
+    if n_dot_l > 0.0 {
+        let r = 2.0 * n_dot_l * n - l;
+        i += il * (kd * c * n_dot_l + Vec3::splat(ks * r.dot(v).max(0.0).powf(shininess)));
+    }
+    i.min(Vec3::ONE)
+}
+
+/// Mean and max absolute error (per channel, in [0, 1]) over the pixels
+/// whose centre sees the sphere at least 2 pixels inside its outline.
+fn sphere_error(img: &RgbImage) -> (f32, f32) {
+    let (mut sum, mut max, mut count) = (0.0f32, 0.0f32, 0);
+    let scale = 2.5 / img.height as f32;
+    for y in 0..img.height {
+        for x in 0..img.width {
+            let px = (x as f32 + 0.5 - img.width as f32 / 2.0) * scale;
+            let py = (img.height as f32 / 2.0 - y as f32 - 0.5) * scale;
+            let rho = (px * px + py * py).sqrt();
+            if rho > 1.0 - 2.0 * scale {
+                continue;
+            }
+            let n = Vec3::new(px, py, (1.0 - rho * rho).sqrt());
+            let err = (pixel(img, x, y) - sphere_expected(n)).abs();
+            sum += err.x + err.y + err.z;
+            max = max.max(err.max_element());
+            count += 3;
+        }
+    }
+    (sum / count as f32, max)
+}
+
+#[test]
+fn phong_sphere_matches_eq7_from_the_true_normal() {
+    let (mean, max) = sphere_error(&render(SPHERE, &["render.shading=phong"]));
+    assert!(mean < 1.0 / 255.0, "mean error {:.3}/255 (max {:.1}/255)", mean * 255.0, max * 255.0);
+    assert!(max < 6.0 / 255.0, "max error {:.1}/255", max * 255.0);
+}
+
+#[test]
+fn on_a_coarse_sphere_the_error_orders_flat_gouraud_phong() {
+    let coarse = ["objects.0.segments=12", "objects.0.normals=average"];
+    let err = |shading: &str| {
+        let mut o = coarse.to_vec();
+        let s = format!("render.shading={shading}");
+        o.push(&s);
+        sphere_error(&render(SPHERE, &o)).0
+    };
+    let (flat, gouraud, phong) = (err("flat"), err("gouraud"), err("phong"));
+    assert!(flat > gouraud && gouraud > phong, "mean errors: flat {flat}, gouraud {gouraud}, phong {phong}");
+}
+
+/// A plane facing the orthographic camera, lit by a directional light: n, l
+/// and v are the same everywhere, so every algorithm gives the same pixels.
+const PLANE: &str = r#"
+[image]
+width = 64
+height = 64
+background = [0, 0, 0]
+[camera]
+eye = [0, 5, 0.001]
+target = [0, 0, 0]
+up = [0, 0, -1]
+projection = "orthographic"
+view_height = 1.0
+[[lights]]
+type = "ambient"
+intensity = [0.1, 0.1, 0.1]
+[[lights]]
+type = "directional"
+direction = [0.3, -1, 0.2]
+intensity = [0.7, 0.7, 0.7]
+[materials.m]
+color = [0.2, 0.6, 0.9]
+ka = 0.5
+kd = 0.7
+ks = 0.4
+shininess = 2
+[[objects]]
+shape = "plane"
+size = [4, 4]
+material = "m"
+"#;
+
+#[test]
+fn a_plane_gives_identical_pixels_in_all_three_algorithms() {
+    let flat = render(PLANE, &["render.shading=flat"]);
+    let gouraud = render(PLANE, &["render.shading=gouraud"]);
+    let phong = render(PLANE, &["render.shading=phong"]);
+    assert_eq!(flat.pixels, gouraud.pixels, "flat and Gouraud differ");
+    assert_eq!(gouraud.pixels, phong.pixels, "Gouraud and Phong differ");
+    let (n, l) = (Vec3::Y, -Vec3::new(0.3, -1.0, 0.2).normalize());
+    let v = Vec3::new(0.0, 5.0, 0.001).normalize();
+    let c = Vec3::new(0.2, 0.6, 0.9);
+    let r = 2.0 * n.dot(l) * n - l;
+    let expected = 0.1 * 0.5 * c + 0.7 * (0.7 * c * n.dot(l) + Vec3::splat(0.4 * r.dot(v).powf(2.0)));
+    let err = (pixel(&phong, 32, 32) - expected).abs().max_element();
+    assert!(err <= 0.5 / 255.0 + 1e-4, "plane pixel {:?} vs eq. 7 {:?}", pixel(&phong, 32, 32), expected);
+}
+
+#[test]
+fn ambient_only_gives_ia_ka_c_exactly() {
+    let img = render(SPHERE, &["lights.0.intensity=[0.5, 0.4, 0.3]", "lights.1.intensity=[0, 0, 0]"]);
+    let expected = Vec3::new(0.5, 0.4, 0.3) * 0.3 * Vec3::new(0.8, 0.5, 0.3);
+    let q = (expected * 255.0).round();
+    let centre = pixel(&img, 100, 100) * 255.0;
+    assert_eq!(centre.round(), q, "ambient pixel {centre:?}, expected {q:?}");
+}
+
+#[test]
+fn two_lights_add() {
+    let second = "[[lights]]\ntype = \"directional\"\ndirection = [1, 0.5, -1]\nintensity = [0.5, 0.5, 0.5]\n";
+    let two = SPHERE.replace("[materials.m]", &format!("{second}[materials.m]"));
+    let base = ["lights.0.intensity=[0, 0, 0]", "materials.m.ks=0.1", "materials.m.kd=0.4"];
+    let both = render(&two, &base);
+    let one = render(&two, &[&base[..], &["lights.2.intensity=[0, 0, 0]"]].concat());
+    let other = render(&two, &[&base[..], &["lights.1.intensity=[0, 0, 0]"]].concat());
+    let mut worst = 0.0f32;
+    for y in 0..200 {
+        for x in 0..200 {
+            let sum = pixel(&one, x, y) + pixel(&other, x, y);
+            if sum.max_element() < 0.99 {
+                worst = worst.max((pixel(&both, x, y) - sum).abs().max_element());
+            }
+        }
+    }
+    assert!(worst <= 1.0 / 255.0 + 1e-4, "I(L1 + L2) differs from I(L1) + I(L2) by {:.1}/255", worst * 255.0);
+    assert_ne!(one.pixels, other.pixels, "the two lights must light differently");
+}
