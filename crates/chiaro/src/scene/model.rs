@@ -28,6 +28,17 @@ pub struct ImageSettings {
     pub output: OutputEncoding,
 }
 
+impl ImageSettings {
+    /// The documented defaults of `[image]` (DESIGN.md §2).
+    pub const DEFAULT: ImageSettings = ImageSettings {
+        width: 800,
+        height: 600,
+        background: Vec3::new(0.08, 0.09, 0.11),
+        samples: 1,
+        output: OutputEncoding::Linear,
+    };
+}
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum OutputEncoding {
     /// min(I, 1) written as it is.
@@ -53,6 +64,21 @@ pub struct CameraSettings {
     pub fit: bool,
 }
 
+impl CameraSettings {
+    /// The documented defaults of `[camera]` (DESIGN.md §2).
+    pub const DEFAULT: CameraSettings = CameraSettings {
+        eye: Vec3::new(4.0, 3.0, 5.0),
+        target: Vec3::new(0.0, 0.5, 0.0),
+        up: Vec3::Y,
+        projection: Projection::Perspective,
+        fov_y_deg: 40.0,
+        view_height: 3.0,
+        near: None,
+        far: None,
+        fit: false,
+    };
+}
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Projection {
     Perspective,
@@ -65,6 +91,12 @@ pub struct RenderSettings {
     pub shading: Shading,
     /// Skip triangles that face away from the camera.
     pub cull_backfaces: bool,
+}
+
+impl RenderSettings {
+    /// The documented defaults of `[render]` (DESIGN.md §2).
+    pub const DEFAULT: RenderSettings =
+        RenderSettings { shading: Shading::Phong, cull_backfaces: false };
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
