@@ -1,9 +1,18 @@
-//! Scenes: the typed model (`model`), and the untyped document it is read
-//! from (`tree`, `json`) with the `--set` edits (`overrides`).
+//! Scenes: the typed model (`model`), and reading it from TOML or JSON with
+//! overrides (`parse`, with the document tree in `tree` and `json`, the
+//! `--set` edits in `overrides`, typed reading in `read` and `objects`), and
+//! the limits a scene must respect (`limits`).
 
 mod json;
+pub mod limits;
 pub mod model;
+mod objects;
 mod overrides;
+mod parse;
+mod read;
 mod tree;
 
 pub use model::*;
+pub use parse::{
+    load_scene, parse_scene, SceneFormat, DEFAULT_AMBIENT_INTENSITY, DEFAULT_LIGHT_INTENSITY,
+};

@@ -1,0 +1,30 @@
+//! The limits a scene must respect, named once: the parser checks them and
+//! docs/scene-format.md lists them. They keep a typo from asking for a
+//! terapixel image or a billion-triangle sphere.
+
+/// Largest image width or height, in pixels.
+pub const MAX_IMAGE_SIDE_PX: u32 = 16_384;
+
+/// Largest image area, width × height, in pixels (64 Mpx, e.g. 8192 × 8192).
+pub const MAX_IMAGE_PIXELS: u64 = 64 * 1024 * 1024;
+
+/// The anti-aliasing sample counts per pixel that `image.samples` accepts.
+pub const SAMPLE_COUNTS: [u32; 4] = [1, 4, 8, 16];
+
+/// Tessellation of curved primitives (sphere, cylinder, cone, torus,
+/// revolution): segments around the axis.
+pub const MIN_SEGMENTS: u32 = 3;
+pub const MAX_SEGMENTS: u32 = 4096;
+
+/// Tessellation of Bézier patches (teapot, bezier): segments per patch side.
+pub const MIN_PATCH_SEGMENTS: u32 = 1;
+pub const MAX_PATCH_SEGMENTS: u32 = 256;
+
+/// A perspective field of view must lie strictly between 0 and this, in degrees.
+pub const MAX_FOV_Y_DEG: f32 = 180.0;
+
+/// `crease_angle` lies in 0..=this, in degrees.
+pub const MAX_CREASE_ANGLE_DEG: f32 = 180.0;
+
+/// A revolution profile needs at least this many points [r, y].
+pub const MIN_PROFILE_POINTS: usize = 2;

@@ -1,0 +1,300 @@
+//! Scene text → `Scene`. Consumes a TOML or JSON scene (DESIGN.md §2) and a
+//! list of `PATH=VALUE` overrides; produces the typed, validated `Scene` of
+//! `model.rs` with every default applied and every path made absolute.
+//!
+//! The steps: text → document tree with lines (`tree`, `json`) → overrides
+//! applied to the tree (`overrides`) → each section read and checked
+//! (`image`, `camera`, `render`, `lights`, `materials` here, `objects` in
+//! `objects.rs`). Errors are one line: "scene FILE line N: why".
+
+use super::limits::{MAX_FOV_Y_DEG, MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE_PX, SAMPLE_COUNTS};
+use super::model::*;
+use super::read::{choice_of, vector, Bounds, Ctx, Section};
+use super::tree::At;
+use super::{json, objects, overrides, tree};
+use crate::{Error, Result};
+use glam::Vec3;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// Which text format a scene is in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SceneFormat {
+    Toml,
+    Json,
+}
+
+impl SceneFormat {
+    /// The format named by a file's extension: `.toml` or `.json`.
+    pub fn from_path(path: &Path) -> Result<SceneFormat> {
+        let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+        match ext.as_deref() {
+            Some("toml") => Ok(SceneFormat::Toml),
+            Some("json") => Ok(SceneFormat::Json),
+            _ => Err(Error::scene(
+                path.display().to_string(),
+                "unknown scene format: the file name must end in .toml or .json",
+            )),
+        }
+    }
+}
+
+/// Reads a scene file (format from extension: .toml, .json; otherwise error),
+/// applies overrides (in order), resolves paths relative to the file's folder,
+/// validates.
+pub fn load_scene(path: &Path, overrides: &[String]) -> Result<Scene> {
+    let format = SceneFormat::from_path(path)?;
+    let text = std::fs::read_to_string(path).map_err(|e| Error::file(path, e))?;
+    let base_dir = path.parent().unwrap_or(Path::new(""));
+    parse_scene(&text, format, base_dir, &path.display().to_string(), overrides)
+}
+
+/// The same from text; `origin` names the source in errors (a file name,
+/// "demo scene"); relative paths in the scene are taken from `base_dir`.
+pub fn parse_scene(
+    text: &str,
+    format: SceneFormat,
+    base_dir: &Path,
+    origin: &str,
+    overrides: &[String],
+) -> Result<Scene> {
+    let ctx = Ctx { origin, overrides };
+    let parsed = match format {
+        SceneFormat::Toml => tree::parse_toml(text),
+        SceneFormat::Json => json::parse_json(text),
+    };
+    let mut root = parsed.map_err(|e| ctx.syntax_error(e))?;
+    for (index, text) in overrides.iter().enumerate() {
+        overrides::apply_override(&mut root, text, index)
+            .map_err(|why| ctx.error(At::Override(index), why))?;
+    }
+    let top = Section::of(&ctx, &root, String::new())?;
+    read_scene(&top, &absolute_dir(base_dir))
+}
+
+const TOP_KEYS: [&str; 6] = ["image", "camera", "render", "lights", "materials", "objects"];
+
+fn read_scene(top: &Section, base_dir: &Path) -> Result<Scene> {
+    top.check_keys(&TOP_KEYS)?;
+    let materials = read_materials(&top.section("materials")?)?;
+    Ok(Scene {
+        image: read_image(&top.section("image")?)?,
+        camera: read_camera(&top.section("camera")?)?,
+        render: read_render(&top.section("render")?)?,
+        lights: top.list("lights")?.iter().map(read_light).collect::<Result<_>>()?,
+        objects: objects::read_objects(&top.list("objects")?, &materials, base_dir)?,
+        materials,
+    })
+}
+
+/// `dir` made absolute (the current folder when empty), without touching files.
+fn absolute_dir(dir: &Path) -> PathBuf {
+    let dir = if dir.as_os_str().is_empty() { Path::new(".") } else { dir };
+    std::path::absolute(dir).unwrap_or_else(|_| dir.to_path_buf())
+}
+
+const IMAGE_KEYS: [&str; 5] = ["width", "height", "background", "samples", "output"];
+const OUTPUTS: [(&str, OutputEncoding); 2] =
+    [("linear", OutputEncoding::Linear), ("srgb", OutputEncoding::Srgb)];
+
+fn read_image(s: &Section) -> Result<ImageSettings> {
+    s.check_keys(&IMAGE_KEYS)?;
+    let d = ImageSettings::DEFAULT;
+    let width = s.integer("width", d.width, 1, MAX_IMAGE_SIDE_PX)?;
+    let height = s.integer("height", d.height, 1, MAX_IMAGE_SIDE_PX)?;
+    let pixels = u64::from(width) * u64::from(height);
+    if pixels > MAX_IMAGE_PIXELS {
+        let at = if s.node("width").is_some() { s.at_of("width") } else { s.at_of("height") };
+        let mpx = MAX_IMAGE_PIXELS >> 20;
+        let why = format!(
+            "image {width} × {height} has {pixels} pixels, more than the limit of \
+             {MAX_IMAGE_PIXELS} ({mpx} Mpx)"
+        );
+        return Err(s.error(at, why));
+    }
+    let one_of = format!("one of {SAMPLE_COUNTS:?}");
+    let samples = s.integer_where("samples", d.samples, |n| SAMPLE_COUNTS.contains(&n), &one_of)?;
+    Ok(ImageSettings {
+        width,
+        height,
+        background: s.vec3("background", d.background, Bounds::NonNegative)?,
+        samples,
+        output: s.choice("output", &OUTPUTS, d.output)?,
+    })
+}
+
+const CAMERA_KEYS: [&str; 9] =
+    ["eye", "target", "up", "projection", "fov", "view_height", "near", "far", "fit"];
+const PROJECTIONS: [(&str, Projection); 2] =
+    [("perspective", Projection::Perspective), ("orthographic", Projection::Orthographic)];
+/// `up` counts as parallel to the view direction when the sine of the angle
+/// between them is below this.
+const PARALLEL_SIN_TOLERANCE: f32 = 1e-4;
+
+fn read_camera(s: &Section) -> Result<CameraSettings> {
+    s.check_keys(&CAMERA_KEYS)?;
+    let d = CameraSettings::DEFAULT;
+    let camera = CameraSettings {
+        eye: s.vec3("eye", d.eye, Bounds::Any)?,
+        target: s.vec3("target", d.target, Bounds::Any)?,
+        up: s.vec3("up", d.up, Bounds::Any)?,
+        projection: s.choice("projection", &PROJECTIONS, d.projection)?,
+        fov_y_deg: s.number("fov", d.fov_y_deg, Bounds::Open(0.0, MAX_FOV_Y_DEG))?,
+        view_height: s.number("view_height", d.view_height, Bounds::Positive)?,
+        near: s.opt_number("near", Bounds::Positive)?,
+        far: s.opt_number("far", Bounds::Positive)?,
+        fit: s.boolean("fit", d.fit)?,
+    };
+    if let (Some(near), Some(far)) = (camera.near, camera.far) {
+        if far <= near {
+            let why = format!("`camera.far` ({far}) must be greater than `camera.near` ({near})");
+            return Err(s.error(s.at_of("far"), why));
+        }
+    }
+    check_view(s, &camera)?;
+    Ok(camera)
+}
+
+/// The camera must look somewhere, with an `up` that is not along the view.
+fn check_view(s: &Section, camera: &CameraSettings) -> Result<()> {
+    let view = camera.target - camera.eye;
+    let Some(view_dir) = view.try_normalize() else {
+        let why = if view == Vec3::ZERO {
+            format!("`camera.eye` and `camera.target` are the same point {}", show(camera.eye))
+        } else {
+            format!("`camera.target` − `camera.eye` = {} is too large", show(view))
+        };
+        return Err(s.error(s.at_of("target"), format!("{why}: the camera has no view direction")));
+    };
+    let up_dir = camera.up.try_normalize();
+    if up_dir.is_some_and(|up| up.cross(view_dir).length() > PARALLEL_SIN_TOLERANCE) {
+        return Ok(());
+    }
+    // Point at `up` when given, else at what made the default one wrong.
+    let (at, default) = match s.node("up") {
+        Some(node) => (node.at, ""),
+        None => {
+            (s.at_of(if s.node("target").is_some() { "target" } else { "eye" }), " (the default)")
+        }
+    };
+    let why = format!(
+        "`camera.up` {}{default} is zero or parallel to the view direction target − eye = {}; \
+         set another `camera.up`",
+        show(camera.up),
+        show(view)
+    );
+    Err(s.error(at, why))
+}
+
+/// "[1, 0, 0]".
+pub(crate) fn show(v: Vec3) -> String {
+    format!("[{}, {}, {}]", v.x, v.y, v.z)
+}
+
+const RENDER_KEYS: [&str; 2] = ["shading", "cull_backfaces"];
+pub(crate) const SHADINGS: [(&str, Shading); 3] =
+    [("flat", Shading::Flat), ("gouraud", Shading::Gouraud), ("phong", Shading::Phong)];
+
+fn read_render(s: &Section) -> Result<RenderSettings> {
+    s.check_keys(&RENDER_KEYS)?;
+    let d = RenderSettings::DEFAULT;
+    Ok(RenderSettings {
+        shading: s.choice("shading", &SHADINGS, d.shading)?,
+        cull_backfaces: s.boolean("cull_backfaces", d.cull_backfaces)?,
+    })
+}
+
+#[derive(Clone, Copy)]
+enum LightType {
+    Ambient,
+    Point,
+    Directional,
+}
+
+const LIGHT_TYPES: [(&str, LightType); 3] = [
+    ("ambient", LightType::Ambient),
+    ("point", LightType::Point),
+    ("directional", LightType::Directional),
+];
+const AMBIENT_KEYS: [&str; 2] = ["type", "intensity"];
+const POINT_KEYS: [&str; 4] = ["type", "intensity", "position", "shadows"];
+const DIRECTIONAL_KEYS: [&str; 4] = ["type", "intensity", "direction", "shadows"];
+const LIGHT_KEYS: [&str; 5] = ["type", "intensity", "position", "direction", "shadows"];
+/// Ia when an ambient light gives no intensity.
+pub const DEFAULT_AMBIENT_INTENSITY: Vec3 = Vec3::splat(0.2);
+/// IL when a point or directional light gives no intensity.
+pub const DEFAULT_LIGHT_INTENSITY: Vec3 = Vec3::ONE;
+
+fn read_light(s: &Section) -> Result<Light> {
+    let type_node =
+        s.required("type", "every light needs a type: ambient, point or directional")?;
+    let light_type = choice_of(s.ctx, type_node, &s.key_path("type"), &LIGHT_TYPES)?;
+    let vec3_at = |key: &str, why: &str| -> Result<Vec3> {
+        vector::<3>(s.ctx, s.required(key, why)?, &s.key_path(key), Bounds::Any).map(Vec3::from)
+    };
+    let light = match light_type {
+        LightType::Ambient => {
+            s.check_keys_for(&AMBIENT_KEYS, &LIGHT_KEYS, "an ambient light")?;
+            let intensity = s.vec3("intensity", DEFAULT_AMBIENT_INTENSITY, Bounds::NonNegative)?;
+            Light::Ambient { intensity }
+        }
+        LightType::Point => {
+            s.check_keys_for(&POINT_KEYS, &LIGHT_KEYS, "a point light")?;
+            Light::Point {
+                position: vec3_at("position", "a point light needs a position [x, y, z]")?,
+                intensity: s.vec3("intensity", DEFAULT_LIGHT_INTENSITY, Bounds::NonNegative)?,
+                shadows: s.boolean("shadows", false)?,
+            }
+        }
+        LightType::Directional => {
+            s.check_keys_for(&DIRECTIONAL_KEYS, &LIGHT_KEYS, "a directional light")?;
+            let direction =
+                vec3_at("direction", "a directional light needs the direction it travels")?;
+            if direction.try_normalize().is_none() {
+                let why = format!(
+                    "`{}` must be a non-zero direction, got {}",
+                    s.key_path("direction"),
+                    show(direction)
+                );
+                return Err(s.error(s.at_of("direction"), why));
+            }
+            Light::Directional {
+                direction,
+                intensity: s.vec3("intensity", DEFAULT_LIGHT_INTENSITY, Bounds::NonNegative)?,
+                shadows: s.boolean("shadows", false)?,
+            }
+        }
+    };
+    Ok(light)
+}
+
+const MATERIAL_KEYS: [&str; 8] =
+    ["color", "ka", "kd", "ks", "shininess", "specular_color", "specular", "specular_weight"];
+const SPECULAR_MODELS: [(&str, SpecularModel); 2] =
+    [("phong", SpecularModel::Phong), ("blinn", SpecularModel::Blinn)];
+const SPECULAR_WEIGHTS: [(&str, SpecularWeight); 2] =
+    [("constant", SpecularWeight::Constant), ("fresnel", SpecularWeight::Fresnel)];
+
+fn read_materials(s: &Section) -> Result<BTreeMap<String, Material>> {
+    let mut materials = BTreeMap::new();
+    for (name, node) in s.entries() {
+        let section = Section::of(s.ctx, node, s.key_path(name))?;
+        materials.insert(name.clone(), read_material(&section)?);
+    }
+    Ok(materials)
+}
+
+fn read_material(s: &Section) -> Result<Material> {
+    s.check_keys(&MATERIAL_KEYS)?;
+    let d = Material::DEFAULT;
+    Ok(Material {
+        color: s.vec3("color", d.color, Bounds::NonNegative)?,
+        ka: s.number("ka", d.ka, Bounds::UNIT)?,
+        kd: s.number("kd", d.kd, Bounds::UNIT)?,
+        ks: s.number("ks", d.ks, Bounds::UNIT)?,
+        shininess: s.number("shininess", d.shininess, Bounds::NonNegative)?,
+        specular_color: s.vec3("specular_color", d.specular_color, Bounds::NonNegative)?,
+        specular: s.choice("specular", &SPECULAR_MODELS, d.specular)?,
+        specular_weight: s.choice("specular_weight", &SPECULAR_WEIGHTS, d.specular_weight)?,
+    })
+}

@@ -1,0 +1,378 @@
+//! Typed reading of the document tree: a `Section` is one table of the scene
+//! (`[camera]`, `lights.1`, `objects.0` ...) from which the section readers
+//! take numbers, vectors, words and flags with their defaults and limits.
+//! Every failure becomes one `Error::scene` line: the file and line (or the
+//! override), the dotted key, and why.
+
+use super::tree::{At, Node, SyntaxError, Value};
+use crate::{Error, Result};
+use glam::{Vec2, Vec3};
+
+/// What errors need to say where: the source's name and the overrides.
+pub(crate) struct Ctx<'a> {
+    /// A file name, "demo scene" ...
+    pub origin: &'a str,
+    pub overrides: &'a [String],
+}
+
+impl Ctx<'_> {
+    /// An error at `at`: "scene FILE line N: why" or "scene FILE, --set P=V: why".
+    pub fn error(&self, at: At, why: impl Into<String>) -> Error {
+        let where_ = match at {
+            At::Line(line) => format!("{} line {line}", self.origin),
+            At::Override(i) => match self.overrides.get(i) {
+                Some(text) => format!("{}, --set {text}", self.origin),
+                None => self.origin.to_string(),
+            },
+            At::Unknown => self.origin.to_string(),
+        };
+        Error::scene(where_, why)
+    }
+
+    pub fn syntax_error(&self, e: SyntaxError) -> Error {
+        self.error(e.line.map_or(At::Unknown, At::Line), e.message)
+    }
+}
+
+/// The range a number must lie in.
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum Bounds {
+    Any,
+    /// x > 0.
+    Positive,
+    /// x >= 0.
+    NonNegative,
+    /// x != 0.
+    NonZero,
+    /// min <= x <= max.
+    Closed(f32, f32),
+    /// min < x < max.
+    Open(f32, f32),
+}
+
+impl Bounds {
+    /// Ka, Kd, Ks.
+    pub const UNIT: Bounds = Bounds::Closed(0.0, 1.0);
+
+    fn admits(self, x: f32) -> bool {
+        match self {
+            Bounds::Any => true,
+            Bounds::Positive => x > 0.0,
+            Bounds::NonNegative => x >= 0.0,
+            Bounds::NonZero => x != 0.0,
+            Bounds::Closed(min, max) => (min..=max).contains(&x),
+            Bounds::Open(min, max) => x > min && x < max,
+        }
+    }
+
+    fn describe(self) -> String {
+        match self {
+            Bounds::Any => "finite".to_string(),
+            Bounds::Positive => "> 0".to_string(),
+            Bounds::NonNegative => ">= 0".to_string(),
+            Bounds::NonZero => "non-zero".to_string(),
+            Bounds::Closed(min, max) => format!("in {min}..={max}"),
+            Bounds::Open(min, max) => format!("strictly between {min} and {max}"),
+        }
+    }
+}
+
+/// One table of the document, read key by key.
+pub(crate) struct Section<'a> {
+    pub ctx: &'a Ctx<'a>,
+    /// Dotted path of the table: "camera", "objects.2", "materials.gold".
+    pub path: String,
+    /// Where the table starts (or was created).
+    pub at: At,
+    entries: &'a [(String, Node)],
+}
+
+impl<'a> Section<'a> {
+    /// `node` as a table, or an error saying what it is instead.
+    pub fn of(ctx: &'a Ctx<'a>, node: &'a Node, path: String) -> Result<Section<'a>> {
+        match &node.value {
+            Value::Table(entries) => Ok(Section { ctx, path, at: node.at, entries }),
+            other => Err(
+                ctx.error(node.at, format!("`{path}` must be a table, found {}", other.describe()))
+            ),
+        }
+    }
+
+    /// A table that is absent: every key takes its default.
+    pub fn empty(ctx: &'a Ctx<'a>, path: String) -> Section<'a> {
+        Section { ctx, path, at: At::Unknown, entries: &[] }
+    }
+
+    /// The section `key` of this one, empty when absent.
+    pub fn section(&self, key: &str) -> Result<Section<'a>> {
+        match self.node(key) {
+            Some(node) => Section::of(self.ctx, node, self.key_path(key)),
+            None => Ok(Section::empty(self.ctx, self.key_path(key))),
+        }
+    }
+
+    /// The items of the list `key` (`[[lights]]`), each a table; none when absent.
+    pub fn list(&self, key: &str) -> Result<Vec<Section<'a>>> {
+        let Some(node) = self.node(key) else {
+            return Ok(Vec::new());
+        };
+        let path = self.key_path(key);
+        let Value::Array(items) = &node.value else {
+            return Err(type_error(self.ctx, node, &path, &format!("a list of tables [[{key}]]")));
+        };
+        let item_path = |i: usize| format!("{path}.{i}");
+        items
+            .iter()
+            .enumerate()
+            .map(|(i, item)| Section::of(self.ctx, item, item_path(i)))
+            .collect()
+    }
+
+    /// "[camera]" for a table, "objects.2" for a list item, "the scene (top level)".
+    pub fn label(&self) -> String {
+        if self.path.is_empty() {
+            "the scene (top level)".to_string()
+        } else if self.path.split('.').any(|k| k.parse::<usize>().is_ok()) {
+            self.path.clone()
+        } else {
+            format!("[{}]", self.path)
+        }
+    }
+
+    pub fn key_path(&self, key: &str) -> String {
+        if self.path.is_empty() {
+            key.to_string()
+        } else {
+            format!("{}.{key}", self.path)
+        }
+    }
+
+    pub fn entries(&self) -> &'a [(String, Node)] {
+        self.entries
+    }
+
+    pub fn node(&self, key: &str) -> Option<&'a Node> {
+        self.entries.iter().find(|(k, _)| k == key).map(|(_, n)| n)
+    }
+
+    /// Where `key` is, or where the table is when the key is absent.
+    pub fn at_of(&self, key: &str) -> At {
+        self.node(key).map_or(self.first_line(), |n| n.at)
+    }
+
+    /// The table's own place, or that of its first key when it has none.
+    pub fn first_line(&self) -> At {
+        match self.at {
+            At::Unknown => self.entries.first().map_or(At::Unknown, |(_, n)| n.at),
+            at => at,
+        }
+    }
+
+    pub fn error(&self, at: At, why: impl Into<String>) -> Error {
+        self.ctx.error(at, why)
+    }
+
+    /// Every key must be one of `allowed`.
+    pub fn check_keys(&self, allowed: &[&str]) -> Result<()> {
+        self.check_keys_for(allowed, allowed, "")
+    }
+
+    /// Every key must be one of `allowed`; a key of `known` that is not allowed
+    /// here "does not apply to `kind`" (e.g. `tube` on a sphere).
+    pub fn check_keys_for(&self, allowed: &[&str], known: &[&str], kind: &str) -> Result<()> {
+        for (key, node) in self.entries {
+            if allowed.contains(&key.as_str()) {
+                continue;
+            }
+            let why = if known.contains(&key.as_str()) {
+                format!(
+                    "key `{key}` does not apply to {kind} in {}; it takes: {}",
+                    self.label(),
+                    allowed.join(", ")
+                )
+            } else {
+                format!(
+                    "unknown key `{key}` in {}, expected one of: {}",
+                    self.label(),
+                    allowed.join(", ")
+                )
+            };
+            return Err(self.error(node.at, why));
+        }
+        Ok(())
+    }
+
+    /// The node at `key`, which must be present.
+    pub fn required(&self, key: &str, why: &str) -> Result<&'a Node> {
+        self.node(key).ok_or_else(|| {
+            self.error(self.first_line(), format!("missing key `{key}` in {}: {why}", self.label()))
+        })
+    }
+
+    pub fn number(&self, key: &str, default: f32, bounds: Bounds) -> Result<f32> {
+        Ok(self.opt_number(key, bounds)?.unwrap_or(default))
+    }
+
+    pub fn opt_number(&self, key: &str, bounds: Bounds) -> Result<Option<f32>> {
+        let Some(node) = self.node(key) else {
+            return Ok(None);
+        };
+        number_in(self.ctx, node, &self.key_path(key), bounds).map(Some)
+    }
+
+    /// A whole number in `min..=max`.
+    pub fn integer(&self, key: &str, default: u32, min: u32, max: u32) -> Result<u32> {
+        let range = format!("in {min}..={max}");
+        self.integer_where(key, default, |n| (min..=max).contains(&n), &range)
+    }
+
+    /// A whole number that `admits`; `rule` says which ("in 1..=9", "one of ...").
+    pub fn integer_where(
+        &self,
+        key: &str,
+        default: u32,
+        admits: impl Fn(u32) -> bool,
+        rule: &str,
+    ) -> Result<u32> {
+        let Some(node) = self.node(key) else {
+            return Ok(default);
+        };
+        let key = self.key_path(key);
+        let value = whole_number(self.ctx, node, &key)?;
+        match u32::try_from(value) {
+            Ok(n) if admits(n) => Ok(n),
+            _ => Err(self.ctx.error(node.at, format!("`{key}` must be {rule}, got {value}"))),
+        }
+    }
+
+    /// The string at `key`, which must be present.
+    pub fn required_string(&self, key: &str, why: &str) -> Result<&'a str> {
+        match self.required(key, why)? {
+            Node { value: Value::Str(s), .. } => Ok(s),
+            node => Err(type_error(self.ctx, node, &self.key_path(key), "a string")),
+        }
+    }
+
+    pub fn boolean(&self, key: &str, default: bool) -> Result<bool> {
+        match self.node(key) {
+            None => Ok(default),
+            Some(Node { value: Value::Bool(b), .. }) => Ok(*b),
+            Some(node) => Err(type_error(self.ctx, node, &self.key_path(key), "true or false")),
+        }
+    }
+
+    pub fn opt_string(&self, key: &str) -> Result<Option<&'a str>> {
+        match self.node(key) {
+            None => Ok(None),
+            Some(Node { value: Value::Str(s), .. }) => Ok(Some(s)),
+            Some(node) => Err(type_error(self.ctx, node, &self.key_path(key), "a string")),
+        }
+    }
+
+    pub fn vec3(&self, key: &str, default: Vec3, bounds: Bounds) -> Result<Vec3> {
+        match self.node(key) {
+            None => Ok(default),
+            Some(node) => vector::<3>(self.ctx, node, &self.key_path(key), bounds).map(Vec3::from),
+        }
+    }
+
+    pub fn vec2(&self, key: &str, default: Vec2, bounds: Bounds) -> Result<Vec2> {
+        match self.node(key) {
+            None => Ok(default),
+            Some(node) => vector::<2>(self.ctx, node, &self.key_path(key), bounds).map(Vec2::from),
+        }
+    }
+
+    /// A word from `options`, or `default` when absent.
+    pub fn choice<T: Copy>(&self, key: &str, options: &[(&str, T)], default: T) -> Result<T> {
+        Ok(self.opt_choice(key, options)?.unwrap_or(default))
+    }
+
+    pub fn opt_choice<T: Copy>(&self, key: &str, options: &[(&str, T)]) -> Result<Option<T>> {
+        let Some(node) = self.node(key) else {
+            return Ok(None);
+        };
+        choice_of(self.ctx, node, &self.key_path(key), options).map(Some)
+    }
+}
+
+/// The word at `node`, which must be one of `options`.
+pub(crate) fn choice_of<T: Copy>(
+    ctx: &Ctx,
+    node: &Node,
+    key: &str,
+    options: &[(&str, T)],
+) -> Result<T> {
+    let names: Vec<&str> = options.iter().map(|(name, _)| *name).collect();
+    let Value::Str(word) = &node.value else {
+        return Err(type_error(ctx, node, key, &format!("one of {}", names.join(", "))));
+    };
+    match options.iter().find(|(name, _)| name == word) {
+        Some((_, value)) => Ok(*value),
+        None => Err(ctx.error(
+            node.at,
+            format!("`{key}`: unknown value `{word}`, expected one of: {}", names.join(", ")),
+        )),
+    }
+}
+
+/// "`camera.fov`: expected a number, found the string "wide"".
+pub(crate) fn type_error(ctx: &Ctx, node: &Node, key: &str, expected: &str) -> Error {
+    ctx.error(node.at, format!("`{key}`: expected {expected}, found {}", node.value.describe()))
+}
+
+/// A finite number (integers accepted) within `bounds`.
+pub(crate) fn number_in(ctx: &Ctx, node: &Node, key: &str, bounds: Bounds) -> Result<f32> {
+    let x = match node.value {
+        Value::Int(i) => i as f64,
+        Value::Float(f) => f,
+        _ => return Err(type_error(ctx, node, key, "a number")),
+    };
+    if !x.is_finite() {
+        return Err(ctx.error(node.at, format!("`{key}` is {x}: numbers must be finite")));
+    }
+    let x32 = x as f32;
+    if !x32.is_finite() {
+        return Err(ctx.error(node.at, format!("`{key}` = {x} is too large for a 32-bit float")));
+    }
+    if !bounds.admits(x32) {
+        return Err(ctx.error(node.at, format!("`{key}` must be {}, got {x}", bounds.describe())));
+    }
+    Ok(x32)
+}
+
+/// An integer, or a float with no fraction (JSON writers often emit `800.0`).
+fn whole_number(ctx: &Ctx, node: &Node, key: &str) -> Result<i64> {
+    match node.value {
+        Value::Int(i) => Ok(i),
+        Value::Float(f) if f.is_finite() && f.fract() == 0.0 && f.abs() < 9.0e15 => Ok(f as i64),
+        _ => Err(type_error(ctx, node, key, "a whole number")),
+    }
+}
+
+/// An array of exactly N numbers, each within `bounds`.
+pub(crate) fn vector<const N: usize>(
+    ctx: &Ctx,
+    node: &Node,
+    key: &str,
+    bounds: Bounds,
+) -> Result<[f32; N]> {
+    let shape = if N == 2 { "[x, y]" } else { "[x, y, z]" };
+    let expected = format!("an array of {N} numbers {shape}");
+    let Value::Array(items) = &node.value else {
+        return Err(type_error(ctx, node, key, &expected));
+    };
+    if items.len() != N {
+        return Err(type_error(ctx, node, key, &expected));
+    }
+    let mut out = [0.0; N];
+    for (i, item) in items.iter().enumerate() {
+        let key = format!("{key}.{i}");
+        out[i] = match item.at {
+            // An item with no place of its own is reported at the array's.
+            At::Unknown => number_in(ctx, &Node::new(item.value.clone(), node.at), &key, bounds)?,
+            _ => number_in(ctx, item, &key, bounds)?,
+        };
+    }
+    Ok(out)
+}
