@@ -1,8 +1,9 @@
 //! Scenes: the typed model (`model`), and reading it from TOML or JSON with
 //! overrides (`parse`, with the document tree in `tree` and `json`, the
-//! `--set` edits in `overrides`, typed reading in `read` and `objects`), and
-//! the limits a scene must respect (`limits`).
+//! `--set` edits in `overrides`, typed reading in `read` and `objects`), the
+//! limits a scene must respect (`limits`) and the built-in demo (`demo`).
 
+mod demo;
 mod json;
 pub mod limits;
 pub mod model;
@@ -12,6 +13,7 @@ mod parse;
 mod read;
 mod tree;
 
+pub use demo::{demo_scene, DEMO_SCENE_TOML};
 pub use model::*;
 pub use parse::{
     load_scene, parse_scene, SceneFormat, DEFAULT_AMBIENT_INTENSITY, DEFAULT_LIGHT_INTENSITY,
