@@ -1,5 +1,6 @@
 //! Geometry: the triangle mesh type and everything that builds one.
 
 pub mod mesh;
+pub mod primitives;
 
 pub use mesh::{FileMaterial, TriMesh};
