@@ -1,8 +1,11 @@
 //! Geometry: the triangle mesh type and everything that builds one.
 
+pub mod bezier;
 pub mod mesh;
 pub mod normals;
 pub mod primitives;
+pub mod teapot;
 
+pub use bezier::{read_patches, BezierPatch};
 pub use mesh::{FileMaterial, TriMesh};
 pub use normals::compute_normals;
