@@ -1,11 +1,13 @@
 //! Geometry: the triangle mesh type and everything that builds one.
 
 pub mod bezier;
+pub mod build;
 pub mod mesh;
 pub mod normals;
 pub mod primitives;
 pub mod teapot;
 
 pub use bezier::{read_patches, BezierPatch};
+pub use build::{build_shape, flips_winding, normal_matrix, object_transform};
 pub use mesh::{FileMaterial, TriMesh};
 pub use normals::compute_normals;
