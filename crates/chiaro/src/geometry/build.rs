@@ -24,6 +24,8 @@ pub const MAX_SEGMENTS: u32 = 2048;
 pub const MAX_PATCH_SEGMENTS: u32 = 256;
 /// The most triangles a revolution may produce.
 pub const MAX_REVOLUTION_TRIANGLES: u64 = 1 << 23;
+/// The most triangles a patch file may produce (patches × segments² × 2).
+pub const MAX_PATCH_TRIANGLES: u64 = 1 << 24;
 
 /// A tessellated shape before normals: smooth parts of a primitive (normals
 /// are made per part, so the edges between parts stay sharp), patches with
@@ -97,15 +99,27 @@ fn tessellate_shape(shape: &Shape) -> Result<Surface> {
             Surface::Parts(p::revolution(profile, *segments)?)
         }
         Shape::Teapot { segments } => Surface::Patches(teapot(*segments)?),
-        Shape::Bezier { file, segments } => {
-            Surface::Patches(tessellate(&read_patches(file)?, *segments))
-        }
+        Shape::Bezier { file, segments } => read_patch_surface(file, *segments)?,
         Shape::Mesh { file } => {
             let mesh = crate::import::load_mesh(file)?;
             check_mesh(file, &mesh)?;
             Surface::Whole(mesh)
         }
     })
+}
+
+/// A patch file, tessellated, within `MAX_PATCH_TRIANGLES`.
+fn read_patch_surface(file: &Path, segments: u32) -> Result<Surface> {
+    let patches = read_patches(file)?;
+    let triangles = 2 * patches.len() as u64 * u64::from(segments).pow(2);
+    if triangles > MAX_PATCH_TRIANGLES {
+        let count = patches.len();
+        let why = format!(
+            "{count} patches × {segments}² segments make {triangles} triangles (at most {MAX_PATCH_TRIANGLES})"
+        );
+        return Err(Error::file(file, why));
+    }
+    Ok(Surface::Patches(tessellate(&patches, segments)))
 }
 
 /// Checks a shape's parameters: finite sizes > 0, segments within limits.

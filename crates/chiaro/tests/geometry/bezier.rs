@@ -341,3 +341,23 @@ fn missing_and_binary_patch_files_are_errors() {
     };
     assert!(build_shape(&shape, NormalMode::Average, None).is_err());
 }
+
+#[test]
+fn a_patch_file_too_big_to_tessellate_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("many.bpt");
+    let patch = format!("3 3\n{}", bpt_points());
+    std::fs::write(&path, format!("300\n{}", patch.repeat(300))).unwrap();
+    assert_eq!(read_patches(&path).unwrap().len(), 300);
+    let shape = Shape::Bezier {
+        file: path,
+        segments: 256,
+    };
+    let message = build_shape(&shape, NormalMode::Average, None)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        message.contains("many.bpt") && message.contains("triangles"),
+        "{message}"
+    );
+}
