@@ -1,10 +1,171 @@
 //! Mesh import: a model file (OBJ + MTL, STL, PLY) becomes a `TriMesh`.
+//!
+//! Consumes a path; produces a validated `TriMesh` (finite positions, every
+//! index in range, at least one triangle) plus a list of warnings for things
+//! that were tolerated (a missing .mtl, a malformed MTL line, a missing texture).
+//! The extension chooses the format, case-insensitively. Files are only read.
+//!
+//! Every failure is one `Error::File` line: the path, then what is wrong, with
+//! the line, vertex or facet number where there is one. Limits keep memory and
+//! time bounded on hostile input: `MAX_FILE_BYTES`, `MAX_TRIANGLES` and
+//! `MAX_VERTICES`.
+//!
+//! `info` computes the model statistics behind `chiaro info MODEL`.
+
+mod info;
+mod stl;
+
+pub use info::{mesh_info, weld_positions, Defects, MeshInfo, WELD_TOLERANCE};
 
 use crate::geometry::TriMesh;
 use crate::{Error, Result};
 use std::path::Path;
 
+/// The largest model file read, in bytes (2 GiB).
+pub const MAX_FILE_BYTES: u64 = 2 << 30;
+/// The most triangles one model may have, after polygons are triangulated.
+pub const MAX_TRIANGLES: usize = 50_000_000;
+/// The most vertices (positions, or OBJ/PLY vertex records) one model may have.
+pub const MAX_VERTICES: usize = 3 * MAX_TRIANGLES;
+/// The extensions `load_mesh` understands (compared case-insensitively).
+pub const SUPPORTED_EXTENSIONS: [&str; 3] = ["obj", "stl", "ply"];
+
+/// One tolerated problem, as a line "path: what" (like an `Error` line).
+pub type Warning = String;
+
 /// Reads the model at `path`, choosing the format from its extension.
+///
+/// Warnings (a missing .mtl, malformed MTL lines, a missing texture) are
+/// dropped; use `load_mesh_with_warnings` to show them.
 pub fn load_mesh(path: &Path) -> Result<TriMesh> {
-    Err(Error::file(path, "mesh import is not available yet"))
+    load_mesh_with_warnings(path).map(|(mesh, _warnings)| mesh)
+}
+
+/// Reads the model at `path` and also returns what was tolerated on the way.
+pub fn load_mesh_with_warnings(path: &Path) -> Result<(TriMesh, Vec<Warning>)> {
+    let format = Format::from_path(path)?;
+    check_file(path)?;
+    let warnings = Vec::new();
+    let mesh = match format {
+        Format::Obj => return Err(Error::file(path, "OBJ import is not available yet")),
+        Format::Stl => stl::read_stl(path)?,
+        Format::Ply => return Err(Error::file(path, "PLY import is not available yet")),
+    };
+    validate(path, &mesh)?;
+    Ok((mesh, warnings))
+}
+
+/// The model formats, chosen by extension.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Format {
+    Obj,
+    Stl,
+    Ply,
+}
+
+impl Format {
+    fn from_path(path: &Path) -> Result<Format> {
+        let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
+        match ext.to_ascii_lowercase().as_str() {
+            "obj" => Ok(Format::Obj),
+            "stl" => Ok(Format::Stl),
+            "ply" => Ok(Format::Ply),
+            _ => Err(Error::file(
+                path,
+                format!(
+                    "unknown model format {:?}; supported extensions: .{}",
+                    ext,
+                    SUPPORTED_EXTENSIONS.join(", .")
+                ),
+            )),
+        }
+    }
+}
+
+/// Checks, before parsing, that `path` is a non-empty regular file within the
+/// size limit; returns its size in bytes.
+pub(crate) fn check_file(path: &Path) -> Result<u64> {
+    let meta = std::fs::metadata(path).map_err(|e| match e.kind() {
+        std::io::ErrorKind::NotFound => Error::file(path, "file not found"),
+        _ => Error::file(path, format!("cannot read file: {e}")),
+    })?;
+    if meta.is_dir() {
+        return Err(Error::file(path, "is a directory, not a model file"));
+    }
+    if !meta.is_file() {
+        return Err(Error::file(path, "is not a regular file"));
+    }
+    let len = meta.len();
+    if len == 0 {
+        return Err(Error::file(path, "file is empty"));
+    }
+    if len > MAX_FILE_BYTES {
+        return Err(Error::file(
+            path,
+            format!(
+                "file is {len} bytes, over the limit of {MAX_FILE_BYTES} bytes (MAX_FILE_BYTES)"
+            ),
+        ));
+    }
+    Ok(len)
+}
+
+/// Reads the whole file at `path` (already checked by `check_file`).
+pub(crate) fn read_bytes(path: &Path) -> Result<Vec<u8>> {
+    std::fs::read(path).map_err(|e| Error::file(path, format!("cannot read file: {e}")))
+}
+
+/// The error for a model with more than `MAX_TRIANGLES` triangles.
+pub(crate) fn too_many_triangles(path: &Path, count: impl std::fmt::Display) -> Error {
+    Error::file(
+        path,
+        format!("{count} triangles, over the limit of {MAX_TRIANGLES} (MAX_TRIANGLES)"),
+    )
+}
+
+/// The error for a model with more than `MAX_VERTICES` vertices.
+pub(crate) fn too_many_vertices(path: &Path, count: impl std::fmt::Display) -> Error {
+    Error::file(path, format!("{count} vertices, over the limit of {MAX_VERTICES} (MAX_VERTICES)"))
+}
+
+/// The invariants every importer must deliver, checked once for all formats.
+fn validate(path: &Path, mesh: &TriMesh) -> Result<()> {
+    if mesh.triangles.is_empty() {
+        return Err(Error::file(path, "the model contains no triangles"));
+    }
+    if mesh.triangles.len() > MAX_TRIANGLES {
+        return Err(too_many_triangles(path, mesh.triangles.len()));
+    }
+    if let Some(i) = mesh.positions.iter().position(|p| !p.is_finite()) {
+        return Err(Error::file(path, format!("vertex {} has a non-finite coordinate", i + 1)));
+    }
+    let n = mesh.positions.len();
+    if let Some(t) = mesh.triangles.iter().position(|t| t.iter().any(|&i| i as usize >= n)) {
+        return Err(Error::file(
+            path,
+            format!("triangle {} has a vertex index out of range", t + 1),
+        ));
+    }
+    let per_vertex_ok = |len: usize| len == 0 || len == n;
+    let materials_ok = mesh.triangle_materials.is_empty()
+        || (mesh.triangle_materials.len() == mesh.triangles.len()
+            && mesh.triangle_materials.iter().all(|&m| (m as usize) < mesh.materials.len()));
+    if !per_vertex_ok(mesh.normals.len()) || !per_vertex_ok(mesh.uvs.len()) || !materials_ok {
+        return Err(Error::file(path, "internal error: the importer built an inconsistent mesh"));
+    }
+    Ok(())
+}
+
+/// Makes a message from a parser one line: newlines and tabs become spaces and
+/// very long text (such as quoted binary data) is shortened.
+pub(crate) fn one_line(text: &str) -> String {
+    const MAX_CHARS: usize = 200;
+    let flat: String = text.split_whitespace().collect::<Vec<_>>().join(" ");
+    let printable: String = flat.chars().map(|c| if c.is_control() { '?' } else { c }).collect();
+    if printable.chars().count() > MAX_CHARS {
+        let cut: String = printable.chars().take(MAX_CHARS).collect();
+        format!("{cut}…")
+    } else {
+        printable
+    }
 }

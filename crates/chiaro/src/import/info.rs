@@ -1,0 +1,338 @@
+//! Model statistics: what `chiaro info MODEL` prints.
+//!
+//! Consumes a `TriMesh`; produces a `MeshInfo`: counts, bounds, attributes,
+//! materials, and the topology of the surface with its defects. Topology is
+//! computed on *welded* vertices: positions equal up to a tiny tolerance
+//! (`WELD_TOLERANCE` of the model's size) are one vertex, so a mesh split at
+//! UV or normal seams, or an STL triangle soup, is seen as one connected
+//! surface. The tolerance is needed: CAD exporters write the same corner as
+//! 0.0 in one facet and −2.7e-16 in the next, and bit-exact welding would
+//! report hundreds of false boundary edges (as on featuretype.STL).
+//!
+//! Everything is sort-based (no hashing, no O(n²)): welding sorts positions,
+//! edge counting sorts the 3 edges of every triangle, components use a
+//! union-find. A million triangles take a fraction of a second.
+
+use crate::geometry::TriMesh;
+use glam::{DVec3, Vec3};
+use rayon::slice::ParallelSliceMut;
+use std::fmt;
+
+/// Counts, bounds and topology of one mesh; `Display` prints the report.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MeshInfo {
+    /// Vertex records (positions) in the mesh.
+    pub vertices: usize,
+    pub triangles: usize,
+    /// Axis-aligned (min, max) of the positions; None for an empty mesh.
+    pub bounds: Option<(Vec3, Vec3)>,
+    pub has_normals: bool,
+    pub has_uvs: bool,
+    /// The names of the materials the file brings, in order (may be empty).
+    pub materials: Vec<String>,
+    /// Distinct positions (vertices after welding, see `weld_positions`).
+    pub welded_vertices: usize,
+    /// Distinct undirected edges between welded vertices.
+    pub edges: usize,
+    /// Connected pieces: triangles that share a welded vertex are connected.
+    pub components: usize,
+    /// V − E + F over the welded vertices that triangles use (2 for a sphere,
+    /// 2 − 2g for one closed surface of genus g).
+    pub euler_characteristic: i64,
+    pub defects: Defects,
+}
+
+/// What is wrong with a surface, counted on welded vertices.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Defects {
+    /// Triangles with a repeated (welded) vertex or exactly zero area.
+    pub degenerate_triangles: usize,
+    /// Triangles with the same 3 welded vertices as an earlier one, in any
+    /// order or orientation.
+    pub duplicate_triangles: usize,
+    /// Edges used by exactly one triangle (holes, open borders).
+    pub boundary_edges: usize,
+    /// Edges used by more than two triangles.
+    pub non_manifold_edges: usize,
+    /// Edges shared by two triangles that traverse it in the same direction
+    /// (inconsistent winding: one of the two faces is flipped).
+    pub misoriented_edges: usize,
+    /// Vertex records that no triangle uses.
+    pub unused_vertices: usize,
+}
+
+impl MeshInfo {
+    /// Closed and manifold: every edge is shared by exactly two triangles.
+    pub fn is_watertight(&self) -> bool {
+        self.triangles > 0
+            && self.defects.boundary_edges == 0
+            && self.defects.non_manifold_edges == 0
+    }
+}
+
+impl Defects {
+    /// True when no defect of any kind was found.
+    pub fn is_clean(&self) -> bool {
+        *self == Defects::default()
+    }
+}
+
+/// Computes the statistics of `mesh`. Indices must be in range (as every
+/// importer guarantees).
+pub fn mesh_info(mesh: &TriMesh) -> MeshInfo {
+    let (welded, remap) = weld_positions(&mesh.positions);
+    let tris: Vec<[u32; 3]> = mesh.triangles.iter().map(|t| t.map(|i| remap[i as usize])).collect();
+    let edges = count_edges(&tris);
+    let used_welded = count_used(welded.len(), &tris);
+    let defects = Defects {
+        degenerate_triangles: tris.iter().filter(|t| is_degenerate(&welded, t)).count(),
+        duplicate_triangles: count_duplicates(&tris),
+        boundary_edges: edges.boundary,
+        non_manifold_edges: edges.non_manifold,
+        misoriented_edges: edges.misoriented,
+        unused_vertices: mesh.positions.len() - count_used(mesh.positions.len(), &mesh.triangles),
+    };
+    MeshInfo {
+        vertices: mesh.positions.len(),
+        triangles: mesh.triangles.len(),
+        bounds: mesh.bounds(),
+        has_normals: !mesh.normals.is_empty(),
+        has_uvs: !mesh.uvs.is_empty(),
+        materials: mesh.materials.iter().map(|m| m.name.clone()).collect(),
+        welded_vertices: welded.len(),
+        edges: edges.distinct,
+        components: count_components(welded.len(), &tris),
+        euler_characteristic: used_welded as i64 - edges.distinct as i64 + tris.len() as i64,
+        defects,
+    }
+}
+
+/// How close two positions must be to weld, relative to the diagonal of the
+/// bounds: coordinates are rounded to a grid of this step times the diagonal.
+pub const WELD_TOLERANCE: f64 = 1e-6;
+
+/// Welds positions that round to the same point of a grid whose step is
+/// `WELD_TOLERANCE` × the diagonal of the bounds (like trimesh's merge), so
+/// exporter noise such as −2.7e-16 against 0 does not split a vertex. Returns
+/// the distinct positions, in order of first appearance (each keeps the exact
+/// value it first had), and for every input position its distinct index.
+pub fn weld_positions(positions: &[Vec3]) -> (Vec<Vec3>, Vec<u32>) {
+    let key = grid_key(positions);
+    let mut order: Vec<([i64; 3], u32)> =
+        positions.iter().enumerate().map(|(i, &p)| (key(p), i as u32)).collect();
+    order.par_sort_unstable();
+    // Within a run of equal keys the first entry has the smallest index: the
+    // first appearance, which every later copy points at.
+    let mut first = vec![0u32; positions.len()];
+    for run in order.chunk_by(|a, b| a.0 == b.0) {
+        let representative = run[0].1;
+        for &(_, i) in run {
+            first[i as usize] = representative;
+        }
+    }
+    let mut welded = Vec::new();
+    let mut remap = vec![0u32; positions.len()];
+    for i in 0..positions.len() {
+        let rep = first[i] as usize;
+        remap[i] = if rep == i {
+            welded.push(positions[i]);
+            (welded.len() - 1) as u32
+        } else {
+            remap[rep]
+        };
+    }
+    (welded, remap)
+}
+
+/// The grid cell of a position: (p − min) / step, rounded, per axis.
+fn grid_key(positions: &[Vec3]) -> impl Fn(Vec3) -> [i64; 3] {
+    let (lo, hi) = positions.iter().fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), p| {
+        (lo.min(p.as_dvec3()), hi.max(p.as_dvec3()))
+    });
+    let step = (hi - lo).length() * WELD_TOLERANCE;
+    // A single point (or no finite extent): exact comparison of the values.
+    let scale = if step.is_finite() && step > 0.0 { 1.0 / step } else { 0.0 };
+    move |p: Vec3| {
+        let q = (p.as_dvec3() - lo) * scale;
+        if scale == 0.0 {
+            [p.x, p.y, p.z].map(|c| (c + 0.0).to_bits() as i64)
+        } else {
+            // `as` saturates (and maps NaN to 0): no panic on any input.
+            [q.x.round() as i64, q.y.round() as i64, q.z.round() as i64]
+        }
+    }
+}
+
+/// Edge counts of a triangle list (self-edges of degenerate triangles skipped).
+#[derive(Default)]
+struct EdgeCounts {
+    distinct: usize,
+    boundary: usize,
+    non_manifold: usize,
+    misoriented: usize,
+}
+
+fn count_edges(tris: &[[u32; 3]]) -> EdgeCounts {
+    // One entry per directed triangle edge: the undirected key (lo << 32 | hi)
+    // and whether the triangle runs lo → hi.
+    let mut entries: Vec<(u64, bool)> = Vec::with_capacity(tris.len() * 3);
+    for t in tris {
+        for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+            if a != b {
+                let (lo, hi) = (a.min(b) as u64, a.max(b) as u64);
+                entries.push((lo << 32 | hi, a < b));
+            }
+        }
+    }
+    entries.par_sort_unstable();
+    let mut counts = EdgeCounts::default();
+    for run in entries.chunk_by(|a, b| a.0 == b.0) {
+        counts.distinct += 1;
+        match run.len() {
+            1 => counts.boundary += 1,
+            2 if run[0].1 == run[1].1 => counts.misoriented += 1,
+            2 => {}
+            _ => counts.non_manifold += 1,
+        }
+    }
+    counts
+}
+
+/// Which of the `n` vertices some triangle uses.
+fn used_flags(n: usize, tris: &[[u32; 3]]) -> Vec<bool> {
+    let mut used = vec![false; n];
+    for &i in tris.iter().flatten() {
+        used[i as usize] = true;
+    }
+    used
+}
+
+/// How many of the `n` vertices some triangle uses.
+fn count_used(n: usize, tris: &[[u32; 3]]) -> usize {
+    used_flags(n, tris).into_iter().filter(|&u| u).count()
+}
+
+/// A repeated vertex, or exactly zero area (computed in f64).
+fn is_degenerate(positions: &[Vec3], t: &[u32; 3]) -> bool {
+    if t[0] == t[1] || t[1] == t[2] || t[2] == t[0] {
+        return true;
+    }
+    let [a, b, c] = t.map(|i| positions[i as usize].as_dvec3());
+    (b - a).cross(c - a) == DVec3::ZERO
+}
+
+/// Triangles whose vertex set already occurred.
+fn count_duplicates(tris: &[[u32; 3]]) -> usize {
+    let mut keys: Vec<[u32; 3]> = tris
+        .iter()
+        .map(|t| {
+            let mut k = *t;
+            k.sort_unstable();
+            k
+        })
+        .collect();
+    keys.par_sort_unstable();
+    keys.chunk_by(|a, b| a == b).map(|run| run.len() - 1).sum()
+}
+
+/// Connected components of the used vertices (union-find with path halving).
+fn count_components(n: usize, tris: &[[u32; 3]]) -> usize {
+    let mut parent: Vec<u32> = (0..n as u32).collect();
+    fn root(parent: &mut [u32], mut i: u32) -> u32 {
+        while parent[i as usize] != i {
+            let grand = parent[parent[i as usize] as usize];
+            parent[i as usize] = grand;
+            i = grand;
+        }
+        i
+    }
+    for t in tris {
+        for (a, b) in [(t[0], t[1]), (t[0], t[2])] {
+            let (ra, rb) = (root(&mut parent, a), root(&mut parent, b));
+            // Attach the larger root to the smaller, so a root is its set's minimum.
+            parent[ra.max(rb) as usize] = ra.min(rb);
+        }
+    }
+    let used = used_flags(n, tris);
+    (0..n as u32).filter(|&i| used[i as usize] && root(&mut parent, i) == i).count()
+}
+
+impl fmt::Display for MeshInfo {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let yes_no = |b: bool| if b { "yes" } else { "no" };
+        writeln!(f, "triangles       {}", group(self.triangles))?;
+        writeln!(
+            f,
+            "vertices        {} ({} distinct positions)",
+            group(self.vertices),
+            group(self.welded_vertices)
+        )?;
+        match self.bounds {
+            Some((lo, hi)) => {
+                writeln!(f, "bounds          min {} max {}", vec3(lo), vec3(hi))?;
+                writeln!(f, "size            {}", vec3(hi - lo))?;
+            }
+            None => writeln!(f, "bounds          (empty)")?,
+        }
+        writeln!(f, "normals         {}", yes_no(self.has_normals))?;
+        writeln!(f, "uvs             {}", yes_no(self.has_uvs))?;
+        let names: Vec<&str> =
+            self.materials.iter().map(|n| if n.is_empty() { "(unnamed)" } else { n }).collect();
+        match names.len() {
+            0 => writeln!(f, "materials       0")?,
+            n => writeln!(f, "materials       {}: {}", n, names.join(", "))?,
+        }
+        writeln!(f, "components      {}", group(self.components))?;
+        writeln!(
+            f,
+            "edges           {} (Euler characteristic {})",
+            group(self.edges),
+            self.euler_characteristic
+        )?;
+        writeln!(f, "watertight      {}", yes_no(self.is_watertight()))?;
+        self.defects.fmt(f)
+    }
+}
+
+impl fmt::Display for Defects {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.is_clean() {
+            return writeln!(f, "defects         none");
+        }
+        writeln!(f, "defects")?;
+        let rows = [
+            ("degenerate triangles", self.degenerate_triangles),
+            ("duplicate triangles", self.duplicate_triangles),
+            ("boundary edges", self.boundary_edges),
+            ("non-manifold edges", self.non_manifold_edges),
+            ("misoriented edges", self.misoriented_edges),
+            ("unused vertices", self.unused_vertices),
+        ];
+        for (name, count) in rows {
+            writeln!(f, "  {name:<22}{}", group(count))?;
+        }
+        Ok(())
+    }
+}
+
+/// 1234567 → "1,234,567".
+fn group(n: usize) -> String {
+    let digits: Vec<char> = n.to_string().chars().collect();
+    let groups: Vec<String> =
+        digits.rchunks(3).rev().map(|g| g.iter().collect::<String>()).collect();
+    groups.join(",")
+}
+
+/// A point or size with at most 4 decimals, e.g. "(-72.1709, 0, 48.02)".
+fn vec3(v: Vec3) -> String {
+    let c = |x: f32| {
+        let s = format!("{:.4}", x);
+        let s = s.trim_end_matches('0').trim_end_matches('.');
+        if s == "-0" {
+            "0".to_string()
+        } else {
+            s.to_string()
+        }
+    };
+    format!("({}, {}, {})", c(v.x), c(v.y), c(v.z))
+}
