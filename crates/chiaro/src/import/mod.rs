@@ -13,6 +13,8 @@
 //! `info` computes the model statistics behind `chiaro info MODEL`.
 
 mod info;
+mod mtl;
+mod obj;
 mod stl;
 
 pub use info::{mesh_info, weld_positions, Defects, MeshInfo, WELD_TOLERANCE};
@@ -45,9 +47,9 @@ pub fn load_mesh(path: &Path) -> Result<TriMesh> {
 pub fn load_mesh_with_warnings(path: &Path) -> Result<(TriMesh, Vec<Warning>)> {
     let format = Format::from_path(path)?;
     check_file(path)?;
-    let warnings = Vec::new();
+    let mut warnings = Vec::new();
     let mesh = match format {
-        Format::Obj => return Err(Error::file(path, "OBJ import is not available yet")),
+        Format::Obj => obj::read_obj(path, &mut warnings)?,
         Format::Stl => stl::read_stl(path)?,
         Format::Ply => return Err(Error::file(path, "PLY import is not available yet")),
     };
