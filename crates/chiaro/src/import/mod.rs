@@ -15,6 +15,7 @@
 mod info;
 mod mtl;
 mod obj;
+mod ply;
 mod stl;
 
 pub use info::{mesh_info, weld_positions, Defects, MeshInfo, WELD_TOLERANCE};
@@ -51,7 +52,7 @@ pub fn load_mesh_with_warnings(path: &Path) -> Result<(TriMesh, Vec<Warning>)> {
     let mesh = match format {
         Format::Obj => obj::read_obj(path, &mut warnings)?,
         Format::Stl => stl::read_stl(path)?,
-        Format::Ply => return Err(Error::file(path, "PLY import is not available yet")),
+        Format::Ply => ply::read_ply(path, &mut warnings)?,
     };
     validate(path, &mesh)?;
     Ok((mesh, warnings))

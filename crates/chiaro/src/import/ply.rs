@@ -1,0 +1,357 @@
+//! PLY (Stanford polygon file) import: ascii, binary_little_endian and
+//! binary_big_endian, read with the `ply-rs-bw` crate.
+//!
+//! Consumes a .ply file; produces a `TriMesh` from its `vertex` element
+//! (x, y, z as any numeric type; optional nx, ny, nz; optional UVs named
+//! u/v, s/t, texture_u/texture_v or texture_s/texture_t) and its `face`
+//! element (`vertex_indices` or `vertex_index`, a list of any integer type),
+//! polygons fan-triangulated. Other elements and properties are ignored.
+//!
+//! Before any payload is read the header is checked against the limits and
+//! against the file size, so a header that declares billions of elements
+//! fails at once instead of looping or allocating.
+
+use super::{too_many_triangles, too_many_vertices, Warning, MAX_TRIANGLES, MAX_VERTICES};
+use crate::geometry::TriMesh;
+use crate::{Error, Result};
+use glam::{Vec2, Vec3};
+use ply_rs_bw::parser::{Parser, Reader};
+use ply_rs_bw::ply::{
+    BeginList, ElementDef, Encoding, Header, Property, PropertyAccess, PropertyAccessResult,
+    PropertyType, ScalarType,
+};
+use std::io::{BufRead, BufReader};
+use std::path::Path;
+
+/// The names a face's index list may have.
+const INDEX_LISTS: [&str; 2] = ["vertex_indices", "vertex_index"];
+/// The (u, v) property name pairs accepted for texture coordinates.
+const UV_NAMES: [(&str, &str); 4] =
+    [("u", "v"), ("s", "t"), ("texture_u", "texture_v"), ("texture_s", "texture_t")];
+
+/// Reads the PLY file at `path`.
+pub(super) fn read_ply(path: &Path, warnings: &mut Vec<Warning>) -> Result<TriMesh> {
+    let file = std::fs::File::open(path)
+        .map_err(|e| Error::file(path, format!("cannot read file: {e}")))?;
+    let file_len = file.metadata().map(|m| m.len()).unwrap_or(u64::MAX);
+    let mut reader = Reader::new(BufReader::new(file));
+    check_magic(path, &mut reader)?;
+    let header = Parser::<Skip>::new().read_header(&mut reader).map_err(|e| ply_error(path, e))?;
+    let layout = Layout::from_header(path, &header, file_len)?;
+    let (mut vertices, mut faces) = (None, None);
+    for (name, def) in &header.elements {
+        match name.as_str() {
+            "vertex" => {
+                vertices = Some(read_element::<PlyVertex>(path, &mut reader, def, &header)?)
+            }
+            "face" => faces = Some(read_element::<PlyFace>(path, &mut reader, def, &header)?),
+            _ => drop(read_element::<Skip>(path, &mut reader, def, &header)?),
+        }
+        if let (Some(vertices), Some(faces)) = (&vertices, &faces) {
+            // What follows (edges, materials ...) is not needed.
+            return build_mesh(path, &layout, vertices, faces, warnings);
+        }
+    }
+    unreachable_layout(path)
+}
+
+/// `Layout::from_header` guarantees both elements; this keeps that promise
+/// an error rather than a panic.
+fn unreachable_layout(path: &Path) -> Result<TriMesh> {
+    Err(Error::file(path, "internal error: the vertex or face element was not read"))
+}
+
+/// Refuses files that do not begin with the line "ply".
+fn check_magic(path: &Path, reader: &mut Reader<BufReader<std::fs::File>>) -> Result<()> {
+    let start = reader
+        .get_mut()
+        .fill_buf()
+        .map_err(|e| Error::file(path, format!("cannot read file: {e}")))?;
+    if start.starts_with(b"ply\n") || start.starts_with(b"ply\r") {
+        Ok(())
+    } else {
+        Err(Error::file(path, "not a PLY file: it does not start with the line \"ply\""))
+    }
+}
+
+/// All entries of one element, read with the element type `E`.
+fn read_element<E: PropertyAccess>(
+    path: &Path,
+    reader: &mut Reader<BufReader<std::fs::File>>,
+    def: &ElementDef,
+    header: &Header,
+) -> Result<Vec<E>> {
+    Parser::<E>::new().read_payload_for_element(reader, def, header).map_err(|e| ply_error(path, e))
+}
+
+/// A parser error as one line.
+fn ply_error(path: &Path, e: impl std::fmt::Display) -> Error {
+    Error::file(path, format!("invalid PLY: {}", super::one_line(&e.to_string())))
+}
+
+/// What the header says about the vertex and face elements.
+struct Layout {
+    vertex_count: usize,
+    has_normals: bool,
+    /// The accepted (u, v) names present, if any.
+    uv_names: Option<(&'static str, &'static str)>,
+}
+
+impl Layout {
+    fn from_header(path: &Path, header: &Header, file_len: u64) -> Result<Layout> {
+        let fail = |why: String| Error::file(path, why);
+        let vertex =
+            header.elements.get("vertex").ok_or_else(|| fail("no \"vertex\" element".into()))?;
+        let face = header
+            .elements
+            .get("face")
+            .ok_or_else(|| fail("no \"face\" element: a point cloud, nothing to render".into()))?;
+        let scalar = |name: &str| {
+            matches!(
+                vertex.properties.get(name).map(|p| &p.data_type),
+                Some(PropertyType::Scalar(_))
+            )
+        };
+        if !["x", "y", "z"].iter().all(|n| scalar(n)) {
+            return Err(fail("the vertex element has no x, y, z properties".into()));
+        }
+        check_index_list(face).map_err(fail)?;
+        if vertex.count > MAX_VERTICES || vertex.count > u32::MAX as usize {
+            return Err(too_many_vertices(path, vertex.count));
+        }
+        if face.count > MAX_TRIANGLES {
+            return Err(too_many_triangles(path, format!("at least {}", face.count)));
+        }
+        check_data_size(header, file_len).map_err(fail)?;
+        Ok(Layout {
+            vertex_count: vertex.count,
+            has_normals: ["nx", "ny", "nz"].iter().all(|n| scalar(n)),
+            uv_names: UV_NAMES.into_iter().find(|(u, v)| scalar(u) && scalar(v)),
+        })
+    }
+}
+
+/// The face element must hold an integer list of vertex indices.
+fn check_index_list(face: &ElementDef) -> Result<(), String> {
+    let list = INDEX_LISTS.iter().find_map(|n| face.properties.get(*n));
+    match list.map(|p| &p.data_type) {
+        Some(PropertyType::List(_, ScalarType::Float | ScalarType::Double)) => {
+            Err("the face vertex indices are floating-point, not integers".into())
+        }
+        Some(PropertyType::List(_, _)) => Ok(()),
+        _ => Err("the face element has no \"vertex_indices\" list".into()),
+    }
+}
+
+/// Each element needs a minimum number of bytes per entry; the declared counts
+/// must fit in the file (this also rejects entries without properties).
+fn check_data_size(header: &Header, file_len: u64) -> Result<(), String> {
+    let mut needed: u64 = 0;
+    for (name, def) in &header.elements {
+        let per_entry: u64 = def
+            .properties
+            .values()
+            .map(|p| match (&header.encoding, &p.data_type) {
+                // At least one digit and one separator per value.
+                (Encoding::Ascii, _) => 2,
+                (_, PropertyType::Scalar(t)) | (_, PropertyType::List(t, _)) => scalar_bytes(t),
+            })
+            .sum();
+        if per_entry == 0 && def.count > 0 {
+            return Err(format!(
+                "element \"{name}\" declares {} entries but no properties",
+                def.count
+            ));
+        }
+        needed = needed.saturating_add(per_entry.saturating_mul(def.count as u64));
+    }
+    if needed > file_len {
+        return Err(format!(
+            "the header declares at least {needed} bytes of data, but the file has only {file_len} bytes (truncated?)"
+        ));
+    }
+    Ok(())
+}
+
+fn scalar_bytes(t: &ScalarType) -> u64 {
+    match t {
+        ScalarType::Char | ScalarType::UChar => 1,
+        ScalarType::Short | ScalarType::UShort => 2,
+        ScalarType::Int | ScalarType::UInt | ScalarType::Float => 4,
+        ScalarType::Double => 8,
+    }
+}
+
+/// Builds the mesh from the parsed elements.
+fn build_mesh(
+    path: &Path,
+    layout: &Layout,
+    vertices: &[PlyVertex],
+    faces: &[PlyFace],
+    warnings: &mut Vec<Warning>,
+) -> Result<TriMesh> {
+    let mut mesh = TriMesh::default();
+    for (i, v) in vertices.iter().enumerate() {
+        let p = Vec3::from(v.position);
+        if !p.is_finite() {
+            return Err(Error::file(
+                path,
+                format!("vertex {i} (counting from 0) has a non-finite coordinate {p}"),
+            ));
+        }
+        mesh.positions.push(p);
+    }
+    if layout.has_normals {
+        mesh.normals = vertices.iter().map(|v| Vec3::from(v.normal).normalize_or_zero()).collect();
+        let bad = mesh.normals.iter().filter(|n| *n == &Vec3::ZERO).count();
+        if bad > 0 {
+            warnings.push(format!(
+                "{}: {bad} zero-length or non-finite normal(s); ignoring the file's normals",
+                path.display()
+            ));
+            mesh.normals.clear();
+        }
+    }
+    if layout.uv_names.is_some() {
+        mesh.uvs = vertices.iter().map(|v| Vec2::from(v.uv)).collect();
+        if let Some(i) = mesh.uvs.iter().position(|uv| !uv.is_finite()) {
+            return Err(Error::file(
+                path,
+                format!("vertex {i} (counting from 0) has a non-finite texture coordinate"),
+            ));
+        }
+    }
+    for (f, face) in faces.iter().enumerate() {
+        let ids = face_indices(face, layout.vertex_count)
+            .map_err(|why| Error::file(path, format!("face {f} (counting from 0): {why}")))?;
+        for i in 1..ids.len() - 1 {
+            mesh.triangles.push([ids[0], ids[i], ids[i + 1]]);
+        }
+        if mesh.triangles.len() > MAX_TRIANGLES {
+            return Err(too_many_triangles(path, format!("more than {MAX_TRIANGLES}")));
+        }
+    }
+    Ok(mesh)
+}
+
+/// The checked vertex indices of one face (PLY indices are 0-based).
+fn face_indices(face: &PlyFace, vertex_count: usize) -> Result<Vec<u32>, String> {
+    let ids: Vec<i64> = if face.signed.is_empty() {
+        face.unsigned.iter().map(|&i| i as i64).collect()
+    } else {
+        face.signed.iter().map(|&i| i as i64).collect()
+    };
+    if ids.len() < 3 {
+        return Err(format!("a face needs at least 3 vertices, found {}", ids.len()));
+    }
+    if let Some(&bad) = ids.iter().find(|&&i| i < 0 || i >= vertex_count as i64) {
+        return Err(format!(
+            "vertex index {bad} is out of range (the file has {vertex_count} vertices)"
+        ));
+    }
+    Ok(ids.into_iter().map(|i| i as u32).collect())
+}
+
+/// An element whose entries are read and dropped.
+struct Skip;
+
+impl PropertyAccess for Skip {
+    fn new() -> Self {
+        Skip
+    }
+}
+
+/// One entry of the vertex element (doubles are stored as f32, like the mesh).
+#[derive(Default)]
+struct PlyVertex {
+    position: [f32; 3],
+    normal: [f32; 3],
+    uv: [f32; 2],
+}
+
+impl PlyVertex {
+    fn set(&mut self, name: &str, value: f32) -> PropertyAccessResult {
+        let slot = match name {
+            "x" => &mut self.position[0],
+            "y" => &mut self.position[1],
+            "z" => &mut self.position[2],
+            "nx" => &mut self.normal[0],
+            "ny" => &mut self.normal[1],
+            "nz" => &mut self.normal[2],
+            _ => match UV_NAMES.iter().find(|(u, v)| *u == name || *v == name) {
+                Some((u, _)) if *u == name => &mut self.uv[0],
+                Some(_) => &mut self.uv[1],
+                None => return PropertyAccessResult::Ignored,
+            },
+        };
+        *slot = value;
+        PropertyAccessResult::Set
+    }
+}
+
+impl PropertyAccess for PlyVertex {
+    fn new() -> Self {
+        PlyVertex::default()
+    }
+    fn set_float(&mut self, name: &str, value: f32) -> PropertyAccessResult {
+        self.set(name, value)
+    }
+    fn set_double(&mut self, name: &str, value: f64) -> PropertyAccessResult {
+        // A double beyond f32 becomes infinite and is refused as non-finite.
+        self.set(name, value as f32)
+    }
+    fn set_property(&mut self, name: &str, property: Property) -> PropertyAccessResult {
+        let value = match property {
+            Property::Char(v) => v as f32,
+            Property::UChar(v) => v as f32,
+            Property::Short(v) => v as f32,
+            Property::UShort(v) => v as f32,
+            Property::Int(v) => v as f32,
+            Property::UInt(v) => v as f32,
+            Property::Float(v) => v,
+            Property::Double(v) => v as f32,
+            _ => return PropertyAccessResult::Ignored,
+        };
+        self.set(name, value)
+    }
+}
+
+/// One entry of the face element: its index list, signed or unsigned.
+#[derive(Default)]
+struct PlyFace {
+    signed: Vec<i32>,
+    unsigned: Vec<u32>,
+}
+
+impl PropertyAccess for PlyFace {
+    fn new() -> Self {
+        PlyFace::default()
+    }
+    fn begin_list_int(&mut self, name: &str, _len: usize) -> BeginList<'_, i32> {
+        if INDEX_LISTS.contains(&name) {
+            BeginList::Fill(&mut self.signed)
+        } else {
+            BeginList::UseSetter
+        }
+    }
+    fn begin_list_uint(&mut self, name: &str, _len: usize) -> BeginList<'_, u32> {
+        if INDEX_LISTS.contains(&name) {
+            BeginList::Fill(&mut self.unsigned)
+        } else {
+            BeginList::UseSetter
+        }
+    }
+    fn set_property(&mut self, name: &str, property: Property) -> PropertyAccessResult {
+        if !INDEX_LISTS.contains(&name) {
+            return PropertyAccessResult::Ignored;
+        }
+        self.signed = match property {
+            Property::ListChar(v) => v.into_iter().map(i32::from).collect(),
+            Property::ListUChar(v) => v.into_iter().map(i32::from).collect(),
+            Property::ListShort(v) => v.into_iter().map(i32::from).collect(),
+            Property::ListUShort(v) => v.into_iter().map(i32::from).collect(),
+            _ => return PropertyAccessResult::Ignored,
+        };
+        PropertyAccessResult::Set
+    }
+}
