@@ -9,9 +9,10 @@
 //! 0.0 in one facet and −2.7e-16 in the next, and bit-exact welding would
 //! report hundreds of false boundary edges (as on featuretype.STL).
 //!
-//! Everything is sort-based (no hashing, no O(n²)): welding sorts positions,
-//! edge counting sorts the 3 edges of every triangle, components use a
-//! union-find. A million triangles take a fraction of a second.
+//! Nothing is O(n²) and nothing hashes: welding sorts packed grid cells,
+//! edges are bucketed by their lower vertex (a counting sort), duplicates sort
+//! the triangles' vertex sets, components use a union-find. A million
+//! triangles take a few hundred milliseconds.
 
 use crate::geometry::TriMesh;
 use glam::{DVec3, Vec3};
@@ -82,7 +83,7 @@ impl Defects {
 pub fn mesh_info(mesh: &TriMesh) -> MeshInfo {
     let (welded, remap) = weld_positions(&mesh.positions);
     let tris: Vec<[u32; 3]> = mesh.triangles.iter().map(|t| t.map(|i| remap[i as usize])).collect();
-    let edges = count_edges(&tris);
+    let edges = count_edges(welded.len(), &tris);
     let used_welded = count_used(welded.len(), &tris);
     let defects = Defects {
         degenerate_triangles: tris.iter().filter(|t| is_degenerate(&welded, t)).count(),
@@ -118,7 +119,7 @@ pub const WELD_TOLERANCE: f64 = 1e-6;
 /// value it first had), and for every input position its distinct index.
 pub fn weld_positions(positions: &[Vec3]) -> (Vec<Vec3>, Vec<u32>) {
     let key = grid_key(positions);
-    let mut order: Vec<([i64; 3], u32)> =
+    let mut order: Vec<(u64, u32)> =
         positions.iter().enumerate().map(|(i, &p)| (key(p), i as u32)).collect();
     order.par_sort_unstable();
     // Within a run of equal keys the first entry has the smallest index: the
@@ -144,22 +145,26 @@ pub fn weld_positions(positions: &[Vec3]) -> (Vec<Vec3>, Vec<u32>) {
     (welded, remap)
 }
 
-/// The grid cell of a position: (p − min) / step, rounded, per axis.
-fn grid_key(positions: &[Vec3]) -> impl Fn(Vec3) -> [i64; 3] {
-    let (lo, hi) = positions.iter().fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), p| {
-        (lo.min(p.as_dvec3()), hi.max(p.as_dvec3()))
-    });
+/// Bits per axis of a grid cell number: the grid has 1 / `WELD_TOLERANCE`
+/// (< 2^21) cells along the diagonal, so a cell packs into one u64.
+const CELL_BITS: u32 = 21;
+const _: () = assert!(1.0 / WELD_TOLERANCE < (1u64 << CELL_BITS) as f64);
+
+/// The grid cell of a position, (p − min) / step rounded per axis, packed.
+/// Non-finite coordinates (never in an imported mesh) land on the border.
+fn grid_key(positions: &[Vec3]) -> impl Fn(Vec3) -> u64 {
+    let finite = positions.iter().filter(|p| p.is_finite()).map(|p| p.as_dvec3());
+    let (lo, hi) =
+        finite.fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), p| (lo.min(p), hi.max(p)));
     let step = (hi - lo).length() * WELD_TOLERANCE;
-    // A single point (or no finite extent): exact comparison of the values.
+    // One distinct point (or none): every position is in cell 0.
     let scale = if step.is_finite() && step > 0.0 { 1.0 / step } else { 0.0 };
+    let max_cell = ((1u64 << CELL_BITS) - 1) as f64;
     move |p: Vec3| {
-        let q = (p.as_dvec3() - lo) * scale;
-        if scale == 0.0 {
-            [p.x, p.y, p.z].map(|c| (c + 0.0).to_bits() as i64)
-        } else {
-            // `as` saturates (and maps NaN to 0): no panic on any input.
-            [q.x.round() as i64, q.y.round() as i64, q.z.round() as i64]
-        }
+        let q = ((p.as_dvec3() - lo) * scale).round();
+        // `as` saturates and maps NaN to 0: no panic on any input.
+        let cell = |c: f64| c.clamp(0.0, max_cell) as u64;
+        cell(q.x) << (2 * CELL_BITS) | cell(q.y) << CELL_BITS | cell(q.z)
     }
 }
 
@@ -172,27 +177,39 @@ struct EdgeCounts {
     misoriented: usize,
 }
 
-fn count_edges(tris: &[[u32; 3]]) -> EdgeCounts {
-    // One entry per directed triangle edge: the undirected key (lo << 32 | hi)
-    // and whether the triangle runs lo → hi.
-    let mut entries: Vec<(u64, bool)> = Vec::with_capacity(tris.len() * 3);
-    for t in tris {
-        for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
-            if a != b {
-                let (lo, hi) = (a.min(b) as u64, a.max(b) as u64);
-                entries.push((lo << 32 | hi, a < b));
-            }
-        }
+fn count_edges(n: usize, tris: &[[u32; 3]]) -> EdgeCounts {
+    // Each directed triangle edge a → b is filed under its lower vertex as
+    // (higher vertex << 1 | runs low → high): a counting sort by the lower
+    // vertex, then a tiny sort per vertex, instead of one big sort.
+    let edges = || {
+        tris.iter().flat_map(|t| [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])]).filter(|(a, b)| a != b)
+    };
+    let mut start = vec![0usize; n + 1];
+    for (a, b) in edges() {
+        start[a.min(b) as usize + 1] += 1;
     }
-    entries.par_sort_unstable();
+    for v in 0..n {
+        start[v + 1] += start[v];
+    }
+    let mut cursor = start.clone();
+    let mut slots = vec![0u64; start[n]];
+    for (a, b) in edges() {
+        let lo = a.min(b) as usize;
+        slots[cursor[lo]] = (a.max(b) as u64) << 1 | (a < b) as u64;
+        cursor[lo] += 1;
+    }
     let mut counts = EdgeCounts::default();
-    for run in entries.chunk_by(|a, b| a.0 == b.0) {
-        counts.distinct += 1;
-        match run.len() {
-            1 => counts.boundary += 1,
-            2 if run[0].1 == run[1].1 => counts.misoriented += 1,
-            2 => {}
-            _ => counts.non_manifold += 1,
+    for v in 0..n {
+        let bucket = &mut slots[start[v]..start[v + 1]];
+        bucket.sort_unstable();
+        for run in bucket.chunk_by(|x, y| x >> 1 == y >> 1) {
+            counts.distinct += 1;
+            match run.len() {
+                1 => counts.boundary += 1,
+                2 if run[0] == run[1] => counts.misoriented += 1,
+                2 => {}
+                _ => counts.non_manifold += 1,
+            }
         }
     }
     counts
