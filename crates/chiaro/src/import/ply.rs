@@ -38,27 +38,127 @@ pub(super) fn read_ply(path: &Path, warnings: &mut Vec<Warning>) -> Result<TriMe
     check_magic(path, &mut reader)?;
     let header = Parser::<Skip>::new().read_header(&mut reader).map_err(|e| ply_error(path, e))?;
     let layout = Layout::from_header(path, &header, file_len)?;
-    let (mut vertices, mut faces) = (None, None);
+    let mut reader = reader.into_inner();
+    let mut mesh = TriMesh::default();
+    let mut read = [false, false]; // vertex, face
     for (name, def) in &header.elements {
+        let input = Input { path, encoding: &header.encoding, def };
         match name.as_str() {
-            "vertex" => {
-                vertices = Some(read_element::<PlyVertex>(path, &mut reader, def, &header)?)
-            }
-            "face" => faces = Some(read_element::<PlyFace>(path, &mut reader, def, &header)?),
-            _ => drop(read_element::<Skip>(path, &mut reader, def, &header)?),
+            "vertex" => read_vertices(&input, &mut reader, &layout, &mut mesh)?,
+            "face" => read_faces(&input, &mut reader, &layout, &mut mesh)?,
+            _ => for_each_entry(&input, &mut reader, |_, _: Skip| Ok(()))?,
         }
-        if let (Some(vertices), Some(faces)) = (&vertices, &faces) {
-            // What follows (edges, materials ...) is not needed.
-            return build_mesh(path, &layout, vertices, faces, warnings);
+        read[0] |= name == "vertex";
+        read[1] |= name == "face";
+        if read == [true, true] {
+            break; // What follows (edges, materials ...) is not needed.
         }
     }
-    unreachable_layout(path)
+    check_normals(path, &mut mesh, warnings);
+    Ok(mesh)
 }
 
-/// `Layout::from_header` guarantees both elements; this keeps that promise
-/// an error rather than a panic.
-fn unreachable_layout(path: &Path) -> Result<TriMesh> {
-    Err(Error::file(path, "internal error: the vertex or face element was not read"))
+/// Where the entries of one element come from.
+struct Input<'a> {
+    path: &'a Path,
+    encoding: &'a Encoding,
+    def: &'a ElementDef,
+}
+
+/// Reads the entries of one element one by one (nothing is collected), in
+/// the file's encoding, and hands each to `each` with its index.
+fn for_each_entry<E: PropertyAccess>(
+    input: &Input,
+    reader: &mut BufReader<std::fs::File>,
+    mut each: impl FnMut(usize, E) -> Result<()>,
+) -> Result<()> {
+    let parser = Parser::<E>::new();
+    let mut line = String::new();
+    let name = &input.def.name;
+    for index in 0..input.def.count {
+        let entry = match input.encoding {
+            Encoding::Ascii => {
+                line.clear();
+                match reader.read_line(&mut line) {
+                    Ok(0) => Err(format!("the file ends before {name} {index} (truncated?)")),
+                    Ok(_) => parser.read_ascii_element(&line, input.def).map_err(|e| e.to_string()),
+                    Err(e) => Err(e.to_string()),
+                }
+            }
+            Encoding::BinaryLittleEndian => {
+                parser.read_little_endian_element(reader, input.def).map_err(|e| e.to_string())
+            }
+            Encoding::BinaryBigEndian => {
+                parser.read_big_endian_element(reader, input.def).map_err(|e| e.to_string())
+            }
+        };
+        let entry = entry.map_err(|why| {
+            ply_error(input.path, format!("{name} {index} (counting from 0): {why}"))
+        })?;
+        each(index, entry)?;
+    }
+    Ok(())
+}
+
+/// Appends the vertex element's positions, normals and UVs to `mesh`.
+fn read_vertices(
+    input: &Input,
+    reader: &mut BufReader<std::fs::File>,
+    layout: &Layout,
+    mesh: &mut TriMesh,
+) -> Result<()> {
+    let path = input.path;
+    for_each_entry(input, reader, |i, v: PlyVertex| {
+        let p = Vec3::from(v.position);
+        let uv = Vec2::from(v.uv);
+        if !p.is_finite() || !uv.is_finite() {
+            let what = if p.is_finite() { "texture coordinate" } else { "coordinate" };
+            let why = format!("vertex {i} (counting from 0) has a non-finite {what}");
+            return Err(Error::file(path, why));
+        }
+        mesh.positions.push(p);
+        if layout.has_normals {
+            mesh.normals.push(Vec3::from(v.normal).normalize_or_zero());
+        }
+        if layout.uv_names.is_some() {
+            mesh.uvs.push(uv);
+        }
+        Ok(())
+    })
+}
+
+/// Appends the face element's polygons, fan-triangulated, to `mesh`.
+fn read_faces(
+    input: &Input,
+    reader: &mut BufReader<std::fs::File>,
+    layout: &Layout,
+    mesh: &mut TriMesh,
+) -> Result<()> {
+    let path = input.path;
+    for_each_entry(input, reader, |f, face: PlyFace| {
+        let ids = face_indices(&face, layout.vertex_count)
+            .map_err(|why| Error::file(path, format!("face {f} (counting from 0): {why}")))?;
+        for i in 1..ids.len() - 1 {
+            mesh.triangles.push([ids[0], ids[i], ids[i + 1]]);
+        }
+        if mesh.triangles.len() > MAX_TRIANGLES {
+            return Err(too_many_triangles(path, format!("more than {MAX_TRIANGLES}")));
+        }
+        Ok(())
+    })
+}
+
+/// Drops the file's normals (with a warning) when one is zero or not finite,
+/// so the renderer computes normals instead.
+fn check_normals(path: &Path, mesh: &mut TriMesh, warnings: &mut Vec<Warning>) {
+    let bad = mesh.normals.iter().filter(|n| **n == Vec3::ZERO).count();
+    if bad > 0 {
+        warnings.push(format!(
+            "{}: {bad} zero-length or non-finite normal(s); ignoring the file's normals",
+            path.display()
+        ));
+        mesh.normals.clear();
+    }
 }
 
 /// Refuses files that do not begin with the line "ply".
@@ -72,16 +172,6 @@ fn check_magic(path: &Path, reader: &mut Reader<BufReader<std::fs::File>>) -> Re
     } else {
         Err(Error::file(path, "not a PLY file: it does not start with the line \"ply\""))
     }
-}
-
-/// All entries of one element, read with the element type `E`.
-fn read_element<E: PropertyAccess>(
-    path: &Path,
-    reader: &mut Reader<BufReader<std::fs::File>>,
-    def: &ElementDef,
-    header: &Header,
-) -> Result<Vec<E>> {
-    Parser::<E>::new().read_payload_for_element(reader, def, header).map_err(|e| ply_error(path, e))
 }
 
 /// A parser error as one line.
@@ -180,58 +270,6 @@ fn scalar_bytes(t: &ScalarType) -> u64 {
         ScalarType::Int | ScalarType::UInt | ScalarType::Float => 4,
         ScalarType::Double => 8,
     }
-}
-
-/// Builds the mesh from the parsed elements.
-fn build_mesh(
-    path: &Path,
-    layout: &Layout,
-    vertices: &[PlyVertex],
-    faces: &[PlyFace],
-    warnings: &mut Vec<Warning>,
-) -> Result<TriMesh> {
-    let mut mesh = TriMesh::default();
-    for (i, v) in vertices.iter().enumerate() {
-        let p = Vec3::from(v.position);
-        if !p.is_finite() {
-            return Err(Error::file(
-                path,
-                format!("vertex {i} (counting from 0) has a non-finite coordinate {p}"),
-            ));
-        }
-        mesh.positions.push(p);
-    }
-    if layout.has_normals {
-        mesh.normals = vertices.iter().map(|v| Vec3::from(v.normal).normalize_or_zero()).collect();
-        let bad = mesh.normals.iter().filter(|n| *n == &Vec3::ZERO).count();
-        if bad > 0 {
-            warnings.push(format!(
-                "{}: {bad} zero-length or non-finite normal(s); ignoring the file's normals",
-                path.display()
-            ));
-            mesh.normals.clear();
-        }
-    }
-    if layout.uv_names.is_some() {
-        mesh.uvs = vertices.iter().map(|v| Vec2::from(v.uv)).collect();
-        if let Some(i) = mesh.uvs.iter().position(|uv| !uv.is_finite()) {
-            return Err(Error::file(
-                path,
-                format!("vertex {i} (counting from 0) has a non-finite texture coordinate"),
-            ));
-        }
-    }
-    for (f, face) in faces.iter().enumerate() {
-        let ids = face_indices(face, layout.vertex_count)
-            .map_err(|why| Error::file(path, format!("face {f} (counting from 0): {why}")))?;
-        for i in 1..ids.len() - 1 {
-            mesh.triangles.push([ids[0], ids[i], ids[i + 1]]);
-        }
-        if mesh.triangles.len() > MAX_TRIANGLES {
-            return Err(too_many_triangles(path, format!("more than {MAX_TRIANGLES}")));
-        }
-    }
-    Ok(mesh)
 }
 
 /// The checked vertex indices of one face (PLY indices are 0-based).
