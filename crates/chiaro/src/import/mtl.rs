@@ -12,21 +12,31 @@
 use super::Warning;
 use crate::geometry::FileMaterial;
 use glam::Vec3;
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 /// The largest .mtl file read, in bytes; a material library is small text.
 const MAX_MTL_BYTES: u64 = 64 << 20;
+/// At most this many problems of one library are listed, then a count.
+const MAX_WARNINGS_PER_FILE: usize = 20;
 
 /// The materials of all libraries of one OBJ file, in file order.
 #[derive(Default)]
 pub(super) struct MtlLib {
     pub(super) materials: Vec<FileMaterial>,
+    /// The id of the first material of each name.
+    ids: HashMap<String, usize>,
 }
 
 impl MtlLib {
     /// The id of the first material called `name`.
     pub(super) fn find(&self, name: &str) -> Option<usize> {
-        self.materials.iter().position(|m| m.name == name)
+        self.ids.get(name).copied()
+    }
+
+    fn push(&mut self, material: FileMaterial) {
+        self.ids.entry(material.name.clone()).or_insert(self.materials.len());
+        self.materials.push(material);
     }
 }
 
@@ -112,30 +122,42 @@ impl Pending {
 fn parse_mtl(path: &Path, text: &str, lib: &mut MtlLib, warnings: &mut Vec<Warning>) {
     let folder = path.parent().unwrap_or(Path::new(""));
     let mut current: Option<Pending> = None;
+    let mut problems: Vec<(usize, String)> = Vec::new();
+    let mut problem_count = 0;
     for (index, line) in text.lines().enumerate() {
-        let warn = |why: String| format!("{}: line {}: {why}", path.display(), index + 1);
         let line = line.split('#').next().unwrap_or("").trim();
         let Some(keyword) = line.split_whitespace().next() else { continue };
         let rest = line[keyword.len()..].trim();
-        if keyword == "newmtl" {
-            lib.materials.extend(current.take().map(Pending::finish));
-            if lib.find(rest).is_some() {
-                warnings
-                    .push(warn(format!("material {rest:?} is defined twice; the first is used")));
+        let problem = if keyword == "newmtl" {
+            if let Some(done) = current.take() {
+                lib.push(done.finish());
             }
             let material = FileMaterial { name: rest.to_string(), ..FileMaterial::DEFAULT_GREY };
             current = Some(Pending { material, dissolve: None, transparency: None });
-            continue;
-        }
-        let Some(pending) = current.as_mut() else {
-            warnings.push(warn(format!("{keyword:?} before any \"newmtl\", ignored")));
-            continue;
+            let twice = lib.find(rest).is_some();
+            twice.then(|| format!("material {rest:?} is defined twice; the first is used"))
+        } else if let Some(pending) = current.as_mut() {
+            apply_statement(pending, keyword, rest, folder).err()
+        } else {
+            Some(format!("{keyword:?} before any \"newmtl\", ignored"))
         };
-        if let Err(why) = apply_statement(pending, keyword, rest, folder) {
-            warnings.push(warn(why));
+        if let Some(why) = problem {
+            problem_count += 1;
+            if problems.len() < MAX_WARNINGS_PER_FILE {
+                problems.push((index + 1, why));
+            }
         }
     }
-    lib.materials.extend(current.take().map(Pending::finish));
+    if let Some(done) = current.take() {
+        lib.push(done.finish());
+    }
+    for (line, why) in &problems {
+        warnings.push(format!("{}: line {line}: {why}", path.display()));
+    }
+    if problem_count > problems.len() {
+        let more = problem_count - problems.len();
+        warnings.push(format!("{}: {more} more problems not listed", path.display()));
+    }
 }
 
 /// Applies one MTL statement to the material being read.

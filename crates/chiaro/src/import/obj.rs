@@ -58,8 +58,9 @@ struct ObjData {
     corners: Vec<Corner>,
     faces: Vec<Face>,
     triangles: usize,
-    /// The names given to `usemtl`, in order of first use.
+    /// The names given to `usemtl`, in order of first use, and their slots.
     usemtl_names: Vec<String>,
+    usemtl_slot: HashMap<String, u32>,
     current_usemtl: Option<u32>,
     /// `mtllib` arguments with their line numbers.
     mtllibs: Vec<(String, usize)>,
@@ -177,14 +178,12 @@ fn parse_floats<'a, const N: usize>(
 
 /// Records the material of the faces that follow.
 fn set_usemtl(data: &mut ObjData, name: &str) {
-    let slot = match data.usemtl_names.iter().position(|n| n == name) {
-        Some(i) => i,
-        None => {
-            data.usemtl_names.push(name.to_string());
-            data.usemtl_names.len() - 1
-        }
-    };
-    data.current_usemtl = Some(slot as u32);
+    let next = data.usemtl_names.len() as u32;
+    let slot = *data.usemtl_slot.entry(name.to_string()).or_insert(next);
+    if slot == next {
+        data.usemtl_names.push(name.to_string());
+    }
+    data.current_usemtl = Some(slot);
 }
 
 /// Parses the corners of an `f` statement into `data`.
@@ -195,6 +194,9 @@ fn parse_face<'a>(
 ) -> Result<(), String> {
     let start = data.corners.len();
     for word in words {
+        if data.corners.len() >= MAX_VERTICES {
+            return Err(format!("more than {MAX_VERTICES} face corners (MAX_VERTICES)"));
+        }
         let corner = parse_corner(data, word).map_err(|why| {
             data.corners.truncate(start);
             format!("face corner {:?}: {why}", super::one_line(word))
@@ -352,19 +354,26 @@ fn resolve_materials(
 ) -> (Vec<FileMaterial>, impl Fn(u32) -> u32) {
     let mut materials = library.materials.clone();
     let mut id_of_slot = Vec::with_capacity(data.usemtl_names.len());
+    let mut undefined: Vec<&str> = Vec::new();
     for name in &data.usemtl_names {
-        let id = match library.find(name) {
-            Some(id) => id,
-            None => {
-                warnings.push(format!(
-                    "{}: material {name:?} is not defined by any material library; using the default grey",
-                    path.display()
-                ));
-                materials.push(FileMaterial { name: name.clone(), ..FileMaterial::DEFAULT_GREY });
-                materials.len() - 1
-            }
-        };
+        let id = library.find(name).unwrap_or_else(|| {
+            undefined.push(name);
+            materials.push(FileMaterial { name: name.clone(), ..FileMaterial::DEFAULT_GREY });
+            materials.len() - 1
+        });
         id_of_slot.push(id as u32);
+    }
+    if !undefined.is_empty() {
+        const LISTED: usize = 5;
+        let names: Vec<String> = undefined.iter().take(LISTED).map(|n| format!("{n:?}")).collect();
+        let more = undefined.len().saturating_sub(LISTED);
+        let more = if more > 0 { format!(" and {more} more") } else { String::new() };
+        warnings.push(format!(
+            "{}: {} material(s) not defined by any material library, given the default grey: {}{more}",
+            path.display(),
+            undefined.len(),
+            names.join(", ")
+        ));
     }
     let any_bare_face = data.faces.iter().any(|f| f.usemtl == NONE);
     let default_id = if any_bare_face && !materials.is_empty() {

@@ -159,6 +159,9 @@ fn ascii_line(state: &mut AsciiState, line: &str) -> Result<(), String> {
         "outer" | "endloop" => inside(true)?,
         "vertex" => {
             inside(true)?;
+            if state.loop_corners.len() > MAX_TRIANGLES {
+                return Err(format!("a facet with more than {MAX_TRIANGLES} vertices"));
+            }
             state.loop_corners.push(parse_vertex(words)?);
         }
         "endfacet" => {
