@@ -6,7 +6,9 @@ pub mod error;
 pub mod geometry;
 pub mod import;
 pub mod lighting;
+pub mod output;
 pub mod pipeline;
+pub mod render;
 pub mod scene;
 
 pub use error::{Error, Result};

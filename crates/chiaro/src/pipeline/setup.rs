@@ -79,13 +79,13 @@ pub fn setup_triangle(clip: &[Vec4; 3], vp: &Viewport, draw: u32, tri: u32, clip
     let mut inv_w = clip.map(|c| 1.0 / c.w);
     let mut z = clip.map(|c| c.z / c.w);
     let mut corner = [0u8, 1, 2];
-    // Twice the signed area; > 0 is clockwise on the y-down screen, the image
-    // of a counter-clockwise (front) face.
+    // Twice the signed area on the y-down screen: a face counter-clockwise
+    // seen from the front (y up) turns clockwise here, so its area is < 0.
     let mut area = (xy[1].0 - xy[0].0) * (xy[2].1 - xy[0].1) - (xy[2].0 - xy[0].0) * (xy[1].1 - xy[0].1);
     if area == 0 {
         return None;
     }
-    let back_facing = (area < 0) != vp.flips_winding;
+    let back_facing = (area > 0) != vp.flips_winding;
     if back_facing && vp.cull_backfaces {
         return None;
     }
