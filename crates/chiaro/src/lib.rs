@@ -5,6 +5,7 @@ pub mod camera;
 pub mod error;
 pub mod geometry;
 pub mod import;
+pub mod lanes;
 pub mod lighting;
 pub mod output;
 pub mod pipeline;

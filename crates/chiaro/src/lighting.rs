@@ -4,6 +4,7 @@
 
 use crate::geometry::FileMaterial;
 use crate::scene::{Light, Material, SpecularModel, SpecularWeight};
+use crate::lanes::{F32x8, Vec3x8};
 use glam::Vec3;
 
 /// A light that has a direction: a point light, or a directional one.
@@ -135,6 +136,41 @@ pub fn illuminate(p: Vec3, n: Vec3, v: Vec3, m: &ShadeMaterial, lights: &LightSe
         let specular = if highlight > 0.0 { highlight.powf(m.shininess) } else { 0.0 };
         let w = m.specular_weight(n_dot_l);
         intensity += light.intensity() * (m.diffuse * n_dot_l + w * specular * m.specular_color);
+    }
+    intensity
+}
+
+/// Eq. 7 for eight points at once, with one material: the same formula as
+/// `illuminate`, lane by lane.
+#[inline]
+pub fn illuminate_lanes(p: Vec3x8, n: Vec3x8, v: Vec3x8, m: &ShadeMaterial, lights: &LightSet) -> Vec3x8 {
+    let mut intensity = Vec3x8::splat(lights.ambient * m.ambient);
+    for light in &lights.sources {
+        let l = match *light {
+            SourceLight::Point { position, .. } => (Vec3x8::splat(position) - p).normalize_or_zero(),
+            SourceLight::Directional { to_light, .. } => Vec3x8::splat(to_light),
+        };
+        let n_dot_l = n.dot(l);
+        let lit = n_dot_l.gt(F32x8::ZERO);
+        let highlight = match m.specular {
+            SpecularModel::Phong => (n.scale(n_dot_l + n_dot_l) - l).dot(v),
+            SpecularModel::Blinn => n.dot((l + v).normalize_or_zero()),
+        };
+        let specular = F32x8::select(lit, highlight.powf(m.shininess), F32x8::ZERO);
+        let weight = match m.weight {
+            SpecularWeight::Constant => F32x8::splat(m.ks),
+            SpecularWeight::Fresnel => {
+                let c = F32x8::ONE - n_dot_l;
+                let c2 = c * c;
+                F32x8::splat(m.ks) + F32x8::splat(1.0 - m.ks) * c2 * c2 * c
+            }
+        };
+        let diffuse = n_dot_l.max(F32x8::ZERO);
+        let il = light.intensity();
+        let spec = weight * specular;
+        intensity.x += F32x8::splat(il.x) * (F32x8::splat(m.diffuse.x) * diffuse + spec * F32x8::splat(m.specular_color.x));
+        intensity.y += F32x8::splat(il.y) * (F32x8::splat(m.diffuse.y) * diffuse + spec * F32x8::splat(m.specular_color.y));
+        intensity.z += F32x8::splat(il.z) * (F32x8::splat(m.diffuse.z) * diffuse + spec * F32x8::splat(m.specular_color.z));
     }
     intensity
 }

@@ -5,7 +5,7 @@
 use chiaro::pipeline::bin::{bin_triangles, TileGrid, TILE};
 use chiaro::pipeline::raster::{cover_samples, TileRect};
 use chiaro::pipeline::samples::{SamplePattern, SUBPIXEL};
-use chiaro::pipeline::setup::{setup_triangle, TriSetup, Viewport, NOT_CLIPPED};
+use chiaro::pipeline::setup::{project, setup_triangle, TriSetup, Viewport, NOT_CLIPPED};
 use glam::Vec4;
 
 /// A power of two, so fixed-point positions survive the trip through clip space exactly.
@@ -40,8 +40,9 @@ fn tiled_coverage(tris: &[[(i64, i64); 3]], samples: u32) -> Vec<u32> {
         .iter()
         .enumerate()
         .filter_map(|(i, t)| {
-            let clip = t.map(|(x, y)| clip_of(x, y, 0.5));
-            setup_triangle(&clip, &vp, 0, i as u32, NOT_CLIPPED)
+            let screen = t.map(|(x, y)| project(clip_of(x, y, 0.5), SIZE, SIZE));
+            assert_eq!(screen[0].x as i64, t[0].0, "fixed-point positions survive projection");
+            setup_triangle(&screen, &vp, 0, i as u32, NOT_CLIPPED)
         })
         .collect();
     let grid = TileGrid::new(SIZE, SIZE);

@@ -6,16 +6,13 @@
 
 use super::bin::{bin_triangles, TileBins, TileGrid};
 use super::clip::{clip_triangle, ClipPlanes};
-use super::setup::{setup_triangle, TriSetup, Viewport, NOT_CLIPPED};
-use super::vertex::DrawVertices;
+use super::setup::{project, setup_triangle, TriSetup, Viewport, NOT_CLIPPED};
+use super::vertex::{DrawVertices, NEEDS_CLIP};
 use glam::{Vec3, Vec4};
 
 /// Triangles per chunk: a clipped triangle yields at most 6 pieces, so a
 /// chunk's pieces are always indexable by u16.
 pub const TRI_CHUNK: usize = 8192;
-
-/// Half-width of the guard band in pixels: the fixed-point range it needs.
-pub const GUARD_BAND_PX: f32 = 32768.0;
 
 /// The set-up triangles of one chunk and their tile lists.
 #[derive(Default)]
@@ -34,22 +31,6 @@ pub struct ChunkRange {
     pub end: u32,
 }
 
-/// The guard-band planes for a viewport.
-pub fn clip_planes(vp: &Viewport) -> ClipPlanes {
-    ClipPlanes {
-        guard_x: 2.0 * GUARD_BAND_PX / vp.width as f32,
-        guard_y: 2.0 * GUARD_BAND_PX / vp.height as f32,
-    }
-}
-
-/// True when all three vertices are outside one of the view planes.
-#[inline]
-fn outside_view(c: &[Vec4; 3]) -> bool {
-    let all = |f: &dyn Fn(Vec4) -> bool| c.iter().all(|&v| f(v));
-    all(&|v| v.x > v.w) || all(&|v| v.x < -v.w) || all(&|v| v.y > v.w) || all(&|v| v.y < -v.w)
-        || all(&|v| v.z < 0.0) || all(&|v| v.z > v.w)
-}
-
 /// Culls, clips, sets up and bins the triangles of `range`.
 pub fn assemble_chunk(
     range: ChunkRange,
@@ -58,17 +39,21 @@ pub fn assemble_chunk(
     vp: &Viewport,
     grid: &TileGrid,
 ) -> SetupChunk {
-    let planes = clip_planes(vp);
+    let planes = ClipPlanes::for_viewport(vp.width, vp.height);
     let mut chunk = SetupChunk::default();
     for t in range.first..range.end {
-        let tri = triangles[t as usize].map(|i| verts.clip[i as usize]);
-        if outside_view(&tri) {
+        let [i0, i1, i2] = triangles[t as usize].map(|i| i as usize);
+        let codes = [verts.outcode[i0], verts.outcode[i1], verts.outcode[i2]];
+        // All three vertices beyond one plane: nothing of it can be seen.
+        if codes[0] & codes[1] & codes[2] & !NEEDS_CLIP != 0 {
             continue;
         }
-        if planes.contains(&tri) {
-            chunk.tris.extend(setup_triangle(&tri, vp, range.draw, t, NOT_CLIPPED));
+        if (codes[0] | codes[1] | codes[2]) & NEEDS_CLIP == 0 {
+            let screen = [verts.screen[i0], verts.screen[i1], verts.screen[i2]];
+            chunk.tris.extend(setup_triangle(&screen, vp, range.draw, t, NOT_CLIPPED));
         } else {
-            assemble_clipped(&tri, &planes, vp, range.draw, t, &mut chunk);
+            let clip = [verts.clip[i0], verts.clip[i1], verts.clip[i2]];
+            assemble_clipped(&clip, &planes, vp, range.draw, t, &mut chunk);
         }
     }
     chunk.bins = bin_triangles(&chunk.tris, grid);
@@ -80,8 +65,8 @@ fn assemble_clipped(tri: &[Vec4; 3], planes: &ClipPlanes, vp: &Viewport, draw: u
     let poly = clip_triangle(tri, planes);
     for k in 1..poly.len.saturating_sub(1) {
         let piece = [poly.verts[0], poly.verts[k], poly.verts[k + 1]];
-        let clip = piece.map(|v| v.clip);
-        if let Some(mut setup) = setup_triangle(&clip, vp, draw, t, chunk.clipped.len() as u32) {
+        let screen = piece.map(|v| project(v.clip, vp.width, vp.height));
+        if let Some(mut setup) = setup_triangle(&screen, vp, draw, t, chunk.clipped.len() as u32) {
             chunk.clipped.push(setup.corner.map(|c| piece[c as usize].bary));
             setup.corner = [0, 1, 2];
             chunk.tris.push(setup);

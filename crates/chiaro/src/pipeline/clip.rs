@@ -29,7 +29,21 @@ pub struct ClipPlanes {
     pub guard_y: f32,
 }
 
+/// Half-width of the guard band in pixels: the fixed-point range it needs.
+pub const GUARD_BAND_PX: f32 = 32768.0;
+
 impl ClipPlanes {
+    /// The guard band of a `width` × `height` viewport, in clip-space units of w.
+    pub fn for_viewport(width: u32, height: u32) -> ClipPlanes {
+        ClipPlanes { guard_x: 2.0 * GUARD_BAND_PX / width as f32, guard_y: 2.0 * GUARD_BAND_PX / height as f32 }
+    }
+
+    /// True when `c` is inside every plane.
+    #[inline]
+    pub fn contains_point(&self, c: Vec4) -> bool {
+        self.distances(c).iter().all(|&d| d >= 0.0)
+    }
+
     #[inline]
     fn distances(&self, c: Vec4) -> [f32; 5] {
         [
@@ -41,11 +55,6 @@ impl ClipPlanes {
         ]
     }
 
-    /// True when the triangle is wholly inside every plane (the common case).
-    #[inline]
-    pub fn contains(&self, tri: &[Vec4; 3]) -> bool {
-        tri.iter().all(|&c| self.distances(c).iter().all(|&d| d >= 0.0))
-    }
 }
 
 /// Sutherland–Hodgman against each plane; a vertex on an edge a→b at

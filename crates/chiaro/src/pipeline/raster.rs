@@ -14,12 +14,15 @@ pub const NO_TRIANGLE: u32 = u32::MAX;
 pub struct TileBuffers {
     pub depth: Vec<f32>,
     pub ids: Vec<u32>,
+    /// Shaded intensity per sample (written by shading, for the first
+    /// sample of each triangle in a pixel).
+    pub colors: Vec<glam::Vec3>,
 }
 
 impl TileBuffers {
     pub fn new(tile_px: u32, samples: usize) -> TileBuffers {
         let n = (tile_px * tile_px) as usize * samples;
-        TileBuffers { depth: vec![0.0; n], ids: vec![NO_TRIANGLE; n] }
+        TileBuffers { depth: vec![0.0; n], ids: vec![NO_TRIANGLE; n], colors: vec![glam::Vec3::ZERO; n] }
     }
 
     /// Depth 0 is the far plane: everything nearer passes.

@@ -63,21 +63,36 @@ impl Viewport {
     }
 }
 
-/// Screen position in fixed point: x_px = (x/w + 1)·W/2, y_px = (1 − y/w)·H/2.
-#[inline]
-fn snap(c: Vec4, vp: &Viewport) -> (i64, i64) {
-    let inv_w = 1.0 / c.w;
-    let x_px = (c.x * inv_w + 1.0) * 0.5 * vp.width as f32;
-    let y_px = (1.0 - c.y * inv_w) * 0.5 * vp.height as f32;
-    ((x_px * SUBPIXEL as f32).round() as i64, (y_px * SUBPIXEL as f32).round() as i64)
+/// A vertex on the screen: position in fixed point, depth, 1/w.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ScreenVertex {
+    pub x: i32,
+    pub y: i32,
+    pub z: f32,
+    pub inv_w: f32,
 }
 
-/// Sets up the triangle `clip` (barycentric rows `clipped` when it is a
+/// Projects a clip-space position (w > 0, inside the guard band) to the
+/// screen: x_px = (x/w + 1)·W/2, y_px = (1 − y/w)·H/2, z = z/w, in fixed point.
+#[inline]
+pub fn project(c: Vec4, width: u32, height: u32) -> ScreenVertex {
+    let inv_w = 1.0 / c.w;
+    let x_px = (c.x * inv_w + 1.0) * 0.5 * width as f32;
+    let y_px = (1.0 - c.y * inv_w) * 0.5 * height as f32;
+    ScreenVertex {
+        x: (x_px * SUBPIXEL as f32).round() as i32,
+        y: (y_px * SUBPIXEL as f32).round() as i32,
+        z: c.z * inv_w,
+        inv_w,
+    }
+}
+
+/// Sets up the triangle `v` (barycentric rows `clipped` when it is a
 /// piece); None when it is degenerate, culled or covers no sample.
-pub fn setup_triangle(clip: &[Vec4; 3], vp: &Viewport, draw: u32, tri: u32, clipped: u32) -> Option<TriSetup> {
-    let mut xy = clip.map(|c| snap(c, vp));
-    let mut inv_w = clip.map(|c| 1.0 / c.w);
-    let mut z = clip.map(|c| c.z / c.w);
+pub fn setup_triangle(v: &[ScreenVertex; 3], vp: &Viewport, draw: u32, tri: u32, clipped: u32) -> Option<TriSetup> {
+    let mut xy = v.map(|p| (p.x as i64, p.y as i64));
+    let mut inv_w = v.map(|p| p.inv_w);
+    let mut z = v.map(|p| p.z);
     let mut corner = [0u8, 1, 2];
     // Twice the signed area on the y-down screen: a face counter-clockwise
     // seen from the front (y up) turns clockwise here, so its area is < 0.

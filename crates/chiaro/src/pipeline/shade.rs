@@ -2,7 +2,8 @@
 //! and the vertex-stage output; produces the tile's RGB8 pixels. Each visible
 //! triangle is shaded once per pixel (samples of a pixel that the same
 //! triangle covers share the result), so cost follows pixels × lights, not
-//! overdraw; flat triangles are shaded once per run of samples.
+//! overdraw. Phong samples are lit eight at a time (lane types); flat
+//! triangles once per run of samples; Gouraud interpolates vertex results.
 
 use super::assemble::SetupChunk;
 use super::frame::{Draw, Frame};
@@ -11,7 +12,9 @@ use super::resolve::{clamp_sample, encode};
 use super::samples::SUBPIXEL;
 use super::setup::{TriSetup, NOT_CLIPPED};
 use super::vertex::DrawVertices;
-use crate::lighting::illuminate;
+use crate::camera::Camera;
+use crate::lanes::{Vec3x8, LANES};
+use crate::lighting::{illuminate, illuminate_lanes};
 use crate::scene::Shading;
 use glam::Vec3;
 
@@ -28,70 +31,206 @@ pub struct ShadeInputs<'a> {
     pub verts: &'a [DrawVertices],
 }
 
-/// Shades and resolves every pixel of the tile into `out` (RGB8, rect-sized rows).
+/// Up to eight Phong samples of one draw and material, waiting to be lit.
+struct PhongBatch {
+    key: (u32, u32),
+    len: usize,
+    slots: [usize; LANES],
+    p: Vec3x8,
+    n: Vec3x8,
+}
+
+impl PhongBatch {
+    fn new() -> PhongBatch {
+        PhongBatch { key: (u32::MAX, 0), len: 0, slots: [0; LANES], p: Vec3x8::default(), n: Vec3x8::default() }
+    }
+
+    #[inline(always)]
+    fn push(&mut self, slot: usize, p: Vec3, n: Vec3) {
+        self.p.set_lane(self.len, p);
+        self.n.set_lane(self.len, n);
+        self.slots[self.len] = slot;
+        self.len += 1;
+    }
+
+    /// Lights the waiting samples and stores their intensities.
+    fn flush(&mut self, inputs: &ShadeInputs, colors: &mut [Vec3]) {
+        if self.len == 0 {
+            return;
+        }
+        for i in self.len..LANES {
+            self.p.set_lane(i, self.p.lane(0));
+            self.n.set_lane(i, self.n.lane(0));
+        }
+        let frame = inputs.frame;
+        let draw = &frame.draws[self.key.0 as usize];
+        let v = viewer_lanes(&frame.camera, self.p);
+        let lit = illuminate_lanes(self.p, self.n, v, &draw.materials[self.key.1 as usize], &frame.lights);
+        for i in 0..self.len {
+            colors[self.slots[i]] = lit.lane(i);
+        }
+        self.len = 0;
+    }
+}
+
+/// v for eight points: towards the eye, or the constant orthographic one.
+#[inline]
+fn viewer_lanes(camera: &Camera, p: Vec3x8) -> Vec3x8 {
+    match camera.projection {
+        crate::scene::Projection::Perspective => (Vec3x8::splat(camera.eye) - p).normalize_or_zero(),
+        crate::scene::Projection::Orthographic => Vec3x8::splat(-camera.forward),
+    }
+}
+
+/// Shades every visible sample of the tile into `buf.colors`, then resolves
+/// the pixels into `out` (RGB8, rect-sized rows).
 pub fn shade_tile<const N: usize>(
     inputs: &ShadeInputs,
     rect: &TileRect,
     offsets: &[(i32, i32); N],
-    buf: &TileBuffers,
+    buf: &mut TileBuffers,
     out: &mut [u8],
 ) {
-    let background = clamp_sample(inputs.frame.target.background);
-    let output = inputs.frame.target.output;
-    let width = (rect.x1 - rect.x0) as usize;
-    let mut flat_cache = (NO_TRIANGLE, Vec3::ZERO);
+    let mut batch = PhongBatch::new();
+    let mut tri = TriangleCache::EMPTY;
+    let origin = (rect.x0 as i64 * SUBPIXEL, rect.y0 as i64 * SUBPIXEL);
     for y in rect.y0..rect.y1 {
         let row = ((y - rect.y0) * rect.pitch) as usize;
         for x in rect.x0..rect.x1 {
             let base = (row + (x - rect.x0) as usize) * N;
-            let mut sum = Vec3::ZERO;
-            let mut shaded = [(NO_TRIANGLE, Vec3::ZERO); N];
             for s in 0..N {
                 let id = buf.ids[base + s];
-                let colour = if id == NO_TRIANGLE {
-                    background
-                } else if let Some(&(_, c)) = shaded[..s].iter().find(|e| e.0 == id) {
-                    c
-                } else {
-                    let (ox, oy) = offsets[s];
-                    let sample = (x as i64 * SUBPIXEL + ox as i64, y as i64 * SUBPIXEL + oy as i64);
-                    clamp_sample(shade_visible(inputs, id, sample, &mut flat_cache))
-                };
-                shaded[s] = (id, colour);
-                sum += colour;
+                if id == NO_TRIANGLE || buf.ids[base..base + s].contains(&id) {
+                    continue;
+                }
+                if tri.id != id {
+                    tri = TriangleCache::new(inputs, id, origin);
+                }
+                let (ox, oy) = offsets[s];
+                let sample = (((x - rect.x0) as i64 * SUBPIXEL + ox as i64) as f32, ((y - rect.y0) as i64 * SUBPIXEL + oy as i64) as f32);
+                let slot = base + s;
+                match tri.shading {
+                    Shading::Flat => buf.colors[slot] = tri.flat,
+                    Shading::Gouraud => buf.colors[slot] = tri.interpolate(&tri.color, sample),
+                    Shading::Phong => {
+                        if batch.key != tri.key || batch.len == LANES {
+                            batch.flush(inputs, &mut buf.colors);
+                            batch.key = tri.key;
+                        }
+                        let b = tri.barycentrics(sample);
+                        let n = b.x * tri.n[0] + b.y * tri.n[1] + b.z * tri.n[2];
+                        batch.push(slot, b.x * tri.p[0] + b.y * tri.p[1] + b.z * tri.p[2], n.normalize_or_zero());
+                    }
+                }
             }
-            let o = ((y - rect.y0) as usize * width + (x - rect.x0) as usize) * 3;
-            out[o..o + 3].copy_from_slice(&encode(sum / N as f32, output));
         }
+    }
+    batch.flush(inputs, &mut buf.colors);
+    resolve_tile::<N>(inputs.frame, rect, buf, out);
+}
+
+/// What shading needs of the triangle it is on, gathered once per run of
+/// samples: the vertex attributes in setup order (clipping and reordering
+/// folded in) and q_i = E_i / w_i as planes over the tile's sample positions.
+struct TriangleCache {
+    id: u32,
+    shading: Shading,
+    /// (draw, material): Phong samples batch by it.
+    key: (u32, u32),
+    /// q_i(x, y) = q[i][0]·x + q[i][1]·y + q[i][2], x and y in 1/SUBPIXEL
+    /// pixel from the tile origin.
+    q: [[f32; 3]; 3],
+    p: [Vec3; 3],
+    /// Normals turned to the seen side.
+    n: [Vec3; 3],
+    /// Gouraud: vertex intensities of the seen side.
+    color: [Vec3; 3],
+    /// Flat: the triangle's one intensity.
+    flat: Vec3,
+}
+
+impl TriangleCache {
+    const EMPTY: TriangleCache = TriangleCache {
+        id: NO_TRIANGLE,
+        shading: Shading::Flat,
+        key: (u32::MAX, 0),
+        q: [[0.0; 3]; 3],
+        p: [Vec3::ZERO; 3],
+        n: [Vec3::ZERO; 3],
+        color: [Vec3::ZERO; 3],
+        flat: Vec3::ZERO,
+    };
+
+    fn new(inputs: &ShadeInputs, id: u32, origin: (i64, i64)) -> TriangleCache {
+        let chunk = &inputs.chunks[(id >> 16) as usize];
+        let tri = &chunk.tris[(id & 0xffff) as usize];
+        let draw = &inputs.frame.draws[tri.draw as usize];
+        let verts = &inputs.verts[tri.draw as usize];
+        let corners = draw.mesh.triangles[tri.tri as usize].map(|i| i as usize);
+        let material = draw.material_of_triangle(tri.tri as usize);
+        let mut cache = TriangleCache { id, shading: draw.shading, key: (tri.draw, material as u32), ..Self::EMPTY };
+        for i in 0..3 {
+            let (e, w) = (&tri.edges[i], tri.inv_w[i] as f64);
+            cache.q[i] = [(e.a as f64 * w) as f32, (e.b as f64 * w) as f32, (e.at(origin.0, origin.1) as f64 * w) as f32];
+        }
+        // Original-triangle barycentrics of each setup vertex.
+        let rows: [Vec3; 3] = if tri.clipped == NOT_CLIPPED {
+            tri.corner.map(|c| [Vec3::X, Vec3::Y, Vec3::Z][c as usize])
+        } else {
+            chunk.clipped[tri.clipped as usize]
+        };
+        let gather = |a: &[Vec3]| rows.map(|r| r.x * a[corners[0]] + r.y * a[corners[1]] + r.z * a[corners[2]]);
+        match draw.shading {
+            Shading::Flat => cache.flat = shade_flat(inputs.frame, draw, verts, tri, corners),
+            Shading::Gouraud => cache.color = gather(if tri.back_facing { &verts.color_back } else { &verts.color_front }),
+            Shading::Phong => {
+                let side = if tri.back_facing { -1.0 } else { 1.0 };
+                cache.p = gather(&verts.p_world);
+                cache.n = gather(&verts.n_world).map(|n| side * n);
+            }
+        }
+        cache
+    }
+
+    /// Perspective-correct barycentrics b_i = q_i / Σ_j q_j, q_i = λ_i / w_i.
+    #[inline(always)]
+    fn barycentrics(&self, (x, y): (f32, f32)) -> Vec3 {
+        let q = Vec3::new(
+            self.q[0][0] * x + self.q[0][1] * y + self.q[0][2],
+            self.q[1][0] * x + self.q[1][1] * y + self.q[1][2],
+            self.q[2][0] * x + self.q[2][1] * y + self.q[2][2],
+        );
+        q / (q.x + q.y + q.z)
+    }
+
+    #[inline(always)]
+    fn interpolate(&self, a: &[Vec3; 3], sample: (f32, f32)) -> Vec3 {
+        let b = self.barycentrics(sample);
+        b.x * a[0] + b.y * a[1] + b.z * a[2]
     }
 }
 
-/// Eq. 7 for triangle `id` at the fixed-point sample position.
-fn shade_visible(inputs: &ShadeInputs, id: u32, sample: (i64, i64), flat_cache: &mut (u32, Vec3)) -> Vec3 {
-    let chunk = &inputs.chunks[(id >> 16) as usize];
-    let tri = &chunk.tris[(id & 0xffff) as usize];
-    let draw = &inputs.frame.draws[tri.draw as usize];
-    let verts = &inputs.verts[tri.draw as usize];
-    let corners = draw.mesh.triangles[tri.tri as usize].map(|i| i as usize);
-    match draw.shading {
-        Shading::Flat => {
-            if flat_cache.0 != id {
-                *flat_cache = (id, shade_flat(inputs.frame, draw, verts, tri, corners));
+/// Resolve: per pixel, each sample takes the colour of the first sample its
+/// triangle covers (or the background); the clamped samples are averaged.
+fn resolve_tile<const N: usize>(frame: &Frame, rect: &TileRect, buf: &TileBuffers, out: &mut [u8]) {
+    let background = clamp_sample(frame.target.background);
+    let width = (rect.x1 - rect.x0) as usize;
+    for y in rect.y0..rect.y1 {
+        let row = ((y - rect.y0) * rect.pitch) as usize;
+        for x in rect.x0..rect.x1 {
+            let base = (row + (x - rect.x0) as usize) * N;
+            let ids = &buf.ids[base..base + N];
+            let mut sum = Vec3::ZERO;
+            for s in 0..N {
+                sum += if ids[s] == NO_TRIANGLE {
+                    background
+                } else {
+                    let first = ids.iter().position(|&i| i == ids[s]).unwrap_or(s);
+                    clamp_sample(buf.colors[base + first])
+                };
             }
-            flat_cache.1
-        }
-        Shading::Gouraud => {
-            let b = barycentrics(tri, chunk, sample);
-            let colors = if tri.back_facing { &verts.color_back } else { &verts.color_front };
-            b.x * colors[corners[0]] + b.y * colors[corners[1]] + b.z * colors[corners[2]]
-        }
-        Shading::Phong => {
-            let b = barycentrics(tri, chunk, sample);
-            let m = &draw.materials[draw.material_of_triangle(tri.tri as usize)];
-            let p = b.x * verts.p_world[corners[0]] + b.y * verts.p_world[corners[1]] + b.z * verts.p_world[corners[2]];
-            let n = b.x * verts.n_world[corners[0]] + b.y * verts.n_world[corners[1]] + b.z * verts.n_world[corners[2]];
-            let n = if tri.back_facing { -n } else { n }.normalize_or_zero();
-            illuminate(p, n, inputs.frame.camera.to_viewer(p), m, &inputs.frame.lights)
+            let o = ((y - rect.y0) as usize * width + (x - rect.x0) as usize) * 3;
+            out[o..o + 3].copy_from_slice(&encode(sum / N as f32, frame.target.output));
         }
     }
 }
@@ -106,26 +245,4 @@ fn shade_flat(frame: &Frame, draw: &Draw, verts: &DrawVertices, tri: &TriSetup, 
     let n = side * (p1 - p0).cross(p2 - p0).normalize_or_zero();
     let m = &draw.materials[draw.material_of_triangle(tri.tri as usize)];
     illuminate(centroid, n, frame.camera.to_viewer(centroid), m, &frame.lights)
-}
-
-/// Perspective-correct barycentrics in the original triangle:
-/// λ_i = E_i / area (screen), b_i = (λ_i / w_i) / Σ_j (λ_j / w_j).
-#[inline]
-fn barycentrics(tri: &TriSetup, chunk: &SetupChunk, (x, y): (i64, i64)) -> Vec3 {
-    let q = Vec3::new(
-        tri.edges[0].at(x, y) as f32 * tri.inv_w[0],
-        tri.edges[1].at(x, y) as f32 * tri.inv_w[1],
-        tri.edges[2].at(x, y) as f32 * tri.inv_w[2],
-    );
-    let b = q / (q.x + q.y + q.z);
-    if tri.clipped == NOT_CLIPPED {
-        let mut orig = [0.0f32; 3];
-        for i in 0..3 {
-            orig[tri.corner[i] as usize] = b[i];
-        }
-        Vec3::from(orig)
-    } else {
-        let rows = &chunk.clipped[tri.clipped as usize];
-        b.x * rows[0] + b.y * rows[1] + b.z * rows[2]
-    }
 }

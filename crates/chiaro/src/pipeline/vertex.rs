@@ -3,11 +3,37 @@
 //! positions and, for Gouraud draws, the eq. 7 intensity at every vertex for
 //! both sides of the surface. Runs in parallel over fixed chunks of vertices.
 
+use super::clip::ClipPlanes;
 use super::frame::{Draw, Frame};
+use super::setup::{project, ScreenVertex};
 use crate::lighting::illuminate;
 use crate::scene::Shading;
 use glam::{Vec3, Vec4};
 use rayon::prelude::*;
+
+/// Outcode bits: outside the view volume beyond one plane…
+pub const OUT_LEFT: u8 = 1;
+pub const OUT_RIGHT: u8 = 2;
+pub const OUT_BOTTOM: u8 = 4;
+pub const OUT_TOP: u8 = 8;
+pub const OUT_FAR: u8 = 16;
+pub const OUT_NEAR: u8 = 32;
+/// …or in front of the near plane or beyond the guard band: must be clipped.
+pub const NEEDS_CLIP: u8 = 64;
+
+/// Which planes `c` is outside of.
+#[inline]
+pub fn outcode(c: Vec4, planes: &ClipPlanes) -> u8 {
+    let mut code = 0;
+    code |= if c.x < -c.w { OUT_LEFT } else { 0 };
+    code |= if c.x > c.w { OUT_RIGHT } else { 0 };
+    code |= if c.y < -c.w { OUT_BOTTOM } else { 0 };
+    code |= if c.y > c.w { OUT_TOP } else { 0 };
+    code |= if c.z < 0.0 { OUT_FAR } else { 0 };
+    code |= if c.z > c.w { OUT_NEAR | NEEDS_CLIP } else { 0 };
+    code |= if planes.contains_point(c) { 0 } else { NEEDS_CLIP };
+    code
+}
 
 /// Vertices per parallel work item (fixed, so results never depend on threads).
 const VERTEX_CHUNK: usize = 4096;
@@ -18,6 +44,10 @@ pub struct DrawVertices {
     pub p_world: Vec<Vec3>,
     pub n_world: Vec<Vec3>,
     pub clip: Vec<Vec4>,
+    /// Screen position, valid where `outcode` has no `NEEDS_CLIP` bit.
+    pub screen: Vec<ScreenVertex>,
+    /// Which view planes the vertex is outside of (`OUT_*`, `NEEDS_CLIP`).
+    pub outcode: Vec<u8>,
     /// Gouraud: intensity with the normal as given, and with it flipped.
     pub color_front: Vec<Vec3>,
     pub color_back: Vec<Vec3>,
@@ -31,21 +61,31 @@ pub fn run_vertex_stage(frame: &Frame, draw: &Draw) -> DrawVertices {
         p_world: vec![Vec3::ZERO; n],
         n_world: vec![Vec3::ZERO; n],
         clip: vec![Vec4::ZERO; n],
+        screen: vec![ScreenVertex::default(); n],
+        outcode: vec![0; n],
         ..Default::default()
     };
     let clip_from_world = frame.camera.clip_from_world;
+    let (width, height) = (frame.target.width, frame.target.height);
+    let planes = ClipPlanes::for_viewport(width, height);
     out.p_world
         .par_chunks_mut(VERTEX_CHUNK)
         .zip(out.n_world.par_chunks_mut(VERTEX_CHUNK))
         .zip(out.clip.par_chunks_mut(VERTEX_CHUNK))
+        .zip(out.screen.par_chunks_mut(VERTEX_CHUNK).zip(out.outcode.par_chunks_mut(VERTEX_CHUNK)))
         .enumerate()
-        .for_each(|(c, ((p_out, n_out), clip_out))| {
+        .for_each(|(c, (((p_out, n_out), clip_out), (screen_out, code_out)))| {
             let base = c * VERTEX_CHUNK;
             for i in 0..p_out.len() {
                 let p = draw.world_from_object.transform_point3(mesh.positions[base + i]);
                 p_out[i] = p;
                 n_out[i] = (draw.normal_from_object * mesh.normals[base + i]).normalize_or_zero();
-                clip_out[i] = clip_from_world * p.extend(1.0);
+                let clip = clip_from_world * p.extend(1.0);
+                clip_out[i] = clip;
+                code_out[i] = outcode(clip, &planes);
+                if code_out[i] & NEEDS_CLIP == 0 {
+                    screen_out[i] = project(clip, width, height);
+                }
             }
         });
     if draw.shading == Shading::Gouraud {
