@@ -25,6 +25,7 @@ use super::{read_bytes, too_many_triangles, too_many_vertices, MAX_TRIANGLES, MA
 use crate::geometry::{FileMaterial, TriMesh};
 use crate::{Error, Result};
 use glam::{Vec2, Vec3};
+use rustc_hash::FxHashMap;
 use std::collections::HashMap;
 use std::path::Path;
 
@@ -251,7 +252,7 @@ fn resolve_index(text: &str, count_so_far: usize, what: &str) -> Result<u32, Str
     u32::try_from(index)
         .ok()
         .filter(|&i| i != NONE)
-        .ok_or(format!("{what} index {raw} is too large"))
+        .ok_or_else(|| format!("{what} index {raw} is too large"))
 }
 
 /// Checks every index against the final counts; names the face's line.
@@ -292,7 +293,7 @@ fn build_mesh(
     let with_uvs = data.corners.iter().any(|c| c.vt != NONE);
     let with_normals = data.corners.iter().all(|c| c.vn != NONE);
     let mut mesh = TriMesh::default();
-    let mut vertex_of: HashMap<Corner, u32> = HashMap::new();
+    let mut vertex_of: FxHashMap<Corner, u32> = FxHashMap::default();
     let mut vertex = |c: Corner, mesh: &mut TriMesh| -> u32 {
         let key = Corner {
             v: c.v,

@@ -58,7 +58,7 @@ impl TileBins {
 pub fn bin_triangles(tris: &[TriSetup], grid: &TileGrid) -> TileBins {
     let mut offsets = vec![0u32; grid.count() + 1];
     for tri in tris {
-        let [tx0, ty0, tx1, ty1] = grid.tiles_of(tri.bbox);
+        let [tx0, ty0, tx1, ty1] = grid.tiles_of(tri.pixel_box());
         for ty in ty0..=ty1 {
             for tx in tx0..=tx1 {
                 offsets[(ty * grid.cols + tx) as usize + 1] += 1;
@@ -71,7 +71,7 @@ pub fn bin_triangles(tris: &[TriSetup], grid: &TileGrid) -> TileBins {
     let mut cursor = offsets.clone();
     let mut items = vec![0u16; offsets[grid.count()] as usize];
     for (i, tri) in tris.iter().enumerate() {
-        let [tx0, ty0, tx1, ty1] = grid.tiles_of(tri.bbox);
+        let [tx0, ty0, tx1, ty1] = grid.tiles_of(tri.pixel_box());
         for ty in ty0..=ty1 {
             for tx in tx0..=tx1 {
                 let slot = &mut cursor[(ty * grid.cols + tx) as usize];

@@ -87,7 +87,7 @@ fn split_vertices_by_material(mesh: &TriMesh) -> (TriMesh, Vec<u32>) {
     let mut out = TriMesh { triangles: Vec::with_capacity(mesh.triangles.len()), ..TriMesh::default() };
     out.triangle_materials = mesh.triangle_materials.clone();
     out.materials = mesh.materials.clone();
-    let mut remap: std::collections::HashMap<(u32, u32), u32> = std::collections::HashMap::new();
+    let mut remap: rustc_hash::FxHashMap<(u32, u32), u32> = rustc_hash::FxHashMap::default();
     let mut vertex_materials = Vec::new();
     for (t, tri) in mesh.triangles.iter().enumerate() {
         let m = mesh.triangle_materials.get(t).copied().unwrap_or(0);

@@ -72,10 +72,11 @@ pub fn cover_samples<const N: usize>(
     offsets: &[(i32, i32); N],
     mut visit: impl FnMut(usize, f32),
 ) {
-    let x0 = tri.bbox[0].max(rect.x0);
-    let y0 = tri.bbox[1].max(rect.y0);
-    let x1 = tri.bbox[2].min(rect.x1 - 1);
-    let y1 = tri.bbox[3].min(rect.y1 - 1);
+    let bbox = tri.pixel_box();
+    let x0 = bbox[0].max(rect.x0);
+    let y0 = bbox[1].max(rect.y0);
+    let x1 = bbox[2].min(rect.x1 - 1);
+    let y1 = bbox[3].min(rect.y1 - 1);
     if x0 > x1 || y0 > y1 {
         return;
     }
@@ -84,18 +85,18 @@ pub fn cover_samples<const N: usize>(
     let mut depth_offset = [0f32; N];
     for (s, &(ox, oy)) in offsets.iter().enumerate() {
         for (i, e) in tri.edges.iter().enumerate() {
-            edge_offset[s][i] = e.a * ox as i64 + e.b * oy as i64;
+            edge_offset[s][i] = e.a as i64 * ox as i64 + e.b as i64 * oy as i64;
         }
         depth_offset[s] = (tri.dz_dx * ox as f32 + tri.dz_dy * oy as f32) / SUBPIXEL as f32;
     }
-    let step = tri.edges.map(|e| e.a * SUBPIXEL);
+    let step = tri.edges.map(|e| e.a as i64 * SUBPIXEL);
     for y in y0..=y1 {
         let y_fixed = y as i64 * SUBPIXEL;
         let mut e_row = tri.edges.map(|e| e.at(x0 as i64 * SUBPIXEL, y_fixed));
-        let z_row = tri.z_origin + tri.dz_dy * (y - tri.bbox[1]) as f32;
+        let z_row = tri.z_origin + tri.dz_dy * (y - bbox[1]) as f32;
         let row = ((y - rect.y0) * rect.pitch) as usize;
         for x in x0..=x1 {
-            let z_pixel = z_row + tri.dz_dx * (x - tri.bbox[0]) as f32;
+            let z_pixel = z_row + tri.dz_dx * (x - bbox[0]) as f32;
             let base = (row + (x - rect.x0) as usize) * N;
             for s in 0..N {
                 let e0 = e_row[0] + edge_offset[s][0];

@@ -10,15 +10,23 @@ use glam::Vec4;
 /// inside when E ≥ 0 for all three edges (c carries the top-left bias).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct EdgeFn {
-    pub a: i64,
-    pub b: i64,
+    pub a: i32,
+    pub b: i32,
     pub c: i64,
 }
 
 impl EdgeFn {
     #[inline(always)]
     pub fn at(&self, x: i64, y: i64) -> i64 {
-        self.a * x + self.b * y + self.c
+        self.a as i64 * x + self.b as i64 * y + self.c
+    }
+}
+
+impl TriSetup {
+    /// The inclusive pixel box x0, y0, x1, y1.
+    #[inline(always)]
+    pub fn pixel_box(&self) -> [u32; 4] {
+        self.bbox.map(u32::from)
     }
 }
 
@@ -29,8 +37,8 @@ pub const NOT_CLIPPED: u32 = u32::MAX;
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TriSetup {
     pub edges: [EdgeFn; 3],
-    /// Inclusive pixel box: x0, y0, x1, y1.
-    pub bbox: [u32; 4],
+    /// Inclusive pixel box: x0, y0, x1, y1 (see `pixel_box`).
+    pub bbox: [u16; 4],
     /// Depth at the centre-less corner (x0, y0) of the box, and its slopes per pixel.
     pub z_origin: f32,
     pub dz_dx: f32,
@@ -53,13 +61,22 @@ pub struct Viewport {
     pub height: u32,
     pub cull_backfaces: bool,
     pub flips_winding: bool,
+    /// One sample per pixel, at its centre.
+    pub single_sample: bool,
     /// Sample offsets' extent inside a pixel: ((min_x, max_x), (min_y, max_y)).
     pub sample_extent: ((i32, i32), (i32, i32)),
 }
 
 impl Viewport {
     pub fn new(width: u32, height: u32, pattern: &SamplePattern) -> Viewport {
-        Viewport { width, height, cull_backfaces: false, flips_winding: false, sample_extent: pattern.extent() }
+        Viewport {
+            width,
+            height,
+            cull_backfaces: false,
+            flips_winding: false,
+            single_sample: pattern.len() == 1,
+            sample_extent: pattern.extent(),
+        }
     }
 }
 
@@ -113,10 +130,13 @@ pub fn setup_triangle(v: &[ScreenVertex; 3], vp: &Viewport, draw: u32, tri: u32,
     }
     let bbox = pixel_box(&xy, vp)?;
     let edges = [0, 1, 2].map(|i| edge_function(xy[(i + 1) % 3], xy[(i + 2) % 3]));
+    if vp.single_sample && misses_every_centre(&edges, bbox) {
+        return None;
+    }
     let (z_origin, dz_dx, dz_dy) = depth_plane(&edges, &z, area, bbox);
     Some(TriSetup {
         edges,
-        bbox,
+        bbox: bbox.map(|v| v as u16),
         z_origin,
         dz_dx,
         dz_dy,
@@ -137,7 +157,27 @@ fn edge_function(j: (i64, i64), k: (i64, i64)) -> EdgeFn {
     let b = k.0 - j.0;
     let top_left = a > 0 || (a == 0 && b > 0);
     let c = j.0 * k.1 - k.0 * j.1 - if top_left { 0 } else { 1 };
-    EdgeFn { a, b, c }
+    // Snapped coordinates lie within the guard band (±2^23), so a and b fit.
+    EdgeFn { a: a as i32, b: b as i32, c }
+}
+
+/// Largest pixel box (in pixels) whose centres are tested at setup.
+const SMALL_BOX_PIXELS: u32 = 4;
+
+/// For a small pixel box, true when no pixel centre in it is inside: such
+/// slivers and specks (most triangles of a dense mesh) never reach a bin.
+fn misses_every_centre(edges: &[EdgeFn; 3], bbox: [u32; 4]) -> bool {
+    let [x0, y0, x1, y1] = bbox;
+    if (x1 - x0 + 1) * (y1 - y0 + 1) > SMALL_BOX_PIXELS {
+        return false;
+    }
+    let half = SUBPIXEL / 2;
+    !(y0..=y1).any(|y| {
+        (x0..=x1).any(|x| {
+            let (sx, sy) = (x as i64 * SUBPIXEL + half, y as i64 * SUBPIXEL + half);
+            edges.iter().all(|e| e.at(sx, sy) >= 0)
+        })
+    })
 }
 
 /// Pixels whose samples can fall inside the vertices' box, clamped to the

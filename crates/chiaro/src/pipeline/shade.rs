@@ -173,13 +173,12 @@ impl TriangleCache {
             let (e, w) = (&tri.edges[i], tri.inv_w[i] as f64);
             cache.q[i] = [(e.a as f64 * w) as f32, (e.b as f64 * w) as f32, (e.at(origin.0, origin.1) as f64 * w) as f32];
         }
-        // Original-triangle barycentrics of each setup vertex.
-        let rows: [Vec3; 3] = if tri.clipped == NOT_CLIPPED {
-            tri.corner.map(|c| [Vec3::X, Vec3::Y, Vec3::Z][c as usize])
-        } else {
-            chunk.clipped[tri.clipped as usize]
+        // Each setup vertex: an original vertex, or (clipped) a blend of the three.
+        let clipped = (tri.clipped != NOT_CLIPPED).then(|| chunk.clipped[tri.clipped as usize]);
+        let gather = |a: &[Vec3]| match clipped {
+            None => tri.corner.map(|c| a[corners[c as usize]]),
+            Some(rows) => rows.map(|r| r.x * a[corners[0]] + r.y * a[corners[1]] + r.z * a[corners[2]]),
         };
-        let gather = |a: &[Vec3]| rows.map(|r| r.x * a[corners[0]] + r.y * a[corners[1]] + r.z * a[corners[2]]);
         match draw.shading {
             Shading::Flat => cache.flat = shade_flat(inputs.frame, draw, verts, tri, corners),
             Shading::Gouraud => cache.color = gather(if tri.back_facing { &verts.color_back } else { &verts.color_front }),

@@ -1,0 +1,116 @@
+//! Whole-pipeline properties: the image does not depend on the number of
+//! threads, triangles crossing the near plane render without holes, and
+//! `fit` frames the scene.
+
+use chiaro::pipeline::RgbImage;
+use chiaro::render::Renderer;
+use chiaro::scene::{demo_scene, parse_scene, SceneFormat};
+use std::path::Path;
+
+fn render_with_threads(threads: usize, scene: &chiaro::scene::Scene) -> RgbImage {
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("thread pool");
+    pool.install(|| Renderer::new(scene).expect("scene loads").render().0)
+}
+
+#[test]
+fn one_thread_equals_n_threads_bitwise() {
+    for samples in ["1", "4", "16"] {
+        let scene = demo_scene(&[format!("image.samples={samples}"), "image.width=320".into(), "image.height=200".into()])
+            .expect("demo scene");
+        let one = render_with_threads(1, &scene);
+        for n in [2, 3, 8] {
+            let many = render_with_threads(n, &scene);
+            let differing = one.pixels.iter().zip(&many.pixels).filter(|(a, b)| a != b).count();
+            assert_eq!(differing, 0, "{samples} samples: 1 thread and {n} threads differ in {differing} bytes");
+        }
+    }
+}
+
+/// A floor that reaches far behind the eye and to the horizon: the camera
+/// looks level, so every row below the horizon is floor and every row above
+/// is sky, whatever crosses the near plane.
+#[test]
+fn triangles_crossing_the_near_plane_leave_no_holes() {
+    let toml = r#"
+        [image]
+        width = 320
+        height = 240
+        background = [0, 0, 1]
+        [camera]
+        eye = [0.3, 1, 0.2]
+        target = [0.3, 1, -10]
+        fov = 60
+        near = 0.05
+        far = 5000
+        [[lights]]
+        type = "ambient"
+        intensity = [1, 1, 1]
+        [materials.floor]
+        color = [1, 0, 0]
+        ka = 1
+        kd = 0
+        ks = 0
+        [[objects]]
+        shape = "plane"
+        size = [4000, 4000]
+        material = "floor"
+    "#;
+    for shading in ["flat", "gouraud", "phong"] {
+        let scene = parse_scene(toml, SceneFormat::Toml, Path::new("."), "near plane", &[format!("render.shading={shading}")])
+            .expect("scene parses");
+        let img = Renderer::new(&scene).expect("loads").render().0;
+        let red = |x: u32, y: u32| {
+            let i = ((y * img.width + x) * 3) as usize;
+            (img.pixels[i], img.pixels[i + 2])
+        };
+        // The horizon is the middle row; the far edge of the floor lies less than a pixel below it.
+        for y in 0..img.height {
+            for x in 0..img.width {
+                let expected = if y >= img.height / 2 + 1 { (255, 0) } else if y < img.height / 2 - 1 { (0, 255) } else { continue };
+                assert_eq!(red(x, y), expected, "{shading}: pixel ({x}, {y})");
+            }
+        }
+    }
+}
+
+#[test]
+fn fit_frames_every_object() {
+    let toml = r#"
+        [image]
+        width = 200
+        height = 100
+        background = [0, 0, 0]
+        [camera]
+        eye = [10, 4, 30]
+        target = [0, 0, 0]
+        fit = true
+        [[lights]]
+        type = "ambient"
+        intensity = [1, 1, 1]
+        [materials.white]
+        color = [1, 1, 1]
+        ka = 1
+        [[objects]]
+        shape = "sphere"
+        radius = 0.5
+        position = [40, 3, -2]
+        material = "white"
+        [[objects]]
+        shape = "box"
+        size = [1, 2, 1]
+        position = [35, 0, 1]
+        material = "white"
+    "#;
+    let scene = parse_scene(toml, SceneFormat::Toml, Path::new("."), "fit", &[]).expect("scene parses");
+    let img = Renderer::new(&scene).expect("loads").render().0;
+    let lit: Vec<(u32, u32)> = (0..img.height)
+        .flat_map(|y| (0..img.width).map(move |x| (x, y)))
+        .filter(|&(x, y)| img.pixels[((y * img.width + x) * 3) as usize] > 0)
+        .collect();
+    assert!(!lit.is_empty(), "fit must bring the objects into view");
+    let (x0, x1) = (lit.iter().map(|p| p.0).min().unwrap(), lit.iter().map(|p| p.0).max().unwrap());
+    let (y0, y1) = (lit.iter().map(|p| p.1).min().unwrap(), lit.iter().map(|p| p.1).max().unwrap());
+    assert!(x0 > 0 && y0 > 0 && x1 < img.width - 1 && y1 < img.height - 1, "objects touch the border: {x0}..{x1} x {y0}..{y1}");
+    let (w, h) = (x1 - x0 + 1, y1 - y0 + 1);
+    assert!(w as f32 > 0.6 * img.width as f32 || h as f32 > 0.6 * img.height as f32, "objects fill too little: {w}x{h}");
+}
