@@ -94,7 +94,10 @@ fn run(command: Command) -> chiaro::Result<()> {
     match command {
         Command::Render { scene, output } => with_threads(scene.threads, || render(&scene, &output)),
         Command::Info { model } => {
-            let mesh = chiaro::import::load_mesh(&model)?;
+            let (mesh, warnings) = chiaro::import::load_mesh_with_warnings(&model)?;
+            for w in warnings {
+                eprintln!("chiaro: warning: {w}");
+            }
             print!("{}", chiaro::import::mesh_info(&mesh));
             Ok(())
         }
