@@ -142,7 +142,7 @@ pub fn illuminate(p: Vec3, n: Vec3, v: Vec3, m: &ShadeMaterial, lights: &LightSe
 
 /// Eq. 7 for eight points at once, with one material: the same formula as
 /// `illuminate`, lane by lane.
-#[inline]
+#[inline(always)]
 pub fn illuminate_lanes(p: Vec3x8, n: Vec3x8, v: Vec3x8, m: &ShadeMaterial, lights: &LightSet) -> Vec3x8 {
     let mut intensity = Vec3x8::splat(lights.ambient * m.ambient);
     for light in &lights.sources {

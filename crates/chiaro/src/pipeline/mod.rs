@@ -108,6 +108,33 @@ fn assemble_frame(frame: &Frame, verts: &[DrawVertices], pattern: &SamplePattern
         .collect()
 }
 
+/// Rasterises, shades and resolves tile `t`: its RGB8 pixels, and the time
+/// spent rasterising and shading. Compiled for wider SIMD too, chosen at run
+/// time where the CPU has it.
+#[multiversion::multiversion(targets("x86_64+avx2+fma"))]
+fn render_tile<const N: usize>(
+    inputs: &ShadeInputs,
+    grid: &TileGrid,
+    t: usize,
+    offsets: &[(i32, i32); N],
+    buf: &mut TileBuffers,
+) -> (Vec<u8>, Duration, Duration) {
+    let [x0, y0, x1, y1] = grid.rect(t);
+    let rect = TileRect { x0, y0, x1, y1, pitch: TILE };
+    let start = Instant::now();
+    buf.clear();
+    for (c, chunk) in inputs.chunks.iter().enumerate() {
+        for &i in chunk.bins.tile(t) {
+            let tri = &chunk.tris[i as usize];
+            rasterize_triangle::<N>(tri, triangle_id(c, i as usize), &rect, offsets, buf);
+        }
+    }
+    let rastered = Instant::now();
+    let mut out = vec![0u8; ((x1 - x0) * (y1 - y0) * 3) as usize];
+    shade_tile::<N>(inputs, &rect, offsets, buf, &mut out);
+    (out, rastered - start, rastered.elapsed())
+}
+
 /// Rasterises and shades every tile in parallel, then assembles the image.
 fn render_tiles<const N: usize>(
     inputs: &ShadeInputs,
@@ -117,25 +144,7 @@ fn render_tiles<const N: usize>(
     let offsets: [(i32, i32); N] = pattern.offsets[..N].try_into().expect("pattern has N samples");
     let tiles: Vec<(Vec<u8>, Duration, Duration)> = (0..grid.count())
         .into_par_iter()
-        .map_init(
-            || TileBuffers::new(TILE, N),
-            |buf, t| {
-                let [x0, y0, x1, y1] = grid.rect(t);
-                let rect = TileRect { x0, y0, x1, y1, pitch: TILE };
-                let start = Instant::now();
-                buf.clear();
-                for (c, chunk) in inputs.chunks.iter().enumerate() {
-                    for &i in chunk.bins.tile(t) {
-                        let tri = &chunk.tris[i as usize];
-                        rasterize_triangle::<N>(tri, triangle_id(c, i as usize), &rect, &offsets, buf);
-                    }
-                }
-                let rastered = Instant::now();
-                let mut out = vec![0u8; ((x1 - x0) * (y1 - y0) * 3) as usize];
-                shade_tile::<N>(inputs, &rect, &offsets, buf, &mut out);
-                (out, rastered - start, rastered.elapsed())
-            },
-        )
+        .map_init(|| TileBuffers::new(TILE, N), |buf, t| render_tile::<N>(inputs, grid, t, &offsets, buf))
         .collect();
     let (w, h) = (grid.width as usize, grid.height as usize);
     let mut pixels = vec![0u8; w * h * 3];

@@ -46,7 +46,7 @@ pub struct TileRect {
 
 /// Rasterises `tri` (id `id`) into the tile: the depth test keeps the
 /// nearest (greatest) depth; ties go to the triangle drawn first.
-#[inline]
+#[inline(always)]
 pub fn rasterize_triangle<const N: usize>(
     tri: &TriSetup,
     id: u32,

@@ -54,6 +54,7 @@ impl PhongBatch {
     }
 
     /// Lights the waiting samples and stores their intensities.
+    #[inline(always)]
     fn flush(&mut self, inputs: &ShadeInputs, colors: &mut [Vec3]) {
         if self.len == 0 {
             return;
@@ -84,6 +85,7 @@ fn viewer_lanes(camera: &Camera, p: Vec3x8) -> Vec3x8 {
 
 /// Shades every visible sample of the tile into `buf.colors`, then resolves
 /// the pixels into `out` (RGB8, rect-sized rows).
+#[inline(always)]
 pub fn shade_tile<const N: usize>(
     inputs: &ShadeInputs,
     rect: &TileRect,
@@ -211,6 +213,7 @@ impl TriangleCache {
 
 /// Resolve: per pixel, each sample takes the colour of the first sample its
 /// triangle covers (or the background); the clamped samples are averaged.
+#[inline(always)]
 fn resolve_tile<const N: usize>(frame: &Frame, rect: &TileRect, buf: &TileBuffers, out: &mut [u8]) {
     let background = clamp_sample(frame.target.background);
     let width = (rect.x1 - rect.x0) as usize;
