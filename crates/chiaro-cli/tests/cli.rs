@@ -156,6 +156,16 @@ fn render_without_a_scene_writes_the_demo_as_a_png_and_one_stats_line() {
 }
 
 #[test]
+fn the_golden_demo_scene_is_the_built_in_demo() {
+    // tests/scenes/demo.toml is DEMO_SCENE_TOML at 320 × 180: it must stay so.
+    let dir = Scratch::new();
+    let built_in = render_png(&dir, &["--width", "320", "--height", "180"]);
+    let golden_scene = repo("tests/scenes/demo.toml");
+    let copy = render_png(&dir, &[golden_scene.to_str().unwrap()]);
+    assert!(built_in == copy, "tests/scenes/demo.toml no longer renders the built-in demo");
+}
+
+#[test]
 fn width_height_and_set_change_the_image_size() {
     let dir = Scratch::new();
     assert_eq!(render_png(&dir, &["--width", "96", "--height", "64"]).dimensions(), (96, 64));
@@ -565,4 +575,31 @@ fn the_output_png_gets_the_permissions_of_a_new_file() {
     let plain = dir.write("plain.txt", b"x");
     let mode = |p: &Path| std::fs::metadata(p).unwrap().permissions().mode() & 0o777;
     assert_eq!(mode(&dir.path("out.png")), mode(&plain), "out.png vs a file created in the same folder");
+}
+
+/// docs/scene-format.md and `chiaro::scene::limits::MAX_SEGMENTS` allow
+/// `segments` up to 4096 on sphere, cylinder, cone, torus and revolution, and
+/// the scene parser accepts them; geometry/build.rs stops at 2048, so a valid
+/// scene fails at render time with "cylinder: segments = 2049 must be in 3..=2048".
+#[test]
+#[ignore = "renderer bug: documented segments limit is 4096, geometry refuses more than 2048"]
+fn segments_up_to_the_documented_limit_render() {
+    let dir = Scratch::new();
+    let scene = "[image]\nwidth = 32\nheight = 24\n\n[[objects]]\nshape = \"cylinder\"\nsegments = 2049\n";
+    dir.write("scene.toml", scene);
+    succeed(&dir, &["render", "scene.toml", "-o", "out.png"]);
+}
+
+/// Problems found when an object is built (not when the file is parsed) name
+/// neither the scene file nor the object: "torus: tube = 1.5 must be smaller
+/// than radius = 1", "revolution: the profile needs two distinct points off
+/// the axis". docs/scene-format.md § Errors: where is the file and its line.
+#[test]
+#[ignore = "renderer bug: shape errors found while building geometry do not name the scene file or objects.N"]
+fn shape_errors_found_while_building_name_the_file_and_object() {
+    let dir = Scratch::new();
+    let torus = "[[objects]]\nshape = \"sphere\"\n\n[[objects]]\nshape = \"torus\"\nradius = 1.0\ntube = 1.5\n";
+    render_fails(&dir, "scene.toml", torus, &["scene.toml", "objects.1", "tube"]);
+    let profile = "[[objects]]\nshape = \"revolution\"\nprofile = [[0, 0], [0, 1]]\n";
+    render_fails(&dir, "scene.toml", profile, &["scene.toml", "objects.0", "profile"]);
 }
