@@ -1,0 +1,66 @@
+//! The example scenes keep working: every `examples/*.toml` loads, renders
+//! (small and with one sample, so the test is quick) and shows something —
+//! a good part of the image differs from the same scene with no objects, and
+//! it is shaded, not one flat colour.
+
+use chiaro::pipeline::RgbImage;
+use chiaro::render::Renderer;
+use chiaro::scene::load_scene;
+use std::collections::HashSet;
+use std::path::{Path, PathBuf};
+
+/// Small and fast: what CI can afford for every example.
+const QUICK: [&str; 3] = ["image.width=160", "image.height=120", "image.samples=1"];
+/// At least this fraction of the pixels must show an object.
+const MIN_COVERED_FRACTION: f64 = 0.05;
+/// And the image must hold at least this many distinct colours (shading).
+const MIN_DISTINCT_COLOURS: usize = 32;
+
+fn examples_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples")
+}
+
+fn example_scenes() -> Vec<PathBuf> {
+    let dir = examples_dir();
+    let mut scenes: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .unwrap_or_else(|e| panic!("cannot read {}: {e}", dir.display()))
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    scenes.sort();
+    scenes
+}
+
+fn render(path: &Path, extra: &[&str]) -> Result<RgbImage, String> {
+    let overrides: Vec<String> = QUICK.iter().chain(extra).map(|s| s.to_string()).collect();
+    let scene = load_scene(path, &overrides).map_err(|e| e.to_string())?;
+    Ok(Renderer::new(&scene).map_err(|e| e.to_string())?.render().0)
+}
+
+/// What is wrong with the example at `path`, if anything.
+fn check(path: &Path) -> Result<(), String> {
+    let image = render(path, &[])?;
+    let empty = render(path, &["objects=[]"])?;
+    let pixels = image.pixels.chunks(3).zip(empty.pixels.chunks(3));
+    let covered = pixels.filter(|(p, q)| p != q).count();
+    let fraction = covered as f64 / (image.width * image.height) as f64;
+    if fraction < MIN_COVERED_FRACTION {
+        return Err(format!("only {:.1}% of the pixels show an object (want >= {:.0}%)", fraction * 100.0, MIN_COVERED_FRACTION * 100.0));
+    }
+    let colours: HashSet<&[u8]> = image.pixels.chunks(3).collect();
+    if colours.len() < MIN_DISTINCT_COLOURS {
+        return Err(format!("only {} distinct colours (want >= {MIN_DISTINCT_COLOURS})", colours.len()));
+    }
+    Ok(())
+}
+
+#[test]
+fn every_example_renders_something() {
+    let scenes = example_scenes();
+    assert!(!scenes.is_empty(), "no scenes in {}", examples_dir().display());
+    let failures: Vec<String> = scenes
+        .iter()
+        .filter_map(|p| check(p).err().map(|e| format!("{}: {e}", p.file_name().unwrap().to_string_lossy())))
+        .collect();
+    assert!(failures.is_empty(), "{} of {} examples fail:\n{}", failures.len(), scenes.len(), failures.join("\n"));
+}
