@@ -37,8 +37,8 @@ enum Command {
         #[command(flatten)]
         scene: SceneArgs,
         /// Frames to time (after two warm-up frames).
-        #[arg(long, default_value_t = 20)]
-        frames: usize,
+        #[arg(long, default_value_t = 20, value_parser = clap::value_parser!(u32).range(1..=10_000))]
+        frames: u32,
         /// Print one JSON object instead of text.
         #[arg(long)]
         json: bool,
@@ -76,7 +76,20 @@ impl SceneArgs {
 }
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) if !e.use_stderr() => {
+            let _ = e.print();
+            return ExitCode::SUCCESS;
+        }
+        Err(e) => {
+            // clap's message opens with "error: …"; the usage lines after it are left out.
+            let text = e.render().to_string();
+            let first = text.lines().next().unwrap_or("bad arguments").trim_start_matches("error: ");
+            eprintln!("chiaro: error: {first} (see chiaro --help)");
+            return ExitCode::from(2);
+        }
+    };
     let command = cli.command.unwrap_or(Command::Render {
         scene: SceneArgs { scene: None, width: None, height: None, overrides: Vec::new(), threads: None },
         output: PathBuf::from("out.png"),
@@ -134,14 +147,14 @@ fn render(args: &SceneArgs, output: &Path) -> chiaro::Result<()> {
     Ok(())
 }
 
-fn bench(args: &SceneArgs, frames: usize, json: bool) -> chiaro::Result<()> {
+fn bench(args: &SceneArgs, frames: u32, json: bool) -> chiaro::Result<()> {
     const WARMUP_FRAMES: usize = 2;
     let scene = args.load()?;
     let renderer = Renderer::new(&scene)?;
     for _ in 0..WARMUP_FRAMES {
         renderer.render();
     }
-    let stats: Vec<FrameStats> = (0..frames.max(1)).map(|_| renderer.render().1).collect();
+    let stats: Vec<FrameStats> = (0..frames).map(|_| renderer.render().1).collect();
     let pick = |f: fn(&FrameStats) -> f64| median(stats.iter().map(f).collect());
     let totals: Vec<f64> = stats.iter().map(|s| s.total_ms).collect();
     let (min, max) = totals.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), &t| (lo.min(t), hi.max(t)));

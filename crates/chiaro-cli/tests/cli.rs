@@ -554,7 +554,6 @@ fn a_failed_render_leaves_an_existing_output_file_untouched() {
 /// clap rejects (a negative --width, a word for --height, an unknown flag)
 /// print clap's several-line usage message instead.
 #[test]
-#[ignore = "renderer bug: clap's argument errors are several lines on stderr (DESIGN.md §3 asks for one)"]
 fn bad_command_line_arguments_fail_with_one_line() {
     let dir = Scratch::new();
     fail(&dir, &["render", "-o", "out.png", "--width=-5"], &["--width"]);
@@ -567,7 +566,6 @@ fn bad_command_line_arguments_fail_with_one_line() {
 /// unlike any other file the user creates in that folder.
 #[cfg(unix)]
 #[test]
-#[ignore = "renderer bug: output PNGs get mode 0600 from the temporary file instead of the umask default"]
 fn the_output_png_gets_the_permissions_of_a_new_file() {
     use std::os::unix::fs::PermissionsExt;
     let dir = Scratch::new();
@@ -582,7 +580,6 @@ fn the_output_png_gets_the_permissions_of_a_new_file() {
 /// the scene parser accepts them; geometry/build.rs stops at 2048, so a valid
 /// scene fails at render time with "cylinder: segments = 2049 must be in 3..=2048".
 #[test]
-#[ignore = "renderer bug: documented segments limit is 4096, geometry refuses more than 2048"]
 fn segments_up_to_the_documented_limit_render() {
     let dir = Scratch::new();
     let scene = "[image]\nwidth = 32\nheight = 24\n\n[[objects]]\nshape = \"cylinder\"\nsegments = 2049\n";
@@ -595,7 +592,6 @@ fn segments_up_to_the_documented_limit_render() {
 /// than radius = 1", "revolution: the profile needs two distinct points off
 /// the axis". docs/scene-format.md § Errors: where is the file and its line.
 #[test]
-#[ignore = "renderer bug: shape errors found while building geometry do not name the scene file or objects.N"]
 fn shape_errors_found_while_building_name_the_file_and_object() {
     let dir = Scratch::new();
     let torus = "[[objects]]\nshape = \"sphere\"\n\n[[objects]]\nshape = \"torus\"\nradius = 1.0\ntube = 1.5\n";

@@ -8,6 +8,7 @@ use crate::lighting::{LightSet, ShadeMaterial};
 use crate::pipeline::frame::{Draw, Frame, Target};
 use crate::pipeline::samples::SUPPORTED_SAMPLES;
 use crate::pipeline::{render_frame, FrameStats, RgbImage};
+use crate::scene::limits::{MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE_PX as MAX_IMAGE_EDGE};
 use crate::scene::{Material, Object, Scene};
 use crate::{Error, Result};
 use rayon::prelude::*;
@@ -15,9 +16,6 @@ use std::sync::Arc;
 
 /// The most triangles one scene may hold.
 pub const MAX_SCENE_TRIANGLES: usize = 100_000_000;
-/// The largest image edge in pixels, and the most pixels an image may have.
-pub const MAX_IMAGE_EDGE: u32 = 16_384;
-pub const MAX_IMAGE_PIXELS: u64 = 64 * 1024 * 1024;
 
 /// A scene loaded and ready to render, any number of times.
 pub struct Renderer {
@@ -86,13 +84,14 @@ fn target_of(scene: &Scene) -> Result<Target> {
 
 /// Builds object `index`'s mesh and places it with its materials.
 fn prepare_draw(scene: &Scene, index: usize, object: &Object) -> Result<Draw> {
-    let mesh: TriMesh = build_shape(&object.shape, object.normals, object.crease_angle_deg)?;
+    let mesh: TriMesh = build_shape(&object.shape, object.normals, object.crease_angle_deg)
+        .map_err(|e| Error::scene(format!("{} objects.{index}", scene.origin), e.to_string()))?;
     let materials = match &object.material {
         Some(name) => {
             let m = scene
                 .materials
                 .get(name)
-                .ok_or_else(|| Error::scene(format!("objects.{index}.material"), format!("no material named `{name}`")))?;
+                .ok_or_else(|| Error::scene(format!("{} objects.{index}.material", scene.origin), format!("no material named `{name}`")))?;
             vec![ShadeMaterial::from_scene(m)]
         }
         None if !mesh.materials.is_empty() => mesh.materials.iter().map(ShadeMaterial::from_file).collect(),

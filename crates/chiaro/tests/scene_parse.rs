@@ -56,6 +56,7 @@ fn light(text: &str) -> Light {
 /// tests/scenes/parse/full.toml, every key set to a value that is not its default.
 fn expected_full_scene(base: &Path) -> Scene {
     Scene {
+        origin: fixtures().join("full.toml").display().to_string(),
         image: ImageSettings {
             width: 640,
             height: 360,
@@ -172,7 +173,8 @@ fn full_example_parses_to_the_expected_values() {
 fn json_gives_the_same_scene_as_toml() {
     let from_toml = load_scene(&fixtures().join("full.toml"), &[]).unwrap();
     let from_json = load_scene(&fixtures().join("full.json"), &[]).unwrap();
-    assert_eq!(from_json, from_toml);
+    assert!(from_json.origin.ends_with("full.json"), "origin {}", from_json.origin);
+    assert_eq!(Scene { origin: from_toml.origin.clone(), ..from_json }, from_toml);
 }
 
 #[test]

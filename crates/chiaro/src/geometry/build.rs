@@ -16,12 +16,7 @@ use crate::{Error, Result};
 use glam::{Affine3A, Mat3, Quat, Vec3};
 use std::path::Path;
 
-/// The fewest segments around a curved primitive.
-pub const MIN_SEGMENTS: u32 = 3;
-/// The most segments around a curved primitive (a sphere of 2048 has 4.2 M triangles).
-pub const MAX_SEGMENTS: u32 = 2048;
-/// The most segments along each side of a Bézier patch (the teapot at 256 has 4.2 M triangles).
-pub const MAX_PATCH_SEGMENTS: u32 = 256;
+use crate::scene::limits::{MAX_PATCH_SEGMENTS, MAX_SEGMENTS, MIN_SEGMENTS};
 /// The most triangles a revolution may produce.
 pub const MAX_REVOLUTION_TRIANGLES: u64 = 1 << 23;
 /// The most triangles a patch file may produce (patches × segments² × 2).

@@ -9,6 +9,8 @@ use std::path::PathBuf;
 /// A whole scene: image, camera, render settings, lights, materials, objects.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Scene {
+    /// Where the scene came from (its file name, or "demo scene"), for messages.
+    pub origin: String,
     pub image: ImageSettings,
     pub camera: CameraSettings,
     pub render: RenderSettings,

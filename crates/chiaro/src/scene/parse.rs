@@ -69,7 +69,8 @@ pub fn parse_scene(
             .map_err(|why| ctx.error(At::Override(index), why))?;
     }
     let top = Section::of(&ctx, &root, String::new())?;
-    read_scene(&top, &absolute_dir(base_dir))
+    let scene = read_scene(&top, &absolute_dir(base_dir))?;
+    Ok(Scene { origin: origin.to_string(), ..scene })
 }
 
 const TOP_KEYS: [&str; 6] = ["image", "camera", "render", "lights", "materials", "objects"];
@@ -78,6 +79,7 @@ fn read_scene(top: &Section, base_dir: &Path) -> Result<Scene> {
     top.check_keys(&TOP_KEYS)?;
     let materials = read_materials(&top.section("materials")?)?;
     Ok(Scene {
+        origin: String::new(),
         image: read_image(&top.section("image")?)?,
         camera: read_camera(&top.section("camera")?)?,
         render: read_render(&top.section("render")?)?,
