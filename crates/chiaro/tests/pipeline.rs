@@ -114,3 +114,53 @@ fn fit_frames_every_object() {
     let (w, h) = (x1 - x0 + 1, y1 - y0 + 1);
     assert!(w as f32 > 0.6 * img.width as f32 || h as f32 > 0.6 * img.height as f32, "objects fill too little: {w}x{h}");
 }
+
+/// A white box edge at a slant on black: with one sample per pixel every
+/// pixel is black or white (a staircase); with 4, 8 or 16 samples the edge
+/// pixels take intermediate values, and the image's mean brightness matches
+/// the covered area.
+#[test]
+fn multisampling_smooths_edges() {
+    let toml = r#"
+        [image]
+        width = 64
+        height = 64
+        background = [0, 0, 0]
+        [camera]
+        eye = [0, 0, 10]
+        target = [0, 0, 0]
+        projection = "orthographic"
+        view_height = 2.0
+        [[lights]]
+        type = "ambient"
+        intensity = [1, 1, 1]
+        [materials.white]
+        color = [1, 1, 1]
+        ka = 1
+        kd = 0
+        ks = 0
+        [[objects]]
+        shape = "box"
+        size = [1, 1, 1]
+        rotation = [0, 0, 17]
+        material = "white"
+    "#;
+    let stats = |samples: u32| {
+        let scene = parse_scene(toml, SceneFormat::Toml, Path::new("."), "aa", &[format!("image.samples={samples}")])
+            .expect("scene parses");
+        let img = Renderer::new(&scene).expect("loads").render().0;
+        let greys: Vec<u8> = img.pixels.chunks(3).map(|p| p[0]).collect();
+        let partial = greys.iter().filter(|&&g| g > 0 && g < 255).count();
+        let mean = greys.iter().map(|&g| g as f64 / 255.0).sum::<f64>() / greys.len() as f64;
+        (partial, mean)
+    };
+    // The unit square seen in a 2×2 view covers a quarter of the image.
+    let (partial, mean) = stats(1);
+    assert_eq!(partial, 0, "one sample per pixel gives only black and white");
+    assert!((mean - 0.25).abs() < 0.01, "1 sample: covered fraction {mean}");
+    for samples in [4, 8, 16] {
+        let (partial, mean) = stats(samples);
+        assert!(partial > 60, "{samples} samples: only {partial} edge pixels are blended");
+        assert!((mean - 0.25).abs() < 0.004, "{samples} samples: covered fraction {mean}");
+    }
+}

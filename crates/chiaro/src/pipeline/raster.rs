@@ -17,12 +17,14 @@ pub struct TileBuffers {
     /// Shaded intensity per sample (written by shading, for the first
     /// sample of each triangle in a pixel).
     pub colors: Vec<glam::Vec3>,
+    /// Resolved linear RGB per pixel, before encoding.
+    pub resolved: Vec<f32>,
 }
 
 impl TileBuffers {
     pub fn new(tile_px: u32, samples: usize) -> TileBuffers {
         let n = (tile_px * tile_px) as usize * samples;
-        TileBuffers { depth: vec![0.0; n], ids: vec![NO_TRIANGLE; n], colors: vec![glam::Vec3::ZERO; n] }
+        TileBuffers { depth: vec![0.0; n], ids: vec![NO_TRIANGLE; n], colors: vec![glam::Vec3::ZERO; n], resolved: Vec::with_capacity((tile_px * tile_px * 3) as usize) }
     }
 
     /// Depth 0 is the far plane: everything nearer passes.
@@ -62,6 +64,41 @@ pub fn rasterize_triangle<const N: usize>(
     });
 }
 
+/// Boxes at least this wide (one sample per pixel) are walked as spans.
+const SPAN_MIN_PX: u32 = 12;
+
+/// One sample per pixel, wide triangles: on each row the covered pixels are
+/// the interval where all three E(x) = E(x0) + a·S·(x − x0) are ≥ 0, found
+/// exactly with integer division, so only covered pixels are visited.
+#[inline(always)]
+fn cover_spans(tri: &TriSetup, rect: &TileRect, (ox, oy): (i32, i32), [x0, y0, x1, y1]: [u32; 4], mut visit: impl FnMut(usize, f32)) {
+    let bbox = tri.pixel_box();
+    let depth_offset = (tri.dz_dx * ox as f32 + tri.dz_dy * oy as f32) / SUBPIXEL as f32;
+    for y in y0..=y1 {
+        let sample_y = y as i64 * SUBPIXEL + oy as i64;
+        let sample_x0 = x0 as i64 * SUBPIXEL + ox as i64;
+        let (mut lo, mut hi) = (0i64, (x1 - x0) as i64);
+        for e in &tri.edges {
+            let (v, step) = (e.at(sample_x0, sample_y), e.a as i64 * SUBPIXEL);
+            if step > 0 && v < 0 {
+                // v + step·k ≥ 0 ⇔ k ≥ ⌈−v / step⌉
+                lo = lo.max((-v + step - 1) / step);
+            } else if step < 0 {
+                // v + step·k ≥ 0 ⇔ k ≤ ⌊v / −step⌋ (none when v < 0)
+                hi = hi.min(if v < 0 { -1 } else { v / -step });
+            } else if step == 0 && v < 0 {
+                hi = -1;
+            }
+        }
+        let z_row = tri.z_origin + tri.dz_dy * (y - bbox[1]) as f32 + depth_offset;
+        let row = ((y - rect.y0) * rect.pitch) as usize;
+        for k in lo..=hi {
+            let x = x0 + k as u32;
+            visit(row + (x - rect.x0) as usize, z_row + tri.dz_dx * (x - bbox[0]) as f32);
+        }
+    }
+}
+
 /// Calls `visit(slot, z)` for every sample of the tile that `tri` covers,
 /// for a pattern of N samples whose offsets from the pixel corner are
 /// `offsets`; slot = (row · pitch + column) · N + sample.
@@ -78,6 +115,10 @@ pub fn cover_samples<const N: usize>(
     let x1 = bbox[2].min(rect.x1 - 1);
     let y1 = bbox[3].min(rect.y1 - 1);
     if x0 > x1 || y0 > y1 {
+        return;
+    }
+    if N == 1 && x1 - x0 >= SPAN_MIN_PX {
+        cover_spans(tri, rect, offsets[0], [x0, y0, x1, y1], visit);
         return;
     }
     // E at sample s of a pixel = E at the pixel corner + a·ox_s + b·oy_s.

@@ -1,25 +1,65 @@
-//! Resolve: consumes the shaded samples of a pixel; produces its 8-bit
-//! RGB value — each sample clamped to [0, 1] (eq. 7 output is min(I, 1)),
+//! Resolve: consumes a tile's shaded samples; produces its 8-bit RGB
+//! pixels — each sample clamped to [0, 1] (eq. 7 output is min(I, 1)),
 //! averaged in linear light, then encoded linearly or with the sRGB curve.
 
+use super::frame::Target;
+use super::raster::{TileBuffers, TileRect, NO_TRIANGLE};
 use crate::scene::OutputEncoding;
 use glam::Vec3;
 
 /// Clamps one sample's intensity to the displayable range: min(I, 1).
-#[inline]
+#[inline(always)]
 pub fn clamp_sample(c: Vec3) -> Vec3 {
     c.clamp(Vec3::ZERO, Vec3::ONE)
 }
 
-/// Encodes a linear value in [0, 1] as 8 bits, rounding to nearest.
-#[inline]
-pub fn encode(c: Vec3, output: OutputEncoding) -> [u8; 3] {
-    let c = match output {
-        OutputEncoding::Linear => c,
-        OutputEncoding::Srgb => Vec3::new(srgb(c.x), srgb(c.y), srgb(c.z)),
-    };
-    let q = (c * 255.0 + Vec3::splat(0.5)).clamp(Vec3::ZERO, Vec3::splat(255.0));
-    [q.x as u8, q.y as u8, q.z as u8]
+/// Resolves the tile into `out` (RGB8, rect-sized rows). In a pixel, a
+/// sample takes the colour of the first sample its triangle covers (only
+/// that one was shaded), or the background.
+#[inline(always)]
+pub fn resolve_tile<const N: usize>(target: &Target, rect: &TileRect, buf: &mut TileBuffers, out: &mut [u8]) {
+    let background = clamp_sample(target.background);
+    let width = (rect.x1 - rect.x0) as usize;
+    let resolved = &mut buf.resolved;
+    resolved.clear();
+    for y in rect.y0..rect.y1 {
+        let row = ((y - rect.y0) * rect.pitch) as usize;
+        for x in rect.x0..rect.x1 {
+            let base = (row + (x - rect.x0) as usize) * N;
+            let ids = &buf.ids[base..base + N];
+            let mut sum = Vec3::ZERO;
+            for s in 0..N {
+                sum += if ids[s] == NO_TRIANGLE {
+                    background
+                } else if N == 1 {
+                    clamp_sample(buf.colors[base])
+                } else {
+                    let first = ids.iter().position(|&i| i == ids[s]).unwrap_or(s);
+                    clamp_sample(buf.colors[base + first])
+                };
+            }
+            let c = sum * (1.0 / N as f32);
+            resolved.extend_from_slice(&[c.x, c.y, c.z]);
+        }
+    }
+    encode(resolved, target.output, &mut out[..width * (rect.y1 - rect.y0) as usize * 3]);
+}
+
+/// Encodes linear values in [0, 1] as 8 bits, rounding to nearest.
+#[inline(always)]
+fn encode(values: &[f32], output: OutputEncoding, out: &mut [u8]) {
+    match output {
+        OutputEncoding::Linear => {
+            for (o, &v) in out.iter_mut().zip(values) {
+                *o = (v * 255.0 + 0.5) as u8;
+            }
+        }
+        OutputEncoding::Srgb => {
+            for (o, &v) in out.iter_mut().zip(values) {
+                *o = (srgb(v) * 255.0 + 0.5) as u8;
+            }
+        }
+    }
 }
 
 /// The sRGB transfer curve: 12.92·c below 0.0031308, else 1.055·c^(1/2.4) − 0.055.

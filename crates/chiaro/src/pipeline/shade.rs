@@ -8,12 +8,12 @@
 use super::assemble::SetupChunk;
 use super::frame::{Draw, Frame};
 use super::raster::{TileBuffers, TileRect, NO_TRIANGLE};
-use super::resolve::{clamp_sample, encode};
+use super::resolve::resolve_tile;
 use super::samples::SUBPIXEL;
 use super::setup::{TriSetup, NOT_CLIPPED};
 use super::vertex::DrawVertices;
 use crate::camera::Camera;
-use crate::lanes::{Vec3x8, LANES};
+use crate::lanes::{F32x8, Vec3x8, LANES};
 use crate::lighting::{illuminate, illuminate_lanes};
 use crate::scene::Shading;
 use glam::Vec3;
@@ -98,8 +98,19 @@ pub fn shade_tile<const N: usize>(
     let origin = (rect.x0 as i64 * SUBPIXEL, rect.y0 as i64 * SUBPIXEL);
     for y in rect.y0..rect.y1 {
         let row = ((y - rect.y0) * rect.pitch) as usize;
-        for x in rect.x0..rect.x1 {
+        let mut x = rect.x0;
+        while x < rect.x1 {
             let base = (row + (x - rect.x0) as usize) * N;
+            if x + LANES as u32 <= rect.x1 && is_phong_span(inputs, &buf.ids[base..base + LANES * N], &mut tri, origin) {
+                let (ox, oy) = offsets[0];
+                let start = (((x - rect.x0) as i64 * SUBPIXEL + ox as i64) as f32, ((y - rect.y0) as i64 * SUBPIXEL + oy as i64) as f32);
+                let lit = shade_span(inputs, &tri, start);
+                for k in 0..LANES {
+                    buf.colors[base + k * N] = lit.lane(k);
+                }
+                x += LANES as u32;
+                continue;
+            }
             for s in 0..N {
                 let id = buf.ids[base + s];
                 if id == NO_TRIANGLE || buf.ids[base..base + s].contains(&id) {
@@ -125,10 +136,46 @@ pub fn shade_tile<const N: usize>(
                     }
                 }
             }
+            x += 1;
         }
     }
     batch.flush(inputs, &mut buf.colors);
-    resolve_tile::<N>(inputs.frame, rect, buf, out);
+    resolve_tile::<N>(&inputs.frame.target, rect, buf, out);
+}
+
+/// True when every sample of the next LANES pixels (`ids`) is on one Phong
+/// triangle; `tri` is then that triangle.
+#[inline(always)]
+fn is_phong_span(inputs: &ShadeInputs, ids: &[u32], tri: &mut TriangleCache, origin: (i64, i64)) -> bool {
+    let id = ids[0];
+    if id == NO_TRIANGLE || ids.iter().any(|&i| i != id) {
+        return false;
+    }
+    if tri.id != id {
+        *tri = TriangleCache::new(inputs, id, origin);
+    }
+    tri.shading == Shading::Phong
+}
+
+/// Phong for LANES pixels side by side on one triangle, starting at sample
+/// position `start` (1/SUBPIXEL pixel from the tile origin): barycentrics,
+/// interpolation and eq. 7 all eight lanes at once.
+#[inline(always)]
+fn shade_span(inputs: &ShadeInputs, tri: &TriangleCache, start: (f32, f32)) -> Vec3x8 {
+    let mut x = F32x8::splat(start.0);
+    for k in 0..LANES {
+        x.0[k] += (k as i64 * SUBPIXEL) as f32;
+    }
+    let plane = |q: [f32; 3]| x * F32x8::splat(q[0]) + F32x8::splat(q[1] * start.1 + q[2]);
+    let (q0, q1, q2) = (plane(tri.q[0]), plane(tri.q[1]), plane(tri.q[2]));
+    let inv = F32x8::ONE / (q0 + q1 + q2);
+    let (b0, b1, b2) = (q0 * inv, q1 * inv, q2 * inv);
+    let blend = |a: &[Vec3; 3]| Vec3x8::splat(a[0]).scale(b0) + Vec3x8::splat(a[1]).scale(b1) + Vec3x8::splat(a[2]).scale(b2);
+    let p = blend(&tri.p);
+    let n = blend(&tri.n).normalize_or_zero();
+    let frame = inputs.frame;
+    let material = &frame.draws[tri.key.0 as usize].materials[tri.key.1 as usize];
+    illuminate_lanes(p, n, viewer_lanes(&frame.camera, p), material, &frame.lights)
 }
 
 /// What shading needs of the triangle it is on, gathered once per run of
@@ -208,32 +255,6 @@ impl TriangleCache {
     fn interpolate(&self, a: &[Vec3; 3], sample: (f32, f32)) -> Vec3 {
         let b = self.barycentrics(sample);
         b.x * a[0] + b.y * a[1] + b.z * a[2]
-    }
-}
-
-/// Resolve: per pixel, each sample takes the colour of the first sample its
-/// triangle covers (or the background); the clamped samples are averaged.
-#[inline(always)]
-fn resolve_tile<const N: usize>(frame: &Frame, rect: &TileRect, buf: &TileBuffers, out: &mut [u8]) {
-    let background = clamp_sample(frame.target.background);
-    let width = (rect.x1 - rect.x0) as usize;
-    for y in rect.y0..rect.y1 {
-        let row = ((y - rect.y0) * rect.pitch) as usize;
-        for x in rect.x0..rect.x1 {
-            let base = (row + (x - rect.x0) as usize) * N;
-            let ids = &buf.ids[base..base + N];
-            let mut sum = Vec3::ZERO;
-            for s in 0..N {
-                sum += if ids[s] == NO_TRIANGLE {
-                    background
-                } else {
-                    let first = ids.iter().position(|&i| i == ids[s]).unwrap_or(s);
-                    clamp_sample(buf.colors[base + first])
-                };
-            }
-            let o = ((y - rect.y0) as usize * width + (x - rect.x0) as usize) * 3;
-            out[o..o + 3].copy_from_slice(&encode(sum / N as f32, frame.target.output));
-        }
     }
 }
 
