@@ -3,6 +3,7 @@
 //! sets up camera and lights, and renders frames of it.
 
 use crate::camera::{Bounds, Camera};
+use crate::geometry::solid::is_closed_solid;
 use crate::geometry::{build_shape, object_transform, TriMesh};
 use crate::lighting::{LightSet, ShadeMaterial};
 use crate::pipeline::frame::{Draw, Frame, Target};
@@ -41,6 +42,10 @@ impl Renderer {
         }
         let bounds = world_bounds(&draws);
         let camera = Camera::new(&scene.camera, target.width as f32 / target.height as f32, bounds)?;
+        let mut draws = draws;
+        for draw in &mut draws {
+            draw.cull_backfaces |= draw.closed && seen_from_outside(draw, &camera);
+        }
         let frame = Frame { target, camera, lights: LightSet::new(&scene.lights), draws };
         Ok(Renderer { frame, bounds })
     }
@@ -103,8 +108,10 @@ fn prepare_draw(scene: &Scene, index: usize, object: &Object) -> Result<Draw> {
     }
     let world_from_object = object_transform(object.position, object.rotation_deg, object.scale);
     let shading = object.shading.unwrap_or(scene.render.shading);
+    let closed = is_closed_solid(&mesh);
     let mut draw = Draw::new(Arc::new(mesh), world_from_object, shading, materials);
     draw.cull_backfaces = scene.render.cull_backfaces;
+    draw.closed = closed;
     Ok(draw)
 }
 
@@ -112,13 +119,24 @@ fn prepare_draw(scene: &Scene, index: usize, object: &Object) -> Result<Draw> {
 fn world_bounds(draws: &[Draw]) -> Option<Bounds> {
     draws
         .par_iter()
-        .filter_map(|d| {
-            let first = d.world_from_object.transform_point3(*d.mesh.positions.first()?);
-            let b = d.mesh.positions.iter().fold(Bounds { min: first, max: first }, |b, &p| {
-                let q = d.world_from_object.transform_point3(p);
-                Bounds { min: b.min.min(q), max: b.max.max(q) }
-            });
-            Some(b)
-        })
+        .filter_map(draw_bounds)
         .reduce_with(|a, b| Bounds { min: a.min.min(b.min), max: a.max.max(b.max) })
+}
+
+/// The box around one draw's world-space vertices.
+fn draw_bounds(d: &Draw) -> Option<Bounds> {
+    let first = d.world_from_object.transform_point3(*d.mesh.positions.first()?);
+    Some(d.mesh.positions.iter().fold(Bounds { min: first, max: first }, |b, &p| {
+        let q = d.world_from_object.transform_point3(p);
+        Bounds { min: b.min.min(q), max: b.max.max(q) }
+    }))
+}
+
+/// True when the whole draw lies beyond the near plane, so the eye is outside
+/// it and nothing of it is clipped open: a closed solid then shows only its
+/// front faces, and its back faces can be skipped without changing a pixel.
+fn seen_from_outside(draw: &Draw, camera: &Camera) -> bool {
+    draw_bounds(draw).is_some_and(|b| {
+        b.corners().iter().all(|&c| -camera.view_from_world.transform_point3(c).z > camera.near)
+    })
 }

@@ -164,3 +164,46 @@ fn multisampling_smooths_edges() {
         assert!((mean - 0.25).abs() < 0.004, "{samples} samples: covered fraction {mean}");
     }
 }
+
+/// Closed solids seen from outside skip their back faces; that must never
+/// change what is seen: from inside a closed box its walls are still drawn.
+#[test]
+fn closed_solids_are_detected_and_still_seen_from_inside() {
+    use chiaro::geometry::{build_shape, solid::is_closed_solid};
+    use chiaro::scene::{NormalMode, Shape};
+    let build = |s: Shape| build_shape(&s, NormalMode::Average, None).expect("shape builds");
+    assert!(is_closed_solid(&build(Shape::Sphere { radius: 1.0, segments: 24 })));
+    assert!(is_closed_solid(&build(Shape::Box { size: glam::Vec3::ONE })));
+    assert!(!is_closed_solid(&build(Shape::Plane { size: glam::Vec2::ONE })));
+    let open = build(Shape::Cylinder { radius: 1.0, height: 2.0, segments: 24, caps: false });
+    assert!(!is_closed_solid(&open));
+    let mut inside_out = build(Shape::Sphere { radius: 1.0, segments: 24 });
+    inside_out.triangles.iter_mut().for_each(|t| t.swap(1, 2));
+    assert!(!is_closed_solid(&inside_out), "inward-facing faces are not a solid seen from outside");
+
+    let toml = r#"
+        [image]
+        width = 32
+        height = 32
+        background = [0, 0, 1]
+        [camera]
+        eye = [0, 0, 0]
+        target = [0, 0, -1]
+        fov = 60
+        [[lights]]
+        type = "ambient"
+        intensity = [1, 1, 1]
+        [materials.wall]
+        color = [1, 0, 0]
+        ka = 1
+        kd = 0
+        ks = 0
+        [[objects]]
+        shape = "box"
+        size = [4, 4, 4]
+        material = "wall"
+    "#;
+    let scene = parse_scene(toml, SceneFormat::Toml, Path::new("."), "inside", &[]).expect("scene parses");
+    let img = Renderer::new(&scene).expect("loads").render().0;
+    assert!(img.pixels.chunks(3).all(|p| p == [255, 0, 0]), "every pixel sees a wall of the box around the eye");
+}

@@ -3,6 +3,7 @@
 pub mod bezier;
 pub mod build;
 pub mod mesh;
+pub mod solid;
 pub mod normals;
 pub mod primitives;
 pub mod teapot;

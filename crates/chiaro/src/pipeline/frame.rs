@@ -25,6 +25,8 @@ pub struct Draw {
     /// Gouraud: the material of each vertex (empty: material 0 for all).
     pub vertex_materials: Vec<u32>,
     pub cull_backfaces: bool,
+    /// The mesh is a closed solid with outward faces (`geometry::solid`).
+    pub closed: bool,
 }
 
 impl Draw {
@@ -48,6 +50,7 @@ impl Draw {
             materials,
             vertex_materials,
             cull_backfaces: false,
+            closed: false,
         }
     }
 

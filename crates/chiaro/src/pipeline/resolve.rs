@@ -49,16 +49,28 @@ pub fn resolve_tile<const N: usize>(target: &Target, rect: &TileRect, buf: &mut 
 #[inline(always)]
 fn encode(values: &[f32], output: OutputEncoding, out: &mut [u8]) {
     match output {
-        OutputEncoding::Linear => {
-            for (o, &v) in out.iter_mut().zip(values) {
-                *o = (v * 255.0 + 0.5) as u8;
-            }
+        OutputEncoding::Linear => quantize(values, out, |v| v),
+        OutputEncoding::Srgb => quantize(values, out, srgb),
+    }
+}
+
+/// q = ⌊255·f(v) + ½⌋ for v in [0, 1], eight values at a time.
+#[inline(always)]
+fn quantize(values: &[f32], out: &mut [u8], f: impl Fn(f32) -> f32) {
+    const BLOCK: usize = 8;
+    let mut blocks = out.chunks_exact_mut(BLOCK).zip(values.chunks_exact(BLOCK));
+    for (o, v) in &mut blocks {
+        let mut q = [0i32; BLOCK];
+        for i in 0..BLOCK {
+            q[i] = (f(v[i]) * 255.0 + 0.5) as i32;
         }
-        OutputEncoding::Srgb => {
-            for (o, &v) in out.iter_mut().zip(values) {
-                *o = (srgb(v) * 255.0 + 0.5) as u8;
-            }
+        for i in 0..BLOCK {
+            o[i] = q[i].clamp(0, 255) as u8;
         }
+    }
+    let done = out.len() / BLOCK * BLOCK;
+    for (o, &v) in out[done..].iter_mut().zip(&values[done..]) {
+        *o = (f(v) * 255.0 + 0.5) as i32 as u8;
     }
 }
 
