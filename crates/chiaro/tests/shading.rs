@@ -95,6 +95,7 @@ fn sphere_error(img: &RgbImage) -> (f32, f32) {
 #[test]
 fn phong_sphere_matches_eq7_from_the_true_normal() {
     let (mean, max) = sphere_error(&render(SPHERE, &["render.shading=phong"]));
+    eprintln!("phong sphere vs eq. 7: mean error {:.3}/255, max {:.2}/255", mean * 255.0, max * 255.0);
     assert!(mean < 1.0 / 255.0, "mean error {:.3}/255 (max {:.1}/255)", mean * 255.0, max * 255.0);
     assert!(max < 6.0 / 255.0, "max error {:.1}/255", max * 255.0);
 }
@@ -109,6 +110,7 @@ fn on_a_coarse_sphere_the_error_orders_flat_gouraud_phong() {
         sphere_error(&render(SPHERE, &o)).0
     };
     let (flat, gouraud, phong) = (err("flat"), err("gouraud"), err("phong"));
+    eprintln!("coarse sphere mean errors (of 255): flat {:.2}, gouraud {:.2}, phong {:.2}", flat * 255.0, gouraud * 255.0, phong * 255.0);
     assert!(flat > gouraud && gouraud > phong, "mean errors: flat {flat}, gouraud {gouraud}, phong {phong}");
 }
 
