@@ -3,6 +3,9 @@
 //! vectorises these fixed-size loops; there are no intrinsics anywhere).
 //! `Vec3x8` is eight 3-vectors in structure-of-arrays form.
 
+// Index loops over the lanes are the form the compiler vectorises.
+#![allow(clippy::needless_range_loop)]
+
 use std::ops::{Add, AddAssign, Div, Mul, Neg, Sub};
 
 pub const LANES: usize = 8;

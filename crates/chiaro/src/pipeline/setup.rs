@@ -191,7 +191,7 @@ fn pixel_box(xy: &[(i64, i64); 3], vp: &Viewport) -> Option<[u32; 4]> {
     let y0 = (min_y - sy1 as i64 + SUBPIXEL - 1).div_euclid(SUBPIXEL).max(0);
     let x1 = (max_x - sx0 as i64).div_euclid(SUBPIXEL).min(vp.width as i64 - 1);
     let y1 = (max_y - sy0 as i64).div_euclid(SUBPIXEL).min(vp.height as i64 - 1);
-    (x0 <= x1 && y0 <= y1).then(|| [x0 as u32, y0 as u32, x1 as u32, y1 as u32])
+    (x0 <= x1 && y0 <= y1).then_some([x0 as u32, y0 as u32, x1 as u32, y1 as u32])
 }
 
 /// z = Σ λ_i z_i with λ_i = E_i / area: a plane in pixel coordinates, given
