@@ -599,3 +599,14 @@ fn shape_errors_found_while_building_name_the_file_and_object() {
     let profile = "[[objects]]\nshape = \"revolution\"\nprofile = [[0, 0], [0, 1]]\n";
     render_fails(&dir, "scene.toml", profile, &["scene.toml", "objects.0", "profile"]);
 }
+
+/// `fit` on a scene too large or too small for f32 framing says so, instead
+/// of a misleading camera error.
+#[test]
+fn fit_on_absurd_scales_is_a_clear_error() {
+    let dir = Scratch::new();
+    for scale in ["1e30", "1e-30"] {
+        let scene = format!("[camera]\nfit = true\n\n[[objects]]\nshape = \"sphere\"\nscale = {scale}\n");
+        render_fails(&dir, "scene.toml", &scene, &["camera.fit", "bounds"]);
+    }
+}

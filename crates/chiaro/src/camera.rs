@@ -61,6 +61,14 @@ impl Camera {
             }
         }
         let forward = (s.target - s.eye).normalize_or_zero();
+        if s.fit && bounds.is_some() && (!s.eye.is_finite() || forward == Vec3::ZERO) {
+            let b = bounds.unwrap_or(Bounds { min: Vec3::ZERO, max: Vec3::ZERO });
+            return Err(Error::invalid(format!(
+                "camera.fit: the objects' bounds {:?} .. {:?} are too large or too small to frame",
+                b.min.to_array(),
+                b.max.to_array()
+            )));
+        }
         if forward == Vec3::ZERO || forward.cross(s.up).length_squared() < 1e-12 {
             return Err(Error::invalid("camera: eye and target coincide or up is parallel to the view"));
         }
