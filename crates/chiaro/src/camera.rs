@@ -5,6 +5,7 @@
 //! Depth is reversed (near → 1, far → 0) so f32 depth keeps its precision far
 //! from the eye; the depth test keeps the greater value.
 
+use crate::lanes::Vec3x8;
 use crate::scene::{CameraSettings, Projection};
 use crate::{Error, Result};
 use glam::{Mat4, Vec3, Vec4};
@@ -87,6 +88,15 @@ impl Camera {
             view_from_world,
             clip_from_world: clip_from_view * view_from_world,
         })
+    }
+
+    /// `to_viewer` for eight points at once.
+    #[inline(always)]
+    pub fn to_viewer_lanes(&self, p_world: Vec3x8) -> Vec3x8 {
+        match self.projection {
+            Projection::Perspective => (Vec3x8::splat(self.eye) - p_world).normalize_or_zero(),
+            Projection::Orthographic => Vec3x8::splat(-self.forward),
+        }
     }
 
     /// Unit vector from `p_world` towards the viewer (constant for orthographic).

@@ -12,7 +12,6 @@ use super::resolve::resolve_tile;
 use super::samples::SUBPIXEL;
 use super::setup::{TriSetup, NOT_CLIPPED};
 use super::vertex::DrawVertices;
-use crate::camera::Camera;
 use crate::lanes::{F32x8, Vec3x8, LANES};
 use crate::lighting::{illuminate, illuminate_lanes};
 use crate::scene::Shading;
@@ -65,21 +64,12 @@ impl PhongBatch {
         }
         let frame = inputs.frame;
         let draw = &frame.draws[self.key.0 as usize];
-        let v = viewer_lanes(&frame.camera, self.p);
+        let v = frame.camera.to_viewer_lanes(self.p);
         let lit = illuminate_lanes(self.p, self.n, v, &draw.materials[self.key.1 as usize], &frame.lights);
         for i in 0..self.len {
             colors[self.slots[i]] = lit.lane(i);
         }
         self.len = 0;
-    }
-}
-
-/// v for eight points: towards the eye, or the constant orthographic one.
-#[inline]
-fn viewer_lanes(camera: &Camera, p: Vec3x8) -> Vec3x8 {
-    match camera.projection {
-        crate::scene::Projection::Perspective => (Vec3x8::splat(camera.eye) - p).normalize_or_zero(),
-        crate::scene::Projection::Orthographic => Vec3x8::splat(-camera.forward),
     }
 }
 
@@ -175,7 +165,7 @@ fn shade_span(inputs: &ShadeInputs, tri: &TriangleCache, start: (f32, f32)) -> V
     let n = blend(&tri.n).normalize_or_zero();
     let frame = inputs.frame;
     let material = &frame.draws[tri.key.0 as usize].materials[tri.key.1 as usize];
-    illuminate_lanes(p, n, viewer_lanes(&frame.camera, p), material, &frame.lights)
+    illuminate_lanes(p, n, frame.camera.to_viewer_lanes(p), material, &frame.lights)
 }
 
 /// What shading needs of the triangle it is on, gathered once per run of

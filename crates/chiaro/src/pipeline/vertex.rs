@@ -6,7 +6,8 @@
 use super::clip::ClipPlanes;
 use super::frame::{Draw, Frame};
 use super::setup::{project, ScreenVertex};
-use crate::lighting::illuminate;
+use crate::lanes::{Vec3x8, LANES};
+use crate::lighting::{illuminate, illuminate_lanes};
 use crate::scene::Shading;
 use glam::{Vec3, Vec4};
 use rayon::prelude::*;
@@ -107,12 +108,40 @@ fn light_vertices(frame: &Frame, draw: &Draw, out: &mut DrawVertices) {
         .enumerate()
         .for_each(|(c, (front, back))| {
             let base = c * VERTEX_CHUNK;
-            for i in 0..front.len() {
-                let (p, nrm) = (p_world[base + i], n_world[base + i]);
-                let v = frame.camera.to_viewer(p);
-                let material = &draw.materials[draw.material_of_vertex(base + i)];
-                front[i] = illuminate(p, nrm, v, material, &frame.lights);
-                back[i] = illuminate(p, -nrm, v, material, &frame.lights);
+            let mut i = 0;
+            // Eight vertices of one material at a time, in lanes; the rest one by one.
+            while i + LANES <= front.len() {
+                let material = draw.material_of_vertex(base + i);
+                if (1..LANES).all(|k| draw.material_of_vertex(base + i + k) == material) {
+                    let (mut p, mut nrm) = (Vec3x8::default(), Vec3x8::default());
+                    for k in 0..LANES {
+                        p.set_lane(k, p_world[base + i + k]);
+                        nrm.set_lane(k, n_world[base + i + k]);
+                    }
+                    let (m, v) = (&draw.materials[material], frame.camera.to_viewer_lanes(p));
+                    let lit_front = illuminate_lanes(p, nrm, v, m, &frame.lights);
+                    let lit_back = illuminate_lanes(p, Vec3x8::default() - nrm, v, m, &frame.lights);
+                    for k in 0..LANES {
+                        front[i + k] = lit_front.lane(k);
+                        back[i + k] = lit_back.lane(k);
+                    }
+                    i += LANES;
+                } else {
+                    light_one(frame, draw, base + i, (p_world, n_world), (&mut front[i], &mut back[i]));
+                    i += 1;
+                }
+            }
+            for j in i..front.len() {
+                light_one(frame, draw, base + j, (p_world, n_world), (&mut front[j], &mut back[j]));
             }
         });
+}
+
+/// Eq. 7 at vertex `v`, both sides.
+fn light_one(frame: &Frame, draw: &Draw, v: usize, (p_world, n_world): (&[Vec3], &[Vec3]), out: (&mut Vec3, &mut Vec3)) {
+    let (p, nrm) = (p_world[v], n_world[v]);
+    let to_viewer = frame.camera.to_viewer(p);
+    let material = &draw.materials[draw.material_of_vertex(v)];
+    *out.0 = illuminate(p, nrm, to_viewer, material, &frame.lights);
+    *out.1 = illuminate(p, -nrm, to_viewer, material, &frame.lights);
 }
