@@ -90,13 +90,17 @@ impl F32x8 {
     #[inline(always)]
     pub fn exp2(self) -> F32x8 {
         const ROUND: f32 = 12_582_912.0; // 1.5·2^23: adding it rounds to an integer.
+        const ROUND_BITS: i32 = 0x4b40_0000; // the bits of ROUND
         let mut out = [0.0f32; LANES];
         for i in 0..LANES {
-            let y = self.0[i].clamp(-126.0, 127.0);
-            let k = (y + ROUND) - ROUND;
+            let y = self.0[i].max(-126.0).min(127.0);
+            let rounded = y + ROUND;
+            let k = rounded - ROUND;
+            // The low mantissa bits of `rounded` hold k: no float-to-int conversion.
+            let k_int = (rounded.to_bits() as i32).wrapping_sub(ROUND_BITS);
             let f = (y - k) * std::f32::consts::LN_2;
             let p = 1.0 + f * (1.0 + f * (0.5 + f * (1.0 / 6.0 + f * (1.0 / 24.0 + f * (1.0 / 120.0 + f * (1.0 / 720.0))))));
-            out[i] = p * f32::from_bits(((k as i32 + 127) as u32) << 23);
+            out[i] = p * f32::from_bits(((k_int + 127) as u32) << 23);
         }
         F32x8(out)
     }

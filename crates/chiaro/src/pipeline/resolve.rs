@@ -4,6 +4,7 @@
 
 use super::frame::Target;
 use super::raster::{TileBuffers, TileRect, NO_TRIANGLE};
+use crate::lanes::{F32x8, LANES};
 use crate::scene::OutputEncoding;
 use glam::Vec3;
 
@@ -56,30 +57,20 @@ fn encode(values: &[f32], output: OutputEncoding, out: &mut [u8]) {
 
 /// q = ⌊255·f(v) + ½⌋ for v in [0, 1], eight values at a time.
 #[inline(always)]
-fn quantize(values: &[f32], out: &mut [u8], f: impl Fn(f32) -> f32) {
-    const BLOCK: usize = 8;
-    let mut blocks = out.chunks_exact_mut(BLOCK).zip(values.chunks_exact(BLOCK));
-    for (o, v) in &mut blocks {
-        let mut q = [0i32; BLOCK];
-        for i in 0..BLOCK {
-            q[i] = (f(v[i]) * 255.0 + 0.5) as i32;
+fn quantize(values: &[f32], out: &mut [u8], f: impl Fn(F32x8) -> F32x8) {
+    let mut block = F32x8::ZERO;
+    for (o, v) in out.chunks_mut(LANES).zip(values.chunks(LANES)) {
+        block.0[..v.len()].copy_from_slice(v);
+        let q = f(block) * F32x8::splat(255.0) + F32x8::splat(0.5);
+        for (byte, &level) in o.iter_mut().zip(&q.0) {
+            *byte = level.clamp(0.0, 255.0) as u8;
         }
-        for i in 0..BLOCK {
-            o[i] = q[i].clamp(0, 255) as u8;
-        }
-    }
-    let done = out.len() / BLOCK * BLOCK;
-    for (o, &v) in out[done..].iter_mut().zip(&values[done..]) {
-        *o = (f(v) * 255.0 + 0.5) as i32 as u8;
     }
 }
 
-/// The sRGB transfer curve: 12.92·c below 0.0031308, else 1.055·c^(1/2.4) − 0.055.
-#[inline]
-fn srgb(c: f32) -> f32 {
-    if c <= 0.003_130_8 {
-        12.92 * c
-    } else {
-        1.055 * c.powf(1.0 / 2.4) - 0.055
-    }
+/// The sRGB transfer curve: 12.92·c up to 0.0031308, else 1.055·c^(1/2.4) − 0.055.
+#[inline(always)]
+fn srgb(c: F32x8) -> F32x8 {
+    let curve = F32x8::splat(1.055) * c.powf(1.0 / 2.4) - F32x8::splat(0.055);
+    F32x8::select(c.gt(F32x8::splat(0.003_130_8)), curve, c * F32x8::splat(12.92))
 }
