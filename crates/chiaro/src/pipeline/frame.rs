@@ -3,7 +3,7 @@
 //! in the world, with their materials and shading algorithm).
 
 use crate::camera::Camera;
-use crate::geometry::TriMesh;
+use crate::geometry::{flips_winding, normal_matrix, TriMesh};
 use crate::lighting::{LightSet, ShadeMaterial};
 use crate::scene::{OutputEncoding, Shading};
 use glam::{Affine3A, Mat3, Vec3};
@@ -34,7 +34,6 @@ impl Draw {
     /// Gouraud lights vertices, so a vertex shared by triangles of different
     /// materials is split into one vertex per material.
     pub fn new(mesh: Arc<TriMesh>, world_from_object: Affine3A, shading: Shading, materials: Vec<ShadeMaterial>) -> Draw {
-        let linear = Mat3::from(world_from_object.matrix3);
         let (mesh, vertex_materials) = if shading == Shading::Gouraud && !mesh.triangle_materials.is_empty() {
             let (split, ids) = split_vertices_by_material(&mesh);
             (Arc::new(split), ids)
@@ -44,8 +43,8 @@ impl Draw {
         Draw {
             mesh,
             world_from_object,
-            normal_from_object: linear.inverse().transpose(),
-            flips_winding: linear.determinant() < 0.0,
+            normal_from_object: normal_matrix(&world_from_object),
+            flips_winding: flips_winding(&world_from_object),
             shading,
             materials,
             vertex_materials,
