@@ -40,11 +40,12 @@ impl Renderer {
                 "scene has {triangles} triangles, more than the limit of {MAX_SCENE_TRIANGLES}"
             )));
         }
-        let bounds = world_bounds(&draws);
+        let each: Vec<Option<Bounds>> = draws.par_iter().map(draw_bounds).collect();
+        let bounds = each.iter().flatten().copied().reduce(|a, b| Bounds { min: a.min.min(b.min), max: a.max.max(b.max) });
         let camera = Camera::new(&scene.camera, target.width as f32 / target.height as f32, bounds)?;
         let mut draws = draws;
-        for draw in &mut draws {
-            draw.cull_backfaces |= draw.closed && seen_from_outside(draw, &camera);
+        for (draw, b) in draws.iter_mut().zip(&each) {
+            draw.cull_backfaces |= draw.closed && b.is_some_and(|b| seen_from_outside(&b, &camera));
         }
         let frame = Frame { target, camera, lights: LightSet::new(&scene.lights), draws };
         Ok(Renderer { frame, bounds })
@@ -115,14 +116,6 @@ fn prepare_draw(scene: &Scene, index: usize, object: &Object) -> Result<Draw> {
     Ok(draw)
 }
 
-/// The box around every draw's world-space vertices.
-fn world_bounds(draws: &[Draw]) -> Option<Bounds> {
-    draws
-        .par_iter()
-        .filter_map(draw_bounds)
-        .reduce_with(|a, b| Bounds { min: a.min.min(b.min), max: a.max.max(b.max) })
-}
-
 /// The box around one draw's world-space vertices.
 fn draw_bounds(d: &Draw) -> Option<Bounds> {
     let first = d.world_from_object.transform_point3(*d.mesh.positions.first()?);
@@ -132,11 +125,10 @@ fn draw_bounds(d: &Draw) -> Option<Bounds> {
     }))
 }
 
-/// True when the whole draw lies beyond the near plane, so the eye is outside
-/// it and nothing of it is clipped open: a closed solid then shows only its
-/// front faces, and its back faces can be skipped without changing a pixel.
-fn seen_from_outside(draw: &Draw, camera: &Camera) -> bool {
-    draw_bounds(draw).is_some_and(|b| {
-        b.corners().iter().all(|&c| -camera.view_from_world.transform_point3(c).z > camera.near)
-    })
+/// True when the whole box `b` of a draw lies beyond the near plane, so the
+/// eye is outside it and nothing of it is clipped open: a closed solid then
+/// shows only its front faces, and its back faces can be skipped without
+/// changing a pixel.
+fn seen_from_outside(b: &Bounds, camera: &Camera) -> bool {
+    b.corners().iter().all(|&c| -camera.view_from_world.transform_point3(c).z > camera.near)
 }
