@@ -3,6 +3,18 @@
 //! UVs, and optional per-triangle material ids into the file's own materials.
 
 use glam::{Vec2, Vec3};
+use std::path::PathBuf;
+use std::sync::Arc;
+
+/// Where the pixels of a texture come from.
+#[derive(Clone, Debug, PartialEq)]
+pub enum TextureSource {
+    /// An image file (PNG, JPEG), resolved against the model file's folder.
+    File(PathBuf),
+    /// Encoded image bytes held by the model file itself (a glTF data URI or
+    /// GLB buffer view); `name` says which, in messages.
+    Embedded { name: String, bytes: Arc<[u8]> },
+}
 
 /// A material as a model file (MTL) describes it: colours per channel.
 #[derive(Clone, Debug, PartialEq)]

@@ -211,3 +211,57 @@ pub enum NormalMode {
     /// Face normals only: every triangle is its own smooth group.
     Flat,
 }
+
+/// How texture coordinates outside 0..1 are folded back.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TextureWrap {
+    Repeat,
+    Clamp,
+    Mirror,
+}
+
+/// How a texture is filtered between and across texels.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TextureFilter {
+    Nearest,
+    Bilinear,
+    /// Bilinear in the two nearest mipmap levels, blended.
+    Trilinear,
+}
+
+/// Texture coordinates made from positions, for meshes without UVs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum UvProjection {
+    /// The mesh's own UVs (primitives' parametric coordinates, OBJ, glTF).
+    Mesh,
+    /// x and y of the object's bounding box, looking down z.
+    Planar,
+    /// Each face projected along the axis its normal is closest to.
+    Box,
+    /// Angle about the object's y axis and height along it.
+    Cylindrical,
+    /// Longitude and latitude about the object's centre.
+    Spherical,
+}
+
+/// A pattern generated instead of read from an image.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PatternKind {
+    /// Squares of the two colours alternating in u and v.
+    Checker,
+    /// Lines of colour 1 on colour 0, along both u and v.
+    Grid,
+    /// Bands of the two colours alternating along u.
+    Stripes,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Pattern {
+    pub kind: PatternKind,
+    /// Repeats (pairs of squares, cells, pairs of bands) per unit of u and v.
+    pub scale: f32,
+    /// Linear RGB of the two colours.
+    pub colors: [Vec3; 2],
+    /// Grid: width of a line as a fraction of a cell.
+    pub line_width: f32,
+}
