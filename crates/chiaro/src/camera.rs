@@ -167,7 +167,7 @@ fn fit_to_bounds(s: &mut CameraSettings, aspect: f32, b: Bounds) {
 
 /// Reversed-depth perspective: d = −z_view; z_ndc = n(f − d) / (d(f − n)),
 /// so z_ndc(n) = 1 and z_ndc(f) = 0; w = d.
-fn perspective_reversed(fov_y: f32, aspect: f32, near: f32, far: f32) -> Mat4 {
+pub fn perspective_reversed(fov_y: f32, aspect: f32, near: f32, far: f32) -> Mat4 {
     let fy = 1.0 / (0.5 * fov_y).tan();
     let fx = fy / aspect;
     let a = near / (far - near);
@@ -181,7 +181,7 @@ fn perspective_reversed(fov_y: f32, aspect: f32, near: f32, far: f32) -> Mat4 {
 }
 
 /// Reversed-depth orthographic: z_ndc = (f − d) / (f − n), w = 1.
-fn orthographic_reversed(view_height: f32, aspect: f32, near: f32, far: f32) -> Mat4 {
+pub fn orthographic_reversed(view_height: f32, aspect: f32, near: f32, far: f32) -> Mat4 {
     let sy = 2.0 / view_height;
     let sx = sy / aspect;
     let a = 1.0 / (far - near);

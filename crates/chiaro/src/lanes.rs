@@ -164,6 +164,12 @@ impl Vec3x8 {
         self.x * o.x + self.y * o.y + self.z * o.z
     }
 
+    /// Lane-wise product, component by component.
+    #[inline(always)]
+    pub fn mul(self, o: Vec3x8) -> Vec3x8 {
+        Vec3x8 { x: self.x * o.x, y: self.y * o.y, z: self.z * o.z }
+    }
+
     #[inline(always)]
     pub fn scale(self, s: F32x8) -> Vec3x8 {
         Vec3x8 { x: self.x * s, y: self.y * s, z: self.z * s }

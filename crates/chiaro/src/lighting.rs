@@ -38,24 +38,48 @@ impl SourceLight {
 pub struct LightSet {
     pub ambient: Vec3,
     pub sources: Vec<SourceLight>,
+    /// Per source: its place among the shadow-casting sources, or None.
+    pub shadow_index: Vec<Option<usize>>,
+    /// How many sources cast shadows.
+    pub shadowed: usize,
 }
 
 impl LightSet {
     pub fn new(lights: &[Light]) -> LightSet {
         let mut set = LightSet::default();
         for light in lights {
-            match *light {
-                Light::Ambient { intensity } => set.ambient += intensity,
-                Light::Point { position, intensity, .. } => {
-                    set.sources.push(SourceLight::Point { position, intensity })
+            let (source, shadows) = match *light {
+                Light::Ambient { intensity } => {
+                    set.ambient += intensity;
+                    continue;
                 }
-                Light::Directional { direction, intensity, .. } => set.sources.push(SourceLight::Directional {
-                    to_light: -direction.normalize_or_zero(),
-                    intensity,
-                }),
-            }
+                Light::Point { position, intensity, shadows, .. } => (SourceLight::Point { position, intensity }, shadows),
+                Light::Directional { direction, intensity, shadows, .. } => {
+                    (SourceLight::Directional { to_light: -direction.normalize_or_zero(), intensity }, shadows)
+                }
+            };
+            set.sources.push(source);
+            set.shadow_index.push(shadows.then_some(set.shadowed));
+            set.shadowed += shadows as usize;
         }
         set
+    }
+}
+
+/// Eq. 7 split by what shading scales separately: `diffuse` is the part a
+/// texture's colour multiplies (the ambient and diffuse terms), `specular`
+/// the highlights, which keep the light's colour.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Terms {
+    pub diffuse: Vec3,
+    pub specular: Vec3,
+}
+
+impl Terms {
+    /// I = T·diffuse + specular, T the texel colour (1 without a texture).
+    #[inline]
+    pub fn combine(&self, albedo: Vec3) -> Vec3 {
+        albedo * self.diffuse + self.specular
     }
 }
 
@@ -74,6 +98,8 @@ pub struct ShadeMaterial {
     pub shininess: f32,
     pub specular: SpecularModel,
     pub weight: SpecularWeight,
+    /// K of eq. 12.
+    pub opacity: f32,
 }
 
 impl ShadeMaterial {
@@ -86,6 +112,7 @@ impl ShadeMaterial {
             shininess: m.shininess,
             specular: m.specular,
             weight: m.specular_weight,
+            opacity: m.opacity,
         }
     }
 
@@ -99,6 +126,7 @@ impl ShadeMaterial {
             shininess: m.shininess,
             specular: SpecularModel::Phong,
             weight: SpecularWeight::Constant,
+            opacity: m.opacity,
         }
     }
 
@@ -123,29 +151,58 @@ impl ShadeMaterial {
 pub fn illuminate(p: Vec3, n: Vec3, v: Vec3, m: &ShadeMaterial, lights: &LightSet) -> Vec3 {
     let mut intensity = lights.ambient * m.ambient;
     for light in &lights.sources {
-        let l = light.to_light(p);
-        let n_dot_l = n.dot(l);
-        if n_dot_l <= 0.0 {
-            continue;
-        }
-        let highlight = match m.specular {
-            SpecularModel::Phong => (2.0 * n_dot_l * n - l).dot(v),
-            // Blinn: n·h with h = (l + v)/|l + v|.
-            SpecularModel::Blinn => n.dot((l + v).normalize_or_zero()),
-        };
-        let specular = if highlight > 0.0 { highlight.powf(m.shininess) } else { 0.0 };
-        let w = m.specular_weight(n_dot_l);
-        intensity += light.intensity() * (m.diffuse * n_dot_l + w * specular * m.specular_color);
+        intensity += source_terms(light, p, n, v, m).combine(Vec3::ONE);
     }
     intensity
 }
 
+/// Eq. 7 in groups: `out[0]` holds Ia·Ka·C and every source that casts no
+/// shadow, `out[1 + j]` the j-th shadow-casting source — or, when
+/// `out.len() == 1`, everything is in `out[0]`.
+#[inline]
+pub fn illuminate_terms(p: Vec3, n: Vec3, v: Vec3, m: &ShadeMaterial, lights: &LightSet, out: &mut [Terms]) {
+    out.fill(Terms::default());
+    out[0].diffuse = lights.ambient * m.ambient;
+    for (light, shadow) in lights.sources.iter().zip(&lights.shadow_index) {
+        let group = if out.len() > 1 { shadow.map_or(0, |j| 1 + j) } else { 0 };
+        let t = source_terms(light, p, n, v, m);
+        out[group].diffuse += t.diffuse;
+        out[group].specular += t.specular;
+    }
+}
+
+/// One source's IL·Kd·C·max(0, n·l) and IL·W·S·max(0, r·v)^n.
+#[inline]
+fn source_terms(light: &SourceLight, p: Vec3, n: Vec3, v: Vec3, m: &ShadeMaterial) -> Terms {
+    let l = light.to_light(p);
+    let n_dot_l = n.dot(l);
+    if n_dot_l <= 0.0 {
+        return Terms::default();
+    }
+    let highlight = match m.specular {
+        SpecularModel::Phong => (2.0 * n_dot_l * n - l).dot(v),
+        // Blinn: n·h with h = (l + v)/|l + v|.
+        SpecularModel::Blinn => n.dot((l + v).normalize_or_zero()),
+    };
+    let specular = if highlight > 0.0 { highlight.powf(m.shininess) } else { 0.0 };
+    let w = m.specular_weight(n_dot_l);
+    Terms { diffuse: light.intensity() * m.diffuse * n_dot_l, specular: light.intensity() * (w * specular) * m.specular_color }
+}
+
 /// Eq. 7 for eight points at once, with one material: the same formula as
-/// `illuminate`, lane by lane.
+/// `illuminate`, lane by lane, with the texel colour T (`albedo`) in place
+/// of C's share and each shadow-casting source j scaled by its visibility
+/// `vis[j]` (all 1 when `vis` is empty):
+/// I = T·Ia·Ka + Σ_L vis_L·IL·[T·Kd·max(0, n·l) + W·S·max(0, r·v)^n].
 #[inline(always)]
-pub fn illuminate_lanes(p: Vec3x8, n: Vec3x8, v: Vec3x8, m: &ShadeMaterial, lights: &LightSet) -> Vec3x8 {
-    let mut intensity = Vec3x8::splat(lights.ambient * m.ambient);
-    for light in &lights.sources {
+pub fn illuminate_lanes(p: Vec3x8, n: Vec3x8, v: Vec3x8, m: &ShadeMaterial, lights: &LightSet, albedo: &Vec3x8, vis: &[F32x8]) -> Vec3x8 {
+    let ambient = lights.ambient * m.ambient;
+    let mut intensity = albedo.mul(Vec3x8::splat(ambient));
+    for (light, shadow) in lights.sources.iter().zip(&lights.shadow_index) {
+        let seen = match shadow {
+            Some(j) if !vis.is_empty() => vis[*j],
+            _ => F32x8::ONE,
+        };
         let l = match *light {
             SourceLight::Point { position, .. } => (Vec3x8::splat(position) - p).normalize_or_zero(),
             SourceLight::Directional { to_light, .. } => Vec3x8::splat(to_light),
@@ -165,12 +222,12 @@ pub fn illuminate_lanes(p: Vec3x8, n: Vec3x8, v: Vec3x8, m: &ShadeMaterial, ligh
                 F32x8::splat(m.ks) + F32x8::splat(1.0 - m.ks) * c2 * c2 * c
             }
         };
-        let diffuse = n_dot_l.max(F32x8::ZERO);
+        let diffuse = n_dot_l.max(F32x8::ZERO) * seen;
         let il = light.intensity();
-        let spec = weight * specular;
-        intensity.x += F32x8::splat(il.x) * (F32x8::splat(m.diffuse.x) * diffuse + spec * F32x8::splat(m.specular_color.x));
-        intensity.y += F32x8::splat(il.y) * (F32x8::splat(m.diffuse.y) * diffuse + spec * F32x8::splat(m.specular_color.y));
-        intensity.z += F32x8::splat(il.z) * (F32x8::splat(m.diffuse.z) * diffuse + spec * F32x8::splat(m.specular_color.z));
+        let spec = weight * specular * seen;
+        intensity.x += F32x8::splat(il.x) * (albedo.x * F32x8::splat(m.diffuse.x) * diffuse + spec * F32x8::splat(m.specular_color.x));
+        intensity.y += F32x8::splat(il.y) * (albedo.y * F32x8::splat(m.diffuse.y) * diffuse + spec * F32x8::splat(m.specular_color.y));
+        intensity.z += F32x8::splat(il.z) * (albedo.z * F32x8::splat(m.diffuse.z) * diffuse + spec * F32x8::splat(m.specular_color.z));
     }
     intensity
 }

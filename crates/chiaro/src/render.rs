@@ -6,11 +6,12 @@ use crate::camera::{Bounds, Camera};
 use crate::geometry::solid::is_closed_solid;
 use crate::geometry::{build_shape, object_transform, TriMesh};
 use crate::lighting::{LightSet, ShadeMaterial};
-use crate::pipeline::frame::{Draw, Frame, Target};
+use crate::pipeline::frame::{Draw, Frame, Layer, Target};
+use crate::shadow::Shadows;
 use crate::pipeline::samples::SUPPORTED_SAMPLES;
 use crate::pipeline::{render_frame, FrameStats, RgbImage};
 use crate::scene::limits::{MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE_PX as MAX_IMAGE_EDGE};
-use crate::scene::{Material, Object, Scene};
+use crate::scene::{Material, Object, Scene, Transparency};
 use crate::{Error, Result};
 use rayon::prelude::*;
 use std::sync::Arc;
@@ -45,9 +46,12 @@ impl Renderer {
         let camera = Camera::new(&scene.camera, target.width as f32 / target.height as f32, bounds)?;
         let mut draws = draws;
         for (draw, b) in draws.iter_mut().zip(&each) {
-            draw.cull_backfaces |= draw.closed && b.is_some_and(|b| seen_from_outside(&b, &camera));
+            let opaque = draw.layers.iter().all(|&l| l == Layer::Opaque);
+            draw.cull_backfaces |= opaque && draw.closed && b.is_some_and(|b| seen_from_outside(&b, &camera));
         }
-        let frame = Frame { target, camera, lights: LightSet::new(&scene.lights), draws };
+        let lights = LightSet::new(&scene.lights);
+        let shadows = Shadows::build(&scene.shadows, &lights, &draws, &each, &camera, bounds);
+        let frame = Frame { target, camera, lights, draws, shadows };
         Ok(Renderer { frame, bounds })
     }
 
@@ -85,7 +89,14 @@ fn target_of(scene: &Scene) -> Result<Target> {
     if !SUPPORTED_SAMPLES.contains(&im.samples) {
         return Err(Error::invalid(format!("samples = {} is not one of {SUPPORTED_SAMPLES:?}", im.samples)));
     }
-    Ok(Target { width: im.width, height: im.height, samples: im.samples, background: im.background, output: im.output })
+    Ok(Target {
+        width: im.width,
+        height: im.height,
+        samples: im.samples,
+        background: im.background,
+        output: im.output,
+        transparency: scene.render.transparency,
+    })
 }
 
 /// Builds object `index`'s mesh and places it with its materials.
@@ -110,10 +121,27 @@ fn prepare_draw(scene: &Scene, index: usize, object: &Object) -> Result<Draw> {
     let world_from_object = object_transform(object.position, object.rotation_deg, object.scale);
     let shading = object.shading.unwrap_or(scene.render.shading);
     let closed = is_closed_solid(&mesh);
+    let r = &scene.render;
+    let view_opacity: Vec<f32> =
+        materials.iter().map(|m| if r.xray { m.opacity.min(r.xray_opacity) } else { m.opacity }).collect();
+    let layers = view_opacity.iter().map(|&k| layer_of(k, r.transparency)).collect();
     let mut draw = Draw::new(Arc::new(mesh), world_from_object, shading, materials);
-    draw.cull_backfaces = scene.render.cull_backfaces;
+    draw.cull_backfaces = r.cull_backfaces;
     draw.closed = closed;
+    draw.view_opacity = view_opacity;
+    draw.layers = layers;
+    draw.casts_shadows = object.casts_shadows;
+    draw.receives_shadows = object.receives_shadows;
     Ok(draw)
+}
+
+/// Opaque surfaces hide what is behind; others are composited (sorted) or stippled (screen door).
+fn layer_of(opacity: f32, mode: Transparency) -> Layer {
+    match (opacity < 1.0, mode) {
+        (false, _) => Layer::Opaque,
+        (true, Transparency::Sorted) => Layer::Transparent,
+        (true, Transparency::ScreenDoor) => Layer::Tested,
+    }
 }
 
 /// The box around one draw's world-space vertices.

@@ -75,26 +75,35 @@ fn expected_full_scene(base: &Path) -> Scene {
             far: Some(50.0),
             fit: true,
         },
-        render: RenderSettings { shading: Shading::Gouraud, cull_backfaces: true },
+        render: RenderSettings {
+            shading: Shading::Gouraud,
+            cull_backfaces: true,
+            transparency: Transparency::ScreenDoor,
+            xray: true,
+            xray_opacity: 0.5,
+        },
+        shadows: ShadowSettings { method: ShadowMethod::Ray, resolution: 1024, softness: 2.0, samples: 8 },
         lights: vec![
             Light::Ambient { intensity: Vec3::splat(0.1) },
             Light::Point {
                 position: Vec3::new(5.0, 8.0, 5.0),
                 intensity: Vec3::new(0.9, 0.8, 0.7),
                 shadows: true,
+                radius: 0.25,
             },
             Light::Directional {
                 direction: Vec3::new(-1.0, -2.0, -1.0),
                 intensity: Vec3::splat(0.5),
                 shadows: true,
+                angle_deg: 1.5,
             },
         ],
-        materials: expected_full_materials(),
+        materials: expected_full_materials(base),
         objects: expected_full_objects(base),
     }
 }
 
-fn expected_full_materials() -> std::collections::BTreeMap<String, Material> {
+fn expected_full_materials(base: &Path) -> std::collections::BTreeMap<String, Material> {
     let red_plastic = Material {
         color: Vec3::new(0.8, 0.1, 0.1),
         ka: 0.1,
@@ -104,8 +113,33 @@ fn expected_full_materials() -> std::collections::BTreeMap<String, Material> {
         specular_color: Vec3::new(0.9, 0.9, 1.0),
         specular: SpecularModel::Blinn,
         specular_weight: SpecularWeight::Fresnel,
+        opacity: 0.5,
+        texture: Some(TextureSpec::Pattern(Pattern {
+            kind: PatternKind::Grid,
+            scale: 4.0,
+            colors: [Vec3::ONE, Vec3::new(0.0, 0.0, 0.5)],
+            line_width: 0.1,
+        })),
+        mapping: TextureMapping {
+            projection: UvProjection::Cylindrical,
+            scale: Vec2::new(2.0, 3.0),
+            offset: Vec2::new(0.5, 0.25),
+            rotation_deg: 45.0,
+            wrap: TextureWrap::Mirror,
+            filter: TextureFilter::Bilinear,
+            anisotropy: 4,
+        },
+        alpha_cutoff: Some(0.5),
+        bump: Some(base.join("textures/height.png")),
+        bump_strength: 2.0,
+        normal_map: Some(base.join("textures/normals.png")),
     };
-    let matte = Material { color: Vec3::splat(0.5), ks: 0.0, ..Material::DEFAULT };
+    let matte = Material {
+        color: Vec3::splat(0.5),
+        ks: 0.0,
+        texture: Some(TextureSpec::File(base.join("textures/wood.png"))),
+        ..Material::DEFAULT
+    };
     [("red_plastic".to_string(), red_plastic), ("matte".to_string(), matte)].into()
 }
 
@@ -119,6 +153,8 @@ fn expected_full_objects(base: &Path) -> Vec<Object> {
         scale: Vec3::ONE,
         normals: NormalMode::Average,
         crease_angle_deg: None,
+        casts_shadows: true,
+        receives_shadows: true,
     };
     let profile =
         vec![Vec2::new(0.0, 0.0), Vec2::new(1.0, 0.0), Vec2::new(1.0, 1.0), Vec2::new(0.0, 2.0)];
@@ -131,6 +167,8 @@ fn expected_full_objects(base: &Path) -> Vec<Object> {
             scale: Vec3::splat(2.0),
             normals: NormalMode::Exact,
             crease_angle_deg: Some(30.0),
+            casts_shadows: false,
+            receives_shadows: false,
             ..placed(Shape::Sphere { radius: 0.5, segments: 24 })
         },
         Object {
@@ -228,12 +266,12 @@ fn light_and_material_defaults() {
     let point = light("type = \"point\"\nposition = [1, 2, 3]");
     assert_eq!(
         point,
-        Light::Point { position: Vec3::new(1.0, 2.0, 3.0), intensity: Vec3::ONE, shadows: false }
+        Light::Point { position: Vec3::new(1.0, 2.0, 3.0), intensity: Vec3::ONE, shadows: false, radius: 0.0 }
     );
     let sun = light("type = \"directional\"\ndirection = [0, -1, 0]");
     assert_eq!(
         sun,
-        Light::Directional { direction: -Vec3::Y, intensity: Vec3::ONE, shadows: false }
+        Light::Directional { direction: -Vec3::Y, intensity: Vec3::ONE, shadows: false, angle_deg: 0.0 }
     );
     let material = &parse("[materials.plain]").materials["plain"];
     assert_eq!(*material, Material::DEFAULT);

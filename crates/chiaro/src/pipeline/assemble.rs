@@ -31,19 +31,22 @@ pub struct ChunkRange {
     pub end: u32,
 }
 
-/// Culls, clips, sets up and bins the triangles of `range`.
+/// Culls, clips, sets up and bins the triangles of `range`; `layer(t)` is
+/// the `frame::Layer` of triangle t.
 pub fn assemble_chunk(
     range: ChunkRange,
     triangles: &[[u32; 3]],
     verts: &DrawVertices,
     vp: &Viewport,
     grid: &TileGrid,
+    layer: impl Fn(usize) -> u8,
 ) -> SetupChunk {
     let planes = ClipPlanes::for_viewport(vp.width, vp.height);
     let mut chunk = SetupChunk::default();
     for t in range.first..range.end {
         let [i0, i1, i2] = triangles[t as usize].map(|i| i as usize);
         let codes = [verts.outcode[i0], verts.outcode[i1], verts.outcode[i2]];
+        let first_piece = chunk.tris.len();
         // All three vertices beyond one plane: nothing of it can be seen.
         if codes[0] & codes[1] & codes[2] & !NEEDS_CLIP != 0 {
             continue;
@@ -54,6 +57,10 @@ pub fn assemble_chunk(
         } else {
             let clip = [verts.clip[i0], verts.clip[i1], verts.clip[i2]];
             assemble_clipped(&clip, &planes, vp, range.draw, t, &mut chunk);
+        }
+        let l = layer(t as usize);
+        for piece in &mut chunk.tris[first_piece..] {
+            piece.layer = l;
         }
     }
     chunk.bins = bin_triangles(&chunk.tris, grid);

@@ -5,7 +5,8 @@
 use crate::camera::Camera;
 use crate::geometry::{flips_winding, normal_matrix, TriMesh};
 use crate::lighting::{LightSet, ShadeMaterial};
-use crate::scene::{OutputEncoding, Shading};
+use crate::shadow::Shadows;
+use crate::scene::{OutputEncoding, Shading, Transparency};
 use glam::{Affine3A, Mat3, Vec3};
 use std::sync::Arc;
 
@@ -27,6 +28,24 @@ pub struct Draw {
     pub cull_backfaces: bool,
     /// The mesh is a closed solid with outward faces (`geometry::solid`).
     pub closed: bool,
+    /// How each material's triangles take part in visibility (by material id).
+    pub layers: Vec<Layer>,
+    /// The opacity K each material is drawn with (its own, or the x-ray one).
+    pub view_opacity: Vec<f32>,
+    pub casts_shadows: bool,
+    pub receives_shadows: bool,
+}
+
+/// How a triangle takes part in visibility.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(u8)]
+pub enum Layer {
+    /// Hides what is behind it.
+    Opaque = 0,
+    /// Opaque where a per-sample test passes (alpha cut-out, screen-door stipple).
+    Tested = 1,
+    /// Composited over what is behind it in depth order (eq. 12).
+    Transparent = 2,
 }
 
 impl Draw {
@@ -50,7 +69,23 @@ impl Draw {
             vertex_materials,
             cull_backfaces: false,
             closed: false,
+            layers: Vec::new(),
+            view_opacity: Vec::new(),
+            casts_shadows: true,
+            receives_shadows: true,
         }
+    }
+
+    /// Some material of the draw has a texture.
+    #[inline]
+    pub fn textured(&self) -> bool {
+        false
+    }
+
+    /// The layer of triangle `t` (opaque when none is set).
+    #[inline]
+    pub fn layer_of_triangle(&self, t: usize) -> Layer {
+        self.layers.get(self.material_of_triangle(t)).copied().unwrap_or(Layer::Opaque)
     }
 
     #[inline]
@@ -72,15 +107,16 @@ pub struct Target {
     pub samples: u32,
     pub background: Vec3,
     pub output: OutputEncoding,
+    pub transparency: Transparency,
 }
 
 /// Everything one render reads.
-#[derive(Clone, Debug)]
 pub struct Frame {
     pub target: Target,
     pub camera: Camera,
     pub lights: LightSet,
     pub draws: Vec<Draw>,
+    pub shadows: Shadows,
 }
 
 /// A copy of `mesh` in which every vertex belongs to triangles of one

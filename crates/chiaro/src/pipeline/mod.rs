@@ -3,8 +3,10 @@
 //! frame (prepared draws, camera, lights)
 //!   → vertex (transform; Gouraud lighting)
 //!   → assemble (cull, clip against near plane and guard band, setup, bin)
-//!   → per tile, in parallel: raster (coverage, depth → triangle ids)
-//!     → shade (eq. 7 once per visible triangle and pixel) → resolve (AA, encoding)
+//!   → per tile, in parallel: raster (coverage, depth → triangle ids; opaque,
+//!     then tested, then transparent fragments) → shade (eq. 7 once per
+//!     visible triangle and pixel) → composite (transparent fragments in
+//!     depth order) → resolve (AA, encoding)
 //!   → image
 //!
 //! Every stage runs over fixed-size work items in a fixed order, so the
@@ -13,6 +15,8 @@
 pub mod assemble;
 pub mod bin;
 pub mod clip;
+pub mod composite;
+pub mod depth;
 pub mod frame;
 pub mod raster;
 pub mod resolve;
@@ -24,7 +28,10 @@ pub mod vertex;
 use assemble::{assemble_chunk, ChunkRange, SetupChunk, TRI_CHUNK};
 use bin::{TileGrid, TILE};
 use frame::Frame;
-use raster::{rasterize_triangle, TileBuffers, TileRect};
+use composite::composite_tile;
+use raster::{collect_fragments, rasterize_tested, rasterize_triangle, TileBuffers, TileRect};
+use resolve::resolve_tile;
+use samples::screen_door;
 use rayon::prelude::*;
 use samples::SamplePattern;
 use setup::Viewport;
@@ -103,7 +110,7 @@ fn assemble_frame(frame: &Frame, verts: &[DrawVertices], pattern: &SamplePattern
         .map(|r| {
             let draw = &frame.draws[r.draw as usize];
             let vp = Viewport { cull_backfaces: draw.cull_backfaces, flips_winding: draw.flips_winding, ..base };
-            assemble_chunk(*r, &draw.mesh.triangles, &verts[r.draw as usize], &vp, grid)
+            assemble_chunk(*r, &draw.mesh.triangles, &verts[r.draw as usize], &vp, grid, |t| draw.layer_of_triangle(t) as u8)
         })
         .collect()
 }
@@ -123,15 +130,38 @@ fn render_tile<const N: usize>(
     let rect = TileRect { x0, y0, x1, y1, pitch: TILE };
     let start = Instant::now();
     buf.clear();
+    // Opaque triangles first, in order; the others are kept for after them.
     for (c, chunk) in inputs.chunks.iter().enumerate() {
         for &i in chunk.bins.tile(t) {
             let tri = &chunk.tris[i as usize];
-            rasterize_triangle::<N>(tri, triangle_id(c, i as usize), &rect, offsets, buf);
+            let id = triangle_id(c, i as usize);
+            match tri.layer {
+                0 => rasterize_triangle::<N>(tri, id, &rect, offsets, buf),
+                1 => buf.tested.push(id),
+                _ => buf.transparent.push(id),
+            }
         }
     }
+    let tested = std::mem::take(&mut buf.tested);
+    for &id in &tested {
+        let tri = inputs.setup(id);
+        let k = inputs.frame.draws[tri.draw as usize].view_opacity[inputs.frame.draws[tri.draw as usize].material_of_triangle(tri.tri as usize)];
+        rasterize_tested::<N>(tri, id, &rect, offsets, buf, |slot| {
+            let pixel = (slot / N) as u32;
+            screen_door(x0 + pixel % rect.pitch, y0 + pixel / rect.pitch, slot % N, tri.draw) < k
+        });
+    }
+    buf.tested = tested;
+    let transparent = std::mem::take(&mut buf.transparent);
+    for &id in &transparent {
+        collect_fragments::<N>(inputs.setup(id), id, &rect, offsets, buf);
+    }
+    buf.transparent = transparent;
     let rastered = Instant::now();
+    shade_tile::<N>(inputs, &rect, offsets, buf);
+    composite_tile::<N>(inputs, &rect, offsets, buf);
     let mut out = vec![0u8; ((x1 - x0) * (y1 - y0) * 3) as usize];
-    shade_tile::<N>(inputs, &rect, offsets, buf, &mut out);
+    resolve_tile::<N>(&inputs.frame.target, &rect, buf, &mut out);
     (out, rastered - start, rastered.elapsed())
 }
 

@@ -3,7 +3,7 @@
 //! averaged in linear light, then encoded linearly or with the sRGB curve.
 
 use super::frame::Target;
-use super::raster::{TileBuffers, TileRect, NO_TRIANGLE};
+use super::raster::{TileBuffers, TileRect, COMPOSITED, NO_TRIANGLE};
 use crate::lanes::{F32x8, LANES};
 use crate::scene::OutputEncoding;
 use glam::Vec3;
@@ -16,7 +16,7 @@ pub fn clamp_sample(c: Vec3) -> Vec3 {
 
 /// Resolves the tile into `out` (RGB8, rect-sized rows). In a pixel, a
 /// sample takes the colour of the first sample its triangle covers (only
-/// that one was shaded), or the background.
+/// that one was shaded), its own when it was composited, or the background.
 #[inline(always)]
 pub fn resolve_tile<const N: usize>(target: &Target, rect: &TileRect, buf: &mut TileBuffers, out: &mut [u8]) {
     let background = clamp_sample(target.background);
@@ -32,7 +32,7 @@ pub fn resolve_tile<const N: usize>(target: &Target, rect: &TileRect, buf: &mut 
             for s in 0..N {
                 sum += if ids[s] == NO_TRIANGLE {
                     background
-                } else if N == 1 {
+                } else if N == 1 || ids[s] == COMPOSITED {
                     clamp_sample(buf.colors[base])
                 } else {
                     let first = ids.iter().position(|&i| i == ids[s]).unwrap_or(s);

@@ -57,3 +57,26 @@ impl SamplePattern {
         )
     }
 }
+
+/// Bayer's 8 × 8 ordered-dither matrix: every value 0..64 once.
+const BAYER_8: [[u8; 8]; 8] = [
+    [0, 32, 8, 40, 2, 34, 10, 42],
+    [48, 16, 56, 24, 50, 18, 58, 26],
+    [12, 44, 4, 36, 14, 46, 6, 38],
+    [60, 28, 52, 20, 62, 30, 54, 22],
+    [3, 35, 11, 43, 1, 33, 9, 41],
+    [51, 19, 59, 27, 49, 17, 57, 25],
+    [15, 47, 7, 39, 13, 45, 5, 37],
+    [63, 31, 55, 23, 61, 29, 53, 21],
+];
+
+/// The screen-door threshold of sample `s` of pixel (x, y) for draw `d`,
+/// in (0, 1): (B[(y + b) mod 8][(x + a) mod 8] + ½) / 64, with the shift
+/// (a, b) chosen per sample and draw, so that every 8 × 8 block holds each
+/// threshold once per sample, and two surfaces' masks do not coincide.
+#[inline(always)]
+pub fn screen_door(x: u32, y: u32, s: usize, d: u32) -> f32 {
+    let shift = (s as u32).wrapping_mul(0x9e37_79b9) ^ d.wrapping_mul(0x85eb_ca6b);
+    let (a, b) = (shift >> 24, shift >> 16);
+    (BAYER_8[((y + b) & 7) as usize][((x + a) & 7) as usize] as f32 + 0.5) / 64.0
+}

@@ -52,6 +52,8 @@ pub struct TriSetup {
     pub clipped: u32,
     pub draw: u32,
     pub tri: u32,
+    /// The triangle's `frame::Layer`, as u8.
+    pub layer: u8,
 }
 
 /// What setup needs to know about the target.
@@ -146,6 +148,7 @@ pub fn setup_triangle(v: &[ScreenVertex; 3], vp: &Viewport, draw: u32, tri: u32,
         clipped,
         draw,
         tri,
+        layer: 0,
     })
 }
 

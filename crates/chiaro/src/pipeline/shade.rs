@@ -1,20 +1,23 @@
-//! Shading of one tile: consumes the visibility buffer, the set-up triangles
-//! and the vertex-stage output; produces the tile's RGB8 pixels. Each visible
-//! triangle is shaded once per pixel (samples of a pixel that the same
-//! triangle covers share the result), so cost follows pixels × lights, not
-//! overdraw. Phong samples are lit eight at a time (lane types); flat
-//! triangles once per run of samples; Gouraud interpolates vertex results.
+//! Shading of one tile: consumes the visibility buffer (and the tile's
+//! transparent fragments), the set-up triangles and the vertex-stage
+//! output; produces each visible sample's intensity. Each visible triangle
+//! is shaded once per pixel (samples of a pixel that the same triangle
+//! covers share the result), so cost follows pixels × lights, not overdraw.
+//! Phong samples are lit eight at a time (lane types); flat triangles are
+//! lit once and Gouraud vertices in the vertex stage, with each
+//! shadow-casting light kept apart so that its visibility, found per sample,
+//! can scale it.
 
 use super::assemble::SetupChunk;
 use super::frame::{Draw, Frame};
 use super::raster::{TileBuffers, TileRect, NO_TRIANGLE};
-use super::resolve::resolve_tile;
 use super::samples::SUBPIXEL;
 use super::setup::{TriSetup, NOT_CLIPPED};
 use super::vertex::DrawVertices;
 use crate::lanes::{F32x8, Vec3x8, LANES};
-use crate::lighting::{illuminate, illuminate_lanes};
+use crate::lighting::{illuminate_lanes, illuminate_terms, Terms};
 use crate::scene::Shading;
+use crate::shadow::ShadowPoint;
 use glam::Vec3;
 
 /// Where to find a triangle id's setup: chunk (high 16 bits), index (low 16).
@@ -30,61 +33,107 @@ pub struct ShadeInputs<'a> {
     pub verts: &'a [DrawVertices],
 }
 
+impl ShadeInputs<'_> {
+    #[inline]
+    pub fn setup(&self, id: u32) -> &TriSetup {
+        &self.chunks[(id >> 16) as usize].tris[(id & 0xffff) as usize]
+    }
+}
+
+/// A sample position in 1/SUBPIXEL pixel from the tile origin.
+pub type SamplePos = (f32, f32);
+
+/// Position of sample `s` of the pixel (x, y) of `rect`.
+#[inline(always)]
+pub fn sample_pos(rect: &TileRect, x: u32, y: u32, offset: (i32, i32)) -> SamplePos {
+    (((x - rect.x0) as i64 * SUBPIXEL + offset.0 as i64) as f32, ((y - rect.y0) as i64 * SUBPIXEL + offset.1 as i64) as f32)
+}
+
 /// Up to eight Phong samples of one draw and material, waiting to be lit.
-struct PhongBatch {
+pub struct PhongBatch {
     key: (u32, u32),
     len: usize,
     slots: [usize; LANES],
     p: Vec3x8,
     n: Vec3x8,
+    ng: Vec3x8,
+    albedo: Vec3x8,
+    /// Visibility of each shadow-casting light, per lane (reused).
+    vis: Vec<F32x8>,
 }
 
 impl PhongBatch {
-    fn new() -> PhongBatch {
-        PhongBatch { key: (u32::MAX, 0), len: 0, slots: [0; LANES], p: Vec3x8::default(), n: Vec3x8::default() }
+    pub fn new() -> PhongBatch {
+        PhongBatch {
+            key: (u32::MAX, 0),
+            len: 0,
+            slots: [0; LANES],
+            p: Vec3x8::default(),
+            n: Vec3x8::default(),
+            ng: Vec3x8::default(),
+            albedo: Vec3x8::default(),
+            vis: Vec::new(),
+        }
     }
 
     #[inline(always)]
-    fn push(&mut self, slot: usize, p: Vec3, n: Vec3) {
+    fn push(&mut self, slot: usize, p: Vec3, n: Vec3, ng: Vec3, albedo: Vec3) {
         self.p.set_lane(self.len, p);
         self.n.set_lane(self.len, n);
+        self.ng.set_lane(self.len, ng);
+        self.albedo.set_lane(self.len, albedo);
         self.slots[self.len] = slot;
         self.len += 1;
     }
 
-    /// Lights the waiting samples and stores their intensities.
+    /// Lights the waiting samples and stores their intensities in `out`.
     #[inline(always)]
-    fn flush(&mut self, inputs: &ShadeInputs, colors: &mut [Vec3]) {
+    pub fn flush(&mut self, inputs: &ShadeInputs, out: &mut [Vec3]) {
         if self.len == 0 {
             return;
         }
         for i in self.len..LANES {
             self.p.set_lane(i, self.p.lane(0));
             self.n.set_lane(i, self.n.lane(0));
+            self.ng.set_lane(i, self.ng.lane(0));
+            self.albedo.set_lane(i, self.albedo.lane(0));
         }
-        let frame = inputs.frame;
-        let draw = &frame.draws[self.key.0 as usize];
-        let v = frame.camera.to_viewer_lanes(self.p);
-        let lit = illuminate_lanes(self.p, self.n, v, &draw.materials[self.key.1 as usize], &frame.lights);
+        let lit = light_lanes(inputs, self.key, self.p, self.n, self.ng, &self.albedo, &mut self.vis);
         for i in 0..self.len {
-            colors[self.slots[i]] = lit.lane(i);
+            out[self.slots[i]] = lit.lane(i);
         }
         self.len = 0;
     }
 }
 
-/// Shades every visible sample of the tile into `buf.colors`, then resolves
-/// the pixels into `out` (RGB8, rect-sized rows).
+/// Eq. 7 for eight samples of draw and material `key`, with the visibility
+/// of every shadow-casting light found per lane when the draw receives shadows.
 #[inline(always)]
-pub fn shade_tile<const N: usize>(
-    inputs: &ShadeInputs,
-    rect: &TileRect,
-    offsets: &[(i32, i32); N],
-    buf: &mut TileBuffers,
-    out: &mut [u8],
-) {
-    let mut batch = PhongBatch::new();
-    let mut tri = TriangleCache::EMPTY;
+fn light_lanes(inputs: &ShadeInputs, key: (u32, u32), p: Vec3x8, n: Vec3x8, ng: Vec3x8, albedo: &Vec3x8, vis: &mut Vec<F32x8>) -> Vec3x8 {
+    let frame = inputs.frame;
+    let draw = &frame.draws[key.0 as usize];
+    let material = &draw.materials[key.1 as usize];
+    vis.clear();
+    if draw.receives_shadows && !frame.shadows.is_empty() {
+        for (source, shadow) in frame.lights.sources.iter().zip(&frame.lights.shadow_index) {
+            let Some(j) = *shadow else { continue };
+            let mut v = F32x8::ONE;
+            for k in 0..LANES {
+                v.0[k] = frame.shadows.visibility(j, source, &ShadowPoint { p: p.lane(k), ng: ng.lane(k) });
+            }
+            vis.push(v);
+        }
+    }
+    illuminate_lanes(p, n, frame.camera.to_viewer_lanes(p), material, &frame.lights, albedo, vis)
+}
+
+/// Shades every visible opaque sample of the tile into `buf.colors` (for
+/// the first sample of each triangle in a pixel).
+#[inline(always)]
+pub fn shade_tile<const N: usize>(inputs: &ShadeInputs, rect: &TileRect, offsets: &[(i32, i32); N], buf: &mut TileBuffers) {
+    let mut batch = std::mem::replace(&mut buf.batch, PhongBatch::new());
+    let mut tri = std::mem::replace(&mut buf.cache, TriangleCache::new());
+    tri.id = NO_TRIANGLE;
     let origin = (rect.x0 as i64 * SUBPIXEL, rect.y0 as i64 * SUBPIXEL);
     for y in rect.y0..rect.y1 {
         let row = ((y - rect.y0) * rect.pitch) as usize;
@@ -92,9 +141,7 @@ pub fn shade_tile<const N: usize>(
         while x < rect.x1 {
             let base = (row + (x - rect.x0) as usize) * N;
             if x + LANES as u32 <= rect.x1 && is_phong_span(inputs, &buf.ids[base..base + LANES * N], &mut tri, origin) {
-                let (ox, oy) = offsets[0];
-                let start = (((x - rect.x0) as i64 * SUBPIXEL + ox as i64) as f32, ((y - rect.y0) as i64 * SUBPIXEL + oy as i64) as f32);
-                let lit = shade_span(inputs, &tri, start);
+                let lit = shade_span(inputs, &tri, sample_pos(rect, x, y, offsets[0]), &mut batch.vis);
                 for k in 0..LANES {
                     buf.colors[base + k * N] = lit.lane(k);
                 }
@@ -107,34 +154,23 @@ pub fn shade_tile<const N: usize>(
                     continue;
                 }
                 if tri.id != id {
-                    tri = TriangleCache::new(inputs, id, origin);
+                    tri.load(inputs, id, origin);
                 }
-                let (ox, oy) = offsets[s];
-                let sample = (((x - rect.x0) as i64 * SUBPIXEL + ox as i64) as f32, ((y - rect.y0) as i64 * SUBPIXEL + oy as i64) as f32);
-                let slot = base + s;
-                match tri.shading {
-                    Shading::Flat => buf.colors[slot] = tri.flat,
-                    Shading::Gouraud => buf.colors[slot] = tri.interpolate(&tri.color, sample),
-                    Shading::Phong => {
-                        if batch.key != tri.key || batch.len == LANES {
-                            batch.flush(inputs, &mut buf.colors);
-                            batch.key = tri.key;
-                        }
-                        let b = tri.barycentrics(sample);
-                        let n = b.x * tri.n[0] + b.y * tri.n[1] + b.z * tri.n[2];
-                        batch.push(slot, b.x * tri.p[0] + b.y * tri.p[1] + b.z * tri.p[2], n.normalize_or_zero());
-                    }
+                let sample = sample_pos(rect, x, y, offsets[s]);
+                if let Some(c) = tri.shade(inputs, sample, base + s, &mut batch, &mut buf.colors) {
+                    buf.colors[base + s] = c;
                 }
             }
             x += 1;
         }
     }
     batch.flush(inputs, &mut buf.colors);
-    resolve_tile::<N>(&inputs.frame.target, rect, buf, out);
+    buf.batch = batch;
+    buf.cache = tri;
 }
 
 /// True when every sample of the next LANES pixels (`ids`) is on one Phong
-/// triangle; `tri` is then that triangle.
+/// triangle without textures; `tri` is then that triangle.
 #[inline(always)]
 fn is_phong_span(inputs: &ShadeInputs, ids: &[u32], tri: &mut TriangleCache, origin: (i64, i64)) -> bool {
     let id = ids[0];
@@ -142,16 +178,15 @@ fn is_phong_span(inputs: &ShadeInputs, ids: &[u32], tri: &mut TriangleCache, ori
         return false;
     }
     if tri.id != id {
-        *tri = TriangleCache::new(inputs, id, origin);
+        tri.load(inputs, id, origin);
     }
-    tri.shading == Shading::Phong
+    tri.shading == Shading::Phong && !tri.textured
 }
 
 /// Phong for LANES pixels side by side on one triangle, starting at sample
-/// position `start` (1/SUBPIXEL pixel from the tile origin): barycentrics,
-/// interpolation and eq. 7 all eight lanes at once.
+/// position `start`: barycentrics, interpolation and eq. 7 all eight lanes at once.
 #[inline(always)]
-fn shade_span(inputs: &ShadeInputs, tri: &TriangleCache, start: (f32, f32)) -> Vec3x8 {
+fn shade_span(inputs: &ShadeInputs, tri: &TriangleCache, start: SamplePos, vis: &mut Vec<F32x8>) -> Vec3x8 {
     let mut x = F32x8::splat(start.0);
     for k in 0..LANES {
         x.0[k] += (k as i64 * SUBPIXEL) as f32;
@@ -163,16 +198,15 @@ fn shade_span(inputs: &ShadeInputs, tri: &TriangleCache, start: (f32, f32)) -> V
     let blend = |a: &[Vec3; 3]| Vec3x8::splat(a[0]).scale(b0) + Vec3x8::splat(a[1]).scale(b1) + Vec3x8::splat(a[2]).scale(b2);
     let p = blend(&tri.p);
     let n = blend(&tri.n).normalize_or_zero();
-    let frame = inputs.frame;
-    let material = &frame.draws[tri.key.0 as usize].materials[tri.key.1 as usize];
-    illuminate_lanes(p, n, frame.camera.to_viewer_lanes(p), material, &frame.lights)
+    light_lanes(inputs, tri.key, p, n, Vec3x8::splat(tri.ng), &Vec3x8::splat(Vec3::ONE), vis)
 }
 
 /// What shading needs of the triangle it is on, gathered once per run of
 /// samples: the vertex attributes in setup order (clipping and reordering
 /// folded in) and q_i = E_i / w_i as planes over the tile's sample positions.
-struct TriangleCache {
-    id: u32,
+/// Reused from triangle to triangle, so its lists are allocated once.
+pub struct TriangleCache {
+    pub id: u32,
     shading: Shading,
     /// (draw, material): Phong samples batch by it.
     key: (u32, u32),
@@ -180,37 +214,57 @@ struct TriangleCache {
     /// pixel from the tile origin.
     q: [[f32; 3]; 3],
     p: [Vec3; 3],
-    /// Normals turned to the seen side.
+    /// Phong: normals turned to the seen side.
     n: [Vec3; 3],
-    /// Gouraud: vertex intensities of the seen side.
-    color: [Vec3; 3],
-    /// Flat: the triangle's one intensity.
-    flat: Vec3,
+    /// Unit geometric normal of the seen side.
+    ng: Vec3,
+    /// Eq. 7 in groups (`illuminate_terms`): 1, or 1 + the shadow-casting lights.
+    groups: usize,
+    /// Flat: the triangle's groups.
+    flat: Vec<Terms>,
+    /// Gouraud: the groups at each setup vertex, vertex-major.
+    gouraud: Vec<Terms>,
+    textured: bool,
+    /// K the triangle is drawn with.
+    pub opacity: f32,
 }
 
 impl TriangleCache {
-    const EMPTY: TriangleCache = TriangleCache {
-        id: NO_TRIANGLE,
-        shading: Shading::Flat,
-        key: (u32::MAX, 0),
-        q: [[0.0; 3]; 3],
-        p: [Vec3::ZERO; 3],
-        n: [Vec3::ZERO; 3],
-        color: [Vec3::ZERO; 3],
-        flat: Vec3::ZERO,
-    };
+    pub fn new() -> TriangleCache {
+        TriangleCache {
+            id: NO_TRIANGLE,
+            shading: Shading::Flat,
+            key: (u32::MAX, 0),
+            q: [[0.0; 3]; 3],
+            p: [Vec3::ZERO; 3],
+            n: [Vec3::ZERO; 3],
+            ng: Vec3::ZERO,
+            groups: 1,
+            flat: Vec::new(),
+            gouraud: Vec::new(),
+            textured: false,
+            opacity: 1.0,
+        }
+    }
 
-    fn new(inputs: &ShadeInputs, id: u32, origin: (i64, i64)) -> TriangleCache {
+    /// Gathers triangle `id`.
+    pub fn load(&mut self, inputs: &ShadeInputs, id: u32, origin: (i64, i64)) {
         let chunk = &inputs.chunks[(id >> 16) as usize];
         let tri = &chunk.tris[(id & 0xffff) as usize];
-        let draw = &inputs.frame.draws[tri.draw as usize];
+        let frame = inputs.frame;
+        let draw = &frame.draws[tri.draw as usize];
         let verts = &inputs.verts[tri.draw as usize];
         let corners = draw.mesh.triangles[tri.tri as usize].map(|i| i as usize);
         let material = draw.material_of_triangle(tri.tri as usize);
-        let mut cache = TriangleCache { id, shading: draw.shading, key: (tri.draw, material as u32), ..Self::EMPTY };
+        self.id = id;
+        self.shading = draw.shading;
+        self.key = (tri.draw, material as u32);
+        self.opacity = draw.view_opacity.get(material).copied().unwrap_or(1.0);
+        self.textured = false;
+        self.groups = groups_of(frame, draw);
         for i in 0..3 {
             let (e, w) = (&tri.edges[i], tri.inv_w[i] as f64);
-            cache.q[i] = [(e.a as f64 * w) as f32, (e.b as f64 * w) as f32, (e.at(origin.0, origin.1) as f64 * w) as f32];
+            self.q[i] = [(e.a as f64 * w) as f32, (e.b as f64 * w) as f32, (e.at(origin.0, origin.1) as f64 * w) as f32];
         }
         // Each setup vertex: an original vertex, or (clipped) a blend of the three.
         let clipped = (tri.clipped != NOT_CLIPPED).then(|| chunk.clipped[tri.clipped as usize]);
@@ -218,21 +272,44 @@ impl TriangleCache {
             None => tri.corner.map(|c| a[corners[c as usize]]),
             Some(rows) => rows.map(|r| r.x * a[corners[0]] + r.y * a[corners[1]] + r.z * a[corners[2]]),
         };
+        self.p = gather(&verts.p_world);
+        self.ng = seen_face_normal(draw, verts, tri, corners);
+        let side = if tri.back_facing { -1.0 } else { 1.0 };
         match draw.shading {
-            Shading::Flat => cache.flat = shade_flat(inputs.frame, draw, verts, tri, corners),
-            Shading::Gouraud => cache.color = gather(if tri.back_facing { &verts.color_back } else { &verts.color_front }),
-            Shading::Phong => {
-                let side = if tri.back_facing { -1.0 } else { 1.0 };
-                cache.p = gather(&verts.p_world);
-                cache.n = gather(&verts.n_world).map(|n| side * n);
+            Shading::Flat => {
+                let centroid = (self.p[0] + self.p[1] + self.p[2]) / 3.0;
+                let m = &draw.materials[material];
+                let v = frame.camera.to_viewer(centroid);
+                self.flat.resize(self.groups, Terms::default());
+                illuminate_terms(centroid, self.ng, v, m, &frame.lights, &mut self.flat);
             }
+            Shading::Gouraud => {
+                let terms = if tri.back_facing { &verts.terms_back } else { &verts.terms_front };
+                let g = verts.groups;
+                self.gouraud.clear();
+                for k in 0..3 {
+                    for j in 0..g {
+                        let at = |c: usize| terms[corners[c] * g + j];
+                        let t = match clipped {
+                            None => at(tri.corner[k] as usize),
+                            Some(rows) => {
+                                let r = rows[k];
+                                let (a, b, c) = (at(0), at(1), at(2));
+                                Terms { diffuse: r.x * a.diffuse + r.y * b.diffuse + r.z * c.diffuse, specular: r.x * a.specular + r.y * b.specular + r.z * c.specular }
+                            }
+                        };
+                        self.gouraud.push(t);
+                    }
+                }
+                self.groups = g;
+            }
+            Shading::Phong => self.n = gather(&verts.n_world).map(|n| side * n),
         }
-        cache
     }
 
     /// Perspective-correct barycentrics b_i = q_i / Σ_j q_j, q_i = λ_i / w_i.
     #[inline(always)]
-    fn barycentrics(&self, (x, y): (f32, f32)) -> Vec3 {
+    fn barycentrics(&self, (x, y): SamplePos) -> Vec3 {
         let q = Vec3::new(
             self.q[0][0] * x + self.q[0][1] * y + self.q[0][2],
             self.q[1][0] * x + self.q[1][1] * y + self.q[1][2],
@@ -241,21 +318,68 @@ impl TriangleCache {
         q / (q.x + q.y + q.z)
     }
 
+    /// The intensity at `sample`, or (Phong) None with the sample queued in
+    /// `batch`, to be written to `out[slot]` when the batch is lit.
     #[inline(always)]
-    fn interpolate(&self, a: &[Vec3; 3], sample: (f32, f32)) -> Vec3 {
+    pub fn shade(&self, inputs: &ShadeInputs, sample: SamplePos, slot: usize, batch: &mut PhongBatch, out: &mut [Vec3]) -> Option<Vec3> {
         let b = self.barycentrics(sample);
-        b.x * a[0] + b.y * a[1] + b.z * a[2]
+        let p = b.x * self.p[0] + b.y * self.p[1] + b.z * self.p[2];
+        let albedo = Vec3::ONE;
+        match self.shading {
+            Shading::Phong => {
+                if batch.key != self.key || batch.len == LANES {
+                    batch.flush(inputs, out);
+                    batch.key = self.key;
+                }
+                let n = (b.x * self.n[0] + b.y * self.n[1] + b.z * self.n[2]).normalize_or_zero();
+                batch.push(slot, p, n, self.ng, albedo);
+                None
+            }
+            Shading::Flat => Some(self.with_shadows(inputs, p, albedo, |j| self.flat[j])),
+            Shading::Gouraud => {
+                let g = self.groups;
+                let at = |j: usize| {
+                    let (t0, t1, t2) = (self.gouraud[j], self.gouraud[g + j], self.gouraud[2 * g + j]);
+                    Terms {
+                        diffuse: b.x * t0.diffuse + b.y * t1.diffuse + b.z * t2.diffuse,
+                        specular: b.x * t0.specular + b.y * t1.specular + b.z * t2.specular,
+                    }
+                };
+                Some(self.with_shadows(inputs, p, albedo, at))
+            }
+        }
+    }
+
+    /// I = group 0 + Σ_j vis_j · group (1 + j), each group T·diffuse + specular.
+    #[inline(always)]
+    fn with_shadows(&self, inputs: &ShadeInputs, p: Vec3, albedo: Vec3, group: impl Fn(usize) -> Terms) -> Vec3 {
+        let mut c = group(0).combine(albedo);
+        if self.groups > 1 {
+            let frame = inputs.frame;
+            for (source, shadow) in frame.lights.sources.iter().zip(&frame.lights.shadow_index) {
+                let Some(j) = *shadow else { continue };
+                let vis = frame.shadows.visibility(j, source, &ShadowPoint { p, ng: self.ng });
+                c += vis * group(1 + j).combine(albedo);
+            }
+        }
+        c
     }
 }
 
-/// Flat: eq. 7 once per triangle, at its centroid, with its face normal
-/// turned towards the side that is seen.
-fn shade_flat(frame: &Frame, draw: &Draw, verts: &DrawVertices, tri: &TriSetup, corners: [usize; 3]) -> Vec3 {
+/// How many groups eq. 7 is split into for `draw`: one per shadow-casting
+/// light besides the rest, when the draw receives shadows.
+pub fn groups_of(frame: &Frame, draw: &Draw) -> usize {
+    if draw.receives_shadows && !frame.shadows.is_empty() {
+        1 + frame.lights.shadowed
+    } else {
+        1
+    }
+}
+
+/// The unit face normal of the side of the triangle that is seen.
+fn seen_face_normal(draw: &Draw, verts: &DrawVertices, tri: &TriSetup, corners: [usize; 3]) -> Vec3 {
     let [p0, p1, p2] = corners.map(|i| verts.p_world[i]);
-    let centroid = (p0 + p1 + p2) / 3.0;
     let outward = if draw.flips_winding { -1.0 } else { 1.0 };
     let side = if tri.back_facing { -outward } else { outward };
-    let n = side * (p1 - p0).cross(p2 - p0).normalize_or_zero();
-    let m = &draw.materials[draw.material_of_triangle(tri.tri as usize)];
-    illuminate(centroid, n, frame.camera.to_viewer(centroid), m, &frame.lights)
+    side * (p1 - p0).cross(p2 - p0).normalize_or_zero()
 }

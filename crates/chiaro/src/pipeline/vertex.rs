@@ -7,9 +7,10 @@ use super::clip::ClipPlanes;
 use super::frame::{Draw, Frame};
 use super::setup::{project, ScreenVertex};
 use crate::lanes::{Vec3x8, LANES};
-use crate::lighting::{illuminate, illuminate_lanes};
+use super::shade::groups_of;
+use crate::lighting::{illuminate_lanes, illuminate_terms, Terms};
 use crate::scene::Shading;
-use glam::{Vec3, Vec4};
+use glam::{Mat4, Vec3, Vec4};
 use rayon::prelude::*;
 
 /// Outcode bits: outside the view volume beyond one plane…
@@ -49,13 +50,26 @@ pub struct DrawVertices {
     pub screen: Vec<ScreenVertex>,
     /// Which view planes the vertex is outside of (`OUT_*`, `NEEDS_CLIP`).
     pub outcode: Vec<u8>,
-    /// Gouraud: intensity with the normal as given, and with it flipped.
-    pub color_front: Vec<Vec3>,
-    pub color_back: Vec<Vec3>,
+    /// Gouraud: eq. 7 in `groups` groups per vertex (`illuminate_terms`),
+    /// with the normal as given, and with it flipped; vertex-major.
+    pub terms_front: Vec<Terms>,
+    pub terms_back: Vec<Terms>,
+    pub groups: usize,
 }
 
 /// Transforms (and for Gouraud, lights) every vertex of `draw`.
 pub fn run_vertex_stage(frame: &Frame, draw: &Draw) -> DrawVertices {
+    let mut out = transform_vertices(draw, frame.camera.clip_from_world, frame.target.width, frame.target.height);
+    if draw.shading == Shading::Gouraud {
+        light_vertices(frame, draw, &mut out);
+    }
+    out
+}
+
+/// World-space positions and normals, clip and screen positions and
+/// outcodes of every vertex of `draw`, seen through `clip_from_world` on a
+/// `width` × `height` target.
+pub fn transform_vertices(draw: &Draw, clip_from_world: Mat4, width: u32, height: u32) -> DrawVertices {
     let mesh = &draw.mesh;
     let n = mesh.positions.len();
     let mut out = DrawVertices {
@@ -66,8 +80,6 @@ pub fn run_vertex_stage(frame: &Frame, draw: &Draw) -> DrawVertices {
         outcode: vec![0; n],
         ..Default::default()
     };
-    let clip_from_world = frame.camera.clip_from_world;
-    let (width, height) = (frame.target.width, frame.target.height);
     let planes = ClipPlanes::for_viewport(width, height);
     out.p_world
         .par_chunks_mut(VERTEX_CHUNK)
@@ -89,9 +101,6 @@ pub fn run_vertex_stage(frame: &Frame, draw: &Draw) -> DrawVertices {
                 }
             }
         });
-    if draw.shading == Shading::Gouraud {
-        light_vertices(frame, draw, &mut out);
-    }
     out
 }
 
@@ -99,49 +108,53 @@ pub fn run_vertex_stage(frame: &Frame, draw: &Draw) -> DrawVertices {
 /// side a back-facing triangle shows).
 fn light_vertices(frame: &Frame, draw: &Draw, out: &mut DrawVertices) {
     let n = out.p_world.len();
-    out.color_front = vec![Vec3::ZERO; n];
-    out.color_back = vec![Vec3::ZERO; n];
+    let g = groups_of(frame, draw);
+    out.groups = g;
+    out.terms_front = vec![Terms::default(); n * g];
+    out.terms_back = vec![Terms::default(); n * g];
     let (p_world, n_world) = (&out.p_world, &out.n_world);
-    out.color_front
-        .par_chunks_mut(VERTEX_CHUNK)
-        .zip(out.color_back.par_chunks_mut(VERTEX_CHUNK))
+    let lanes_fit = g == 1 && !draw.textured();
+    out.terms_front
+        .par_chunks_mut(VERTEX_CHUNK * g)
+        .zip(out.terms_back.par_chunks_mut(VERTEX_CHUNK * g))
         .enumerate()
         .for_each(|(c, (front, back))| {
             let base = c * VERTEX_CHUNK;
+            let count = front.len() / g;
             let mut i = 0;
-            // Eight vertices of one material at a time, in lanes; the rest one by one.
-            while i + LANES <= front.len() {
+            // Eight vertices of one material at a time, in lanes, when the
+            // terms need not be kept apart; otherwise one by one.
+            while i < count {
                 let material = draw.material_of_vertex(base + i);
-                if (1..LANES).all(|k| draw.material_of_vertex(base + i + k) == material) {
-                    let (mut p, mut nrm) = (Vec3x8::default(), Vec3x8::default());
-                    for k in 0..LANES {
-                        p.set_lane(k, p_world[base + i + k]);
-                        nrm.set_lane(k, n_world[base + i + k]);
-                    }
-                    let (m, v) = (&draw.materials[material], frame.camera.to_viewer_lanes(p));
-                    let lit_front = illuminate_lanes(p, nrm, v, m, &frame.lights);
-                    let lit_back = illuminate_lanes(p, Vec3x8::default() - nrm, v, m, &frame.lights);
-                    for k in 0..LANES {
-                        front[i + k] = lit_front.lane(k);
-                        back[i + k] = lit_back.lane(k);
-                    }
-                    i += LANES;
-                } else {
-                    light_one(frame, draw, base + i, (p_world, n_world), (&mut front[i], &mut back[i]));
+                let run = lanes_fit && i + LANES <= count && (1..LANES).all(|k| draw.material_of_vertex(base + i + k) == material);
+                if !run {
+                    let (f, b) = (&mut front[i * g..(i + 1) * g], &mut back[i * g..(i + 1) * g]);
+                    light_one(frame, draw, base + i, (p_world, n_world), (f, b));
                     i += 1;
+                    continue;
                 }
-            }
-            for j in i..front.len() {
-                light_one(frame, draw, base + j, (p_world, n_world), (&mut front[j], &mut back[j]));
+                let (mut p, mut nrm) = (Vec3x8::default(), Vec3x8::default());
+                for k in 0..LANES {
+                    p.set_lane(k, p_world[base + i + k]);
+                    nrm.set_lane(k, n_world[base + i + k]);
+                }
+                let (m, v, one) = (&draw.materials[material], frame.camera.to_viewer_lanes(p), Vec3x8::splat(Vec3::ONE));
+                let lit_front = illuminate_lanes(p, nrm, v, m, &frame.lights, &one, &[]);
+                let lit_back = illuminate_lanes(p, Vec3x8::default() - nrm, v, m, &frame.lights, &one, &[]);
+                for k in 0..LANES {
+                    front[i + k] = Terms { diffuse: lit_front.lane(k), specular: Vec3::ZERO };
+                    back[i + k] = Terms { diffuse: lit_back.lane(k), specular: Vec3::ZERO };
+                }
+                i += LANES;
             }
         });
 }
 
-/// Eq. 7 at vertex `v`, both sides.
-fn light_one(frame: &Frame, draw: &Draw, v: usize, (p_world, n_world): (&[Vec3], &[Vec3]), out: (&mut Vec3, &mut Vec3)) {
+/// Eq. 7 at vertex `v`, both sides, in groups.
+fn light_one(frame: &Frame, draw: &Draw, v: usize, (p_world, n_world): (&[Vec3], &[Vec3]), out: (&mut [Terms], &mut [Terms])) {
     let (p, nrm) = (p_world[v], n_world[v]);
     let to_viewer = frame.camera.to_viewer(p);
     let material = &draw.materials[draw.material_of_vertex(v)];
-    *out.0 = illuminate(p, nrm, to_viewer, material, &frame.lights);
-    *out.1 = illuminate(p, -nrm, to_viewer, material, &frame.lights);
+    illuminate_terms(p, nrm, to_viewer, material, &frame.lights, out.0);
+    illuminate_terms(p, -nrm, to_viewer, material, &frame.lights, out.1);
 }

@@ -28,3 +28,15 @@ pub const MAX_CREASE_ANGLE_DEG: f32 = 180.0;
 
 /// A revolution profile needs at least this many points [r, y].
 pub const MIN_PROFILE_POINTS: usize = 2;
+
+/// Shadow map texels per edge.
+pub const MIN_SHADOW_MAP_PX: u32 = 16;
+pub const MAX_SHADOW_MAP_PX: u32 = 8192;
+/// Percentage-closer filter radius, texels.
+pub const MAX_SHADOW_SOFTNESS: f32 = 16.0;
+/// Shadow rays per light and sample point.
+pub const MAX_SHADOW_SAMPLES: u32 = 256;
+/// Angular radius of a directional light, degrees.
+pub const MAX_LIGHT_ANGLE_DEG: f32 = 45.0;
+/// Anisotropic filtering probes.
+pub const MAX_ANISOTROPY: u32 = 16;

@@ -6,6 +6,7 @@
 mod demo;
 mod json;
 pub mod limits;
+mod materials;
 pub mod model;
 mod objects;
 mod overrides;

@@ -14,6 +14,7 @@ pub struct Scene {
     pub image: ImageSettings,
     pub camera: CameraSettings,
     pub render: RenderSettings,
+    pub shadows: ShadowSettings,
     pub lights: Vec<Light>,
     pub materials: BTreeMap<String, Material>,
     pub objects: Vec<Object>,
@@ -93,12 +94,55 @@ pub struct RenderSettings {
     pub shading: Shading,
     /// Skip triangles that face away from the camera.
     pub cull_backfaces: bool,
+    pub transparency: Transparency,
+    /// Show every object translucent, with opacity `xray_opacity`.
+    pub xray: bool,
+    pub xray_opacity: f32,
 }
 
 impl RenderSettings {
     /// The documented defaults of `[render]` (DESIGN.md §2).
-    pub const DEFAULT: RenderSettings =
-        RenderSettings { shading: Shading::Phong, cull_backfaces: false };
+    pub const DEFAULT: RenderSettings = RenderSettings {
+        shading: Shading::Phong,
+        cull_backfaces: false,
+        transparency: Transparency::Sorted,
+        xray: false,
+        xray_opacity: 0.3,
+    };
+}
+
+/// How transparent surfaces are composited.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Transparency {
+    /// Every sample's transparent fragments sorted by depth (an A-buffer), eq. 12.
+    Sorted,
+    /// A stipple mask whose density is the opacity K.
+    ScreenDoor,
+}
+
+/// `[shadows]`: how the lights with `shadows = true` find what they see.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ShadowSettings {
+    pub method: ShadowMethod,
+    /// Map: texels per edge (directional map, or each cube face of a point light).
+    pub resolution: u32,
+    /// Map: percentage-closer filter radius in texels (0 = one bilinear tap).
+    pub softness: f32,
+    /// Ray: shadow rays per light for lights with a `radius` (soft shadows).
+    pub samples: u32,
+}
+
+impl ShadowSettings {
+    pub const DEFAULT: ShadowSettings =
+        ShadowSettings { method: ShadowMethod::Map, resolution: 2048, softness: 1.0, samples: 16 };
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ShadowMethod {
+    /// Depth maps rendered from each light, percentage-closer filtered.
+    Map,
+    /// A ray to each light through a BVH of the scene's triangles.
+    Ray,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -112,10 +156,11 @@ pub enum Shading {
 pub enum Light {
     /// Ia.
     Ambient { intensity: Vec3 },
-    /// IL at a position.
-    Point { position: Vec3, intensity: Vec3, shadows: bool },
-    /// IL from infinitely far: `direction` is the way the light travels.
-    Directional { direction: Vec3, intensity: Vec3, shadows: bool },
+    /// IL at a position; `radius` > 0 makes ray-traced shadows soft.
+    Point { position: Vec3, intensity: Vec3, shadows: bool, radius: f32 },
+    /// IL from infinitely far: `direction` is the way the light travels;
+    /// `angle` (degrees, the light's angular radius) > 0 makes ray-traced shadows soft.
+    Directional { direction: Vec3, intensity: Vec3, shadows: bool, angle_deg: f32 },
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -131,6 +176,51 @@ pub struct Material {
     pub specular_color: Vec3,
     pub specular: SpecularModel,
     pub specular_weight: SpecularWeight,
+    /// K of eq. 12: 1 opaque, 0 invisible.
+    pub opacity: f32,
+    /// Replaces C in the ambient and diffuse terms.
+    pub texture: Option<TextureSpec>,
+    pub mapping: TextureMapping,
+    /// Texels with alpha below this are cut out; None blends with alpha.
+    pub alpha_cutoff: Option<f32>,
+    /// A height map perturbing the shading normal.
+    pub bump: Option<PathBuf>,
+    pub bump_strength: f32,
+    /// A tangent-space normal map.
+    pub normal_map: Option<PathBuf>,
+}
+
+/// An image file, or a generated pattern.
+#[derive(Clone, Debug, PartialEq)]
+pub enum TextureSpec {
+    File(PathBuf),
+    Pattern(Pattern),
+}
+
+/// How a material's textures are laid on a surface.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TextureMapping {
+    pub projection: UvProjection,
+    /// uv' = R(rotation)·(uv ⊙ scale) + offset.
+    pub scale: Vec2,
+    pub offset: Vec2,
+    pub rotation_deg: f32,
+    pub wrap: TextureWrap,
+    pub filter: TextureFilter,
+    /// Probes along the footprint's long axis: 1 (off) to 16.
+    pub anisotropy: u32,
+}
+
+impl TextureMapping {
+    pub const DEFAULT: TextureMapping = TextureMapping {
+        projection: UvProjection::Mesh,
+        scale: Vec2::ONE,
+        offset: Vec2::ZERO,
+        rotation_deg: 0.0,
+        wrap: TextureWrap::Repeat,
+        filter: TextureFilter::Trilinear,
+        anisotropy: 8,
+    };
 }
 
 impl Material {
@@ -144,6 +234,13 @@ impl Material {
         specular_color: Vec3::ONE,
         specular: SpecularModel::Phong,
         specular_weight: SpecularWeight::Constant,
+        opacity: 1.0,
+        texture: None,
+        mapping: TextureMapping::DEFAULT,
+        alpha_cutoff: None,
+        bump: None,
+        bump_strength: 1.0,
+        normal_map: None,
     };
 }
 
@@ -178,6 +275,10 @@ pub struct Object {
     pub normals: NormalMode,
     /// Degrees; None keeps every smooth edge smooth.
     pub crease_angle_deg: Option<f32>,
+    /// Blocks the light of shadow-casting lights.
+    pub casts_shadows: bool,
+    /// Darkened where a shadow-casting light is blocked.
+    pub receives_shadows: bool,
 }
 
 /// A shape and its parameters, with every default applied.

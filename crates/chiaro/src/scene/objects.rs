@@ -14,8 +14,18 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 /// Keys every object takes, whatever its shape.
-const COMMON_KEYS: [&str; 8] =
-    ["shape", "material", "shading", "position", "rotation", "scale", "normals", "crease_angle"];
+const COMMON_KEYS: [&str; 10] = [
+    "shape",
+    "material",
+    "shading",
+    "position",
+    "rotation",
+    "scale",
+    "normals",
+    "crease_angle",
+    "casts_shadows",
+    "receives_shadows",
+];
 
 /// Every shape with the keys that apply to it (besides the common ones).
 const SHAPE_KEYS: [(&str, &[&str]); 10] = [
@@ -76,6 +86,8 @@ fn read_object(
         normals: s.choice("normals", &NORMAL_MODES, NormalMode::Average)?,
         crease_angle_deg: s
             .opt_number("crease_angle", Bounds::Closed(0.0, MAX_CREASE_ANGLE_DEG))?,
+        casts_shadows: s.boolean("casts_shadows", true)?,
+        receives_shadows: s.boolean("receives_shadows", true)?,
     })
 }
 

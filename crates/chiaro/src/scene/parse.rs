@@ -7,14 +7,13 @@
 //! (`image`, `camera`, `render`, `lights`, `materials` here, `objects` in
 //! `objects.rs`). Errors are one line: "scene FILE line N: why".
 
-use super::limits::{MAX_FOV_Y_DEG, MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE_PX, SAMPLE_COUNTS};
+use super::limits::*;
 use super::model::*;
 use super::read::{choice_of, vector, Bounds, Ctx, Section};
 use super::tree::At;
-use super::{json, objects, overrides, tree};
+use super::{json, materials, objects, overrides, tree};
 use crate::{Error, Result};
 use glam::Vec3;
-use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 /// Which text format a scene is in.
@@ -73,16 +72,18 @@ pub fn parse_scene(
     Ok(Scene { origin: origin.to_string(), ..scene })
 }
 
-const TOP_KEYS: [&str; 6] = ["image", "camera", "render", "lights", "materials", "objects"];
+const TOP_KEYS: [&str; 7] =
+    ["image", "camera", "render", "shadows", "lights", "materials", "objects"];
 
 fn read_scene(top: &Section, base_dir: &Path) -> Result<Scene> {
     top.check_keys(&TOP_KEYS)?;
-    let materials = read_materials(&top.section("materials")?)?;
+    let materials = materials::read_materials(&top.section("materials")?, base_dir)?;
     Ok(Scene {
         origin: String::new(),
         image: read_image(&top.section("image")?)?,
         camera: read_camera(&top.section("camera")?)?,
         render: read_render(&top.section("render")?)?,
+        shadows: read_shadows(&top.section("shadows")?)?,
         lights: top.list("lights")?.iter().map(read_light).collect::<Result<_>>()?,
         objects: objects::read_objects(&top.list("objects")?, &materials, base_dir)?,
         materials,
@@ -193,7 +194,9 @@ pub(crate) fn show(v: Vec3) -> String {
     format!("[{}, {}, {}]", v.x, v.y, v.z)
 }
 
-const RENDER_KEYS: [&str; 2] = ["shading", "cull_backfaces"];
+const RENDER_KEYS: [&str; 5] = ["shading", "cull_backfaces", "transparency", "xray", "xray_opacity"];
+const TRANSPARENCIES: [(&str, Transparency); 2] =
+    [("sorted", Transparency::Sorted), ("screen-door", Transparency::ScreenDoor)];
 pub(crate) const SHADINGS: [(&str, Shading); 3] =
     [("flat", Shading::Flat), ("gouraud", Shading::Gouraud), ("phong", Shading::Phong)];
 
@@ -203,6 +206,23 @@ fn read_render(s: &Section) -> Result<RenderSettings> {
     Ok(RenderSettings {
         shading: s.choice("shading", &SHADINGS, d.shading)?,
         cull_backfaces: s.boolean("cull_backfaces", d.cull_backfaces)?,
+        transparency: s.choice("transparency", &TRANSPARENCIES, d.transparency)?,
+        xray: s.boolean("xray", d.xray)?,
+        xray_opacity: s.number("xray_opacity", d.xray_opacity, Bounds::UNIT)?,
+    })
+}
+
+const SHADOW_KEYS: [&str; 4] = ["method", "resolution", "softness", "samples"];
+const SHADOW_METHODS: [(&str, ShadowMethod); 2] = [("map", ShadowMethod::Map), ("ray", ShadowMethod::Ray)];
+
+fn read_shadows(s: &Section) -> Result<ShadowSettings> {
+    s.check_keys(&SHADOW_KEYS)?;
+    let d = ShadowSettings::DEFAULT;
+    Ok(ShadowSettings {
+        method: s.choice("method", &SHADOW_METHODS, d.method)?,
+        resolution: s.integer("resolution", d.resolution, MIN_SHADOW_MAP_PX, MAX_SHADOW_MAP_PX)?,
+        softness: s.number("softness", d.softness, Bounds::Closed(0.0, MAX_SHADOW_SOFTNESS))?,
+        samples: s.integer("samples", d.samples, 1, MAX_SHADOW_SAMPLES)?,
     })
 }
 
@@ -219,9 +239,9 @@ const LIGHT_TYPES: [(&str, LightType); 3] = [
     ("directional", LightType::Directional),
 ];
 const AMBIENT_KEYS: [&str; 2] = ["type", "intensity"];
-const POINT_KEYS: [&str; 4] = ["type", "intensity", "position", "shadows"];
-const DIRECTIONAL_KEYS: [&str; 4] = ["type", "intensity", "direction", "shadows"];
-const LIGHT_KEYS: [&str; 5] = ["type", "intensity", "position", "direction", "shadows"];
+const POINT_KEYS: [&str; 5] = ["type", "intensity", "position", "shadows", "radius"];
+const DIRECTIONAL_KEYS: [&str; 5] = ["type", "intensity", "direction", "shadows", "angle"];
+const LIGHT_KEYS: [&str; 7] = ["type", "intensity", "position", "direction", "shadows", "radius", "angle"];
 /// Ia when an ambient light gives no intensity.
 pub const DEFAULT_AMBIENT_INTENSITY: Vec3 = Vec3::splat(0.2);
 /// IL when a point or directional light gives no intensity.
@@ -246,6 +266,7 @@ fn read_light(s: &Section) -> Result<Light> {
                 position: vec3_at("position", "a point light needs a position [x, y, z]")?,
                 intensity: s.vec3("intensity", DEFAULT_LIGHT_INTENSITY, Bounds::NonNegative)?,
                 shadows: s.boolean("shadows", false)?,
+                radius: s.number("radius", 0.0, Bounds::NonNegative)?,
             }
         }
         LightType::Directional => {
@@ -264,39 +285,9 @@ fn read_light(s: &Section) -> Result<Light> {
                 direction,
                 intensity: s.vec3("intensity", DEFAULT_LIGHT_INTENSITY, Bounds::NonNegative)?,
                 shadows: s.boolean("shadows", false)?,
+                angle_deg: s.number("angle", 0.0, Bounds::Closed(0.0, MAX_LIGHT_ANGLE_DEG))?,
             }
         }
     };
     Ok(light)
-}
-
-const MATERIAL_KEYS: [&str; 8] =
-    ["color", "ka", "kd", "ks", "shininess", "specular_color", "specular", "specular_weight"];
-const SPECULAR_MODELS: [(&str, SpecularModel); 2] =
-    [("phong", SpecularModel::Phong), ("blinn", SpecularModel::Blinn)];
-const SPECULAR_WEIGHTS: [(&str, SpecularWeight); 2] =
-    [("constant", SpecularWeight::Constant), ("fresnel", SpecularWeight::Fresnel)];
-
-fn read_materials(s: &Section) -> Result<BTreeMap<String, Material>> {
-    let mut materials = BTreeMap::new();
-    for (name, node) in s.entries() {
-        let section = Section::of(s.ctx, node, s.key_path(name))?;
-        materials.insert(name.clone(), read_material(&section)?);
-    }
-    Ok(materials)
-}
-
-fn read_material(s: &Section) -> Result<Material> {
-    s.check_keys(&MATERIAL_KEYS)?;
-    let d = Material::DEFAULT;
-    Ok(Material {
-        color: s.vec3("color", d.color, Bounds::NonNegative)?,
-        ka: s.number("ka", d.ka, Bounds::UNIT)?,
-        kd: s.number("kd", d.kd, Bounds::UNIT)?,
-        ks: s.number("ks", d.ks, Bounds::UNIT)?,
-        shininess: s.number("shininess", d.shininess, Bounds::NonNegative)?,
-        specular_color: s.vec3("specular_color", d.specular_color, Bounds::NonNegative)?,
-        specular: s.choice("specular", &SPECULAR_MODELS, d.specular)?,
-        specular_weight: s.choice("specular_weight", &SPECULAR_WEIGHTS, d.specular_weight)?,
-    })
 }

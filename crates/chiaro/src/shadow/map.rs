@@ -1,0 +1,274 @@
+//! Shadow maps: the depth of the casters as one light sees them, rendered by
+//! chiaro's own rasteriser (`pipeline::depth`), then looked up with
+//! percentage-closer filtering. A directional light gets one orthographic
+//! map fitted to what the camera sees; a point light gets a cube map whose
+//! six faces are each cropped to where casters appear in them. Depth is kept
+//! as distance along the face's axis, so biases are lengths in the world.
+
+use crate::camera::{orthographic_reversed, perspective_reversed, Bounds, Camera};
+use crate::pipeline::depth::{render_depth, Caster};
+use glam::{Mat4, Vec2, Vec3, Vec4, Vec4Swizzles};
+
+/// One face of a map: a light view, its cropped projection and the depth.
+struct Face {
+    view_from_world: Mat4,
+    /// Crop ∘ projection ∘ view: world → clip of the cropped window.
+    clip_from_world: Mat4,
+    width: u32,
+    height: u32,
+    /// Distance along the view axis per texel; +∞ where no caster is.
+    depth: Vec<f32>,
+    /// World size of a texel: `texel_at_1 · d` (perspective) or `texel_at_1` (orthographic).
+    texel_at_1: f32,
+    perspective: bool,
+}
+
+/// The map of one light: one face (directional) or up to six (point).
+pub struct LightMap {
+    /// Point lights: the light's position, and faces +x, −x, +y, −y, +z, −z (None: nothing there).
+    position: Option<Vec3>,
+    faces: Vec<Option<Face>>,
+    /// PCF radius in texels.
+    softness: f32,
+}
+
+/// Cube faces reach this many texels past 90° on every side, so a filter
+/// near a face's edge still reads that face.
+const FACE_MARGIN_TEXELS: f32 = 4.0;
+
+impl LightMap {
+    /// A directional light travelling along `direction`: an orthographic
+    /// map over the casters, cropped to the part of them the camera can see
+    /// shadows on (`camera`'s frustum within `scene`).
+    pub fn directional(casters: &[Caster], boxes: &[Bounds], direction: Vec3, camera: &Camera, scene: Bounds, resolution: u32, softness: f32) -> LightMap {
+        let faces = match union(boxes) {
+            Some(casters_box) => vec![directional_face(casters, casters_box, direction, camera, scene, resolution)],
+            None => vec![None],
+        };
+        LightMap { position: None, faces, softness }
+    }
+
+    /// A point light at `position`: a cube map of `resolution` texels per
+    /// 90°, each face cropped to the casters' boxes seen from the light.
+    pub fn point(casters: &[Caster], boxes: &[Bounds], position: Vec3, resolution: u32, softness: f32) -> LightMap {
+        let faces = match union(boxes) {
+            Some(all) => (0..6).map(|f| point_face(casters, boxes, all, position, f, resolution, softness)).collect(),
+            None => Vec::new(),
+        };
+        LightMap { position: Some(position), faces, softness }
+    }
+
+    /// Texels rendered, over all faces.
+    pub fn texels(&self) -> usize {
+        self.faces.iter().flatten().map(|f| f.depth.len()).sum()
+    }
+
+    /// Fraction of the light reaching `p` (unit geometric normal `n` turned
+    /// towards the light, `l` the unit vector to it): 1 lit, 0 in shadow.
+    pub fn visibility(&self, p: Vec3, n: Vec3, l: Vec3) -> f32 {
+        let face = match self.position {
+            None => self.faces.first(),
+            Some(light) => self.faces.get(cube_face(p - light)),
+        };
+        match face {
+            Some(Some(face)) => face.lookup(p, n, l, self.softness),
+            _ => 1.0,
+        }
+    }
+}
+
+/// The cube face whose axis is nearest to `d`: 0 +x, 1 −x, 2 +y, 3 −y, 4 +z, 5 −z.
+fn cube_face(d: Vec3) -> usize {
+    let a = d.abs();
+    if a.x >= a.y && a.x >= a.z {
+        if d.x >= 0.0 { 0 } else { 1 }
+    } else if a.y >= a.z {
+        if d.y >= 0.0 { 2 } else { 3 }
+    } else if d.z >= 0.0 {
+        4
+    } else {
+        5
+    }
+}
+
+fn union(boxes: &[Bounds]) -> Option<Bounds> {
+    boxes.iter().copied().reduce(|a, b| Bounds { min: a.min.min(b.min), max: a.max.max(b.max) })
+}
+
+fn directional_face(casters: &[Caster], casters_box: Bounds, direction: Vec3, camera: &Camera, scene: Bounds, resolution: u32) -> Option<Face> {
+    let dir = direction.normalize_or_zero();
+    let center = casters_box.center();
+    let radius = (casters_box.max - casters_box.min).length() * 0.5 + 1e-3;
+    let up = if dir.y.abs() < 0.99 { Vec3::Y } else { Vec3::X };
+    let view = Mat4::look_at_rh(center - dir * 2.0 * radius, center, up);
+    let to_view = |c: Vec3| view.transform_point3(c);
+    let (lo, hi) = extent(casters_box.corners().map(to_view).iter().copied())?;
+    // Shadows matter only where the camera sees the scene: within the
+    // light-space boxes of its view volume and of the scene.
+    let (seen_lo, seen_hi) = extent(frustum_corners(camera).map(to_view).iter().copied())?;
+    let (scene_lo, scene_hi) = extent(scene.corners().map(to_view).iter().copied())?;
+    let (x0, x1) = (lo.x.max(seen_lo.x).max(scene_lo.x), hi.x.min(seen_hi.x).min(scene_hi.x));
+    let (y0, y1) = (lo.y.max(seen_lo.y).max(scene_lo.y), hi.y.min(seen_hi.y).min(scene_hi.y));
+    if x0 >= x1 || y0 >= y1 {
+        return None;
+    }
+    let texel = (x1 - x0).max(y1 - y0) / resolution as f32;
+    let (width, height) = (((x1 - x0) / texel).ceil() as u32 + 4, ((y1 - y0) / texel).ceil() as u32 + 4);
+    let (near, far) = ((-hi.z - 1e-3 * radius).max(1e-4), -lo.z + 1e-3 * radius);
+    let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
+    let (w, h) = (width as f32 * texel, height as f32 * texel);
+    let clip_from_view = orthographic_reversed(h, w / h, near, far);
+    let shift = Mat4::from_translation(Vec3::new(-cx, -cy, 0.0));
+    let clip_from_world = clip_from_view * shift * view;
+    let map = render_depth(casters, clip_from_world, width, height);
+    let depth = map.depth.iter().map(|&z| if z > 0.0 { far - z * (far - near) } else { f32::INFINITY }).collect();
+    Some(Face { view_from_world: view, clip_from_world, width, height, depth, texel_at_1: texel, perspective: false })
+}
+
+/// The eight corners of the camera's view volume in the world.
+fn frustum_corners(camera: &Camera) -> [Vec3; 8] {
+    let inv = camera.clip_from_world.inverse();
+    [0, 1, 2, 3, 4, 5, 6, 7].map(|i| {
+        let ndc = Vec4::new(if i & 1 == 0 { -1.0 } else { 1.0 }, if i & 2 == 0 { -1.0 } else { 1.0 }, if i & 4 == 0 { 0.0 } else { 1.0 }, 1.0);
+        let p = inv * ndc;
+        p.xyz() / p.w
+    })
+}
+
+fn extent(points: impl Iterator<Item = Vec3>) -> Option<(Vec3, Vec3)> {
+    points.filter(|p| p.is_finite()).fold(None, |acc, p| match acc {
+        None => Some((p, p)),
+        Some((lo, hi)) => Some((lo.min(p), hi.max(p))),
+    })
+}
+
+/// Axis and up vector of cube face `f`.
+fn face_axes(f: usize) -> (Vec3, Vec3) {
+    match f {
+        0 => (Vec3::X, Vec3::NEG_Y),
+        1 => (Vec3::NEG_X, Vec3::NEG_Y),
+        2 => (Vec3::Y, Vec3::Z),
+        3 => (Vec3::NEG_Y, Vec3::NEG_Z),
+        4 => (Vec3::Z, Vec3::NEG_Y),
+        _ => (Vec3::NEG_Z, Vec3::NEG_Y),
+    }
+}
+
+fn point_face(casters: &[Caster], boxes: &[Bounds], all: Bounds, light: Vec3, f: usize, resolution: u32, softness: f32) -> Option<Face> {
+    let (axis, up) = face_axes(f);
+    let view = Mat4::look_at_rh(light, light + axis, up);
+    let far = all.corners().iter().map(|c| c.distance(light)).fold(0.0f32, f32::max) * 1.01 + 1e-3;
+    let near = (far * 1e-4).max(1e-5);
+    // tan of the half angle: 1 (90°) plus the margin, in texels of the 90° face.
+    let margin = (FACE_MARGIN_TEXELS + softness) * 2.0 / resolution as f32;
+    let half = 1.0 + margin;
+    let full = (resolution as f32 * half).ceil();
+    let proj = perspective_reversed(2.0 * half.atan(), 1.0, near, far);
+    let clip_from_face = proj * view;
+    // The window: where any caster box (cut at the near plane) lands, in NDC.
+    let mut window: Option<(Vec2, Vec2)> = None;
+    for b in boxes {
+        if let Some((lo, hi)) = projected_box(b, &view, clip_from_face, near) {
+            window = Some(window.map_or((lo, hi), |(a, c)| (a.min(lo), c.max(hi))));
+        }
+    }
+    let (lo, hi) = window?;
+    let (lo, hi) = (lo.max(Vec2::splat(-1.0)), hi.min(Vec2::splat(1.0)));
+    // Snap to the texel grid of the whole face (texel = 2 / full in NDC).
+    let to_texel = |v: f32| (v + 1.0) * 0.5 * full;
+    let (tx0, tx1) = (to_texel(lo.x).floor() - 1.0, to_texel(hi.x).ceil() + 1.0);
+    let (ty0, ty1) = (to_texel(lo.y).floor() - 1.0, to_texel(hi.y).ceil() + 1.0);
+    let (tx0, ty0, tx1, ty1) = (tx0.max(0.0), ty0.max(0.0), tx1.min(full), ty1.min(full));
+    if tx0 >= tx1 || ty0 >= ty1 {
+        return None;
+    }
+    let from_texel = |t: f32| t / full * 2.0 - 1.0;
+    let (x0, x1, y0, y1) = (from_texel(tx0), from_texel(tx1), from_texel(ty0), from_texel(ty1));
+    // Crop: NDC window → [−1, 1]², applied to clip coordinates (x' = sx·x + tx·w).
+    let (sx, sy) = (2.0 / (x1 - x0), 2.0 / (y1 - y0));
+    let crop = Mat4::from_cols(
+        Vec4::new(sx, 0.0, 0.0, 0.0),
+        Vec4::new(0.0, sy, 0.0, 0.0),
+        Vec4::new(0.0, 0.0, 1.0, 0.0),
+        Vec4::new(-(x1 + x0) / (x1 - x0), -(y1 + y0) / (y1 - y0), 0.0, 1.0),
+    );
+    let clip_from_world = crop * clip_from_face;
+    let (width, height) = ((tx1 - tx0) as u32, (ty1 - ty0) as u32);
+    let map = render_depth(casters, clip_from_world, width, height);
+    // Reversed perspective depth z = n(f − d) / (d(f − n)) ⇒ d = n·f / (z(f − n) + n).
+    let depth = map.depth.iter().map(|&z| if z > 0.0 { near * far / (z * (far - near) + near) } else { f32::INFINITY }).collect();
+    Some(Face { view_from_world: view, clip_from_world, width, height, depth, texel_at_1: 2.0 * half / full, perspective: true })
+}
+
+/// NDC box of `b` ∩ {d ≥ near} seen through `clip_from_world`: the box's
+/// corners in front of the near plane and its edges' crossings of it.
+fn projected_box(b: &Bounds, view: &Mat4, clip_from_world: Mat4, near: f32) -> Option<(Vec2, Vec2)> {
+    let corners = b.corners();
+    let depth = corners.map(|c| -view.transform_point3(c).z);
+    let mut points: Vec<Vec3> = (0..8).filter(|&i| depth[i] >= near).map(|i| corners[i]).collect();
+    for i in 0..8usize {
+        for bit in [1usize, 2, 4] {
+            let j = i | bit;
+            if j != i && (depth[i] < near) != (depth[j] < near) {
+                let t = (near - depth[i]) / (depth[j] - depth[i]);
+                points.push(corners[i].lerp(corners[j], t));
+            }
+        }
+    }
+    let ndc = points.iter().map(|&p| {
+        let c = clip_from_world * p.extend(1.0);
+        Vec2::new(c.x, c.y) / c.w.max(1e-20)
+    });
+    ndc.fold(None, |acc: Option<(Vec2, Vec2)>, p| Some(acc.map_or((p, p), |(lo, hi)| (lo.min(p), hi.max(p)))))
+}
+
+/// Receivers are moved this many texels along their normal (scaled by sin θ)…
+const NORMAL_OFFSET_TEXELS: f32 = 1.0;
+/// …and towards the light by this many texels per unit of tan θ, plus a constant.
+const SLOPE_BIAS_TEXELS: f32 = 1.0;
+const CONSTANT_BIAS_TEXELS: f32 = 0.5;
+const MAX_SLOPE: f32 = 8.0;
+
+impl Face {
+    /// Percentage-closer filtered visibility at `p`: the fraction of a box of
+    /// 2r + 1 texels around its projection whose depth is not nearer than p.
+    fn lookup(&self, p: Vec3, n: Vec3, l: Vec3, r: f32) -> f32 {
+        let d0 = -self.view_from_world.transform_point3(p).z;
+        let texel = if self.perspective { self.texel_at_1 * d0 } else { self.texel_at_1 };
+        let cos = n.dot(l).clamp(0.0, 1.0);
+        let sin = (1.0 - cos * cos).sqrt();
+        let tan = (sin / cos.max(1e-6)).min(MAX_SLOPE);
+        // Normal offset: q = p + k·texel·sin θ·n.
+        let q = p + n * (NORMAL_OFFSET_TEXELS * (1.0 + r) * texel * sin);
+        let c = self.clip_from_world * q.extend(1.0);
+        if c.w <= 0.0 {
+            return 1.0;
+        }
+        let d = -self.view_from_world.transform_point3(q).z;
+        let reference = d - texel * (CONSTANT_BIAS_TEXELS + SLOPE_BIAS_TEXELS * (0.5 + r) * tan);
+        let u = (c.x / c.w + 1.0) * 0.5 * self.width as f32;
+        let v = (1.0 - c.y / c.w) * 0.5 * self.height as f32;
+        self.filter(u, v, r + 0.5, reference)
+    }
+
+    /// Σ overlap(texel, box) · [depth ≥ reference] / area of the box
+    /// [u − h, u + h] × [v − h, v + h] (texel i spans [i, i + 1]).
+    fn filter(&self, u: f32, v: f32, h: f32, reference: f32) -> f32 {
+        let (x0, x1) = ((u - h).floor() as i64, (u + h).ceil() as i64 - 1);
+        let (y0, y1) = ((v - h).floor() as i64, (v + h).ceil() as i64 - 1);
+        let overlap = |i: i64, c: f32| ((i + 1) as f32).min(c + h) - (i as f32).max(c - h);
+        let mut lit = 0.0;
+        for y in y0..=y1 {
+            let wy = overlap(y, v);
+            let row = (y >= 0 && y < self.height as i64).then(|| y as usize * self.width as usize);
+            for x in x0..=x1 {
+                let inside = row.filter(|_| x >= 0 && x < self.width as i64);
+                let open = inside.is_none_or(|r| self.depth[r + x as usize] >= reference);
+                if open {
+                    lit += wy * overlap(x, u);
+                }
+            }
+        }
+        lit / (4.0 * h * h)
+    }
+}
