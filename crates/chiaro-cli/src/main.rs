@@ -169,6 +169,7 @@ fn bench(args: &SceneArgs, frames: u32, json: bool) -> chiaro::Result<()> {
         "samples": scene.image.samples,
         "threads": rayon::current_num_threads(),
         "stages_median_ms": {
+            "shadows": pick(|s| s.shadow_ms),
             "vertex": pick(|s| s.vertex_ms),
             "setup": pick(|s| s.setup_ms),
             "tiles": pick(|s| s.tiles_ms),
@@ -182,10 +183,10 @@ fn bench(args: &SceneArgs, frames: u32, json: bool) -> chiaro::Result<()> {
         let st = &report["stages_median_ms"];
         println!(
             "{} frames of {}x{} ({} samples, {} triangles, {} threads): median {:.2} ms, min {:.2}, max {:.2}\n  \
-             stages (median ms): vertex {:.2}, setup+bin {:.2}, tiles {:.2} (CPU: raster {:.2}, shade {:.2})",
+             stages (median ms): shadows {:.2}, vertex {:.2}, setup+bin {:.2}, tiles {:.2} (CPU: raster {:.2}, shade {:.2})",
             stats.len(), scene.image.width, scene.image.height, scene.image.samples, renderer.triangle_count(),
             rayon::current_num_threads(), report["median_ms"].as_f64().unwrap_or(0.0), min, max,
-            st["vertex"].as_f64().unwrap_or(0.0), st["setup"].as_f64().unwrap_or(0.0), st["tiles"].as_f64().unwrap_or(0.0),
+            st["shadows"].as_f64().unwrap_or(0.0), st["vertex"].as_f64().unwrap_or(0.0), st["setup"].as_f64().unwrap_or(0.0), st["tiles"].as_f64().unwrap_or(0.0),
             st["raster_cpu"].as_f64().unwrap_or(0.0), st["shade_cpu"].as_f64().unwrap_or(0.0)
         );
     }

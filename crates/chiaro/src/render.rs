@@ -7,7 +7,6 @@ use crate::geometry::solid::is_closed_solid;
 use crate::geometry::{build_shape, object_transform, TriMesh};
 use crate::lighting::{LightSet, ShadeMaterial};
 use crate::pipeline::frame::{Draw, Frame, Layer, Target};
-use crate::shadow::Shadows;
 use crate::pipeline::samples::SUPPORTED_SAMPLES;
 use crate::pipeline::{render_frame, FrameStats, RgbImage};
 use crate::scene::limits::{MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE_PX as MAX_IMAGE_EDGE};
@@ -48,10 +47,10 @@ impl Renderer {
         for (draw, b) in draws.iter_mut().zip(&each) {
             let opaque = draw.layers.iter().all(|&l| l == Layer::Opaque);
             draw.cull_backfaces |= opaque && draw.closed && b.is_some_and(|b| seen_from_outside(&b, &camera));
+            draw.bounds = *b;
         }
         let lights = LightSet::new(&scene.lights);
-        let shadows = Shadows::build(&scene.shadows, &lights, &draws, &each, &camera, bounds);
-        let frame = Frame { target, camera, lights, draws, shadows };
+        let frame = Frame { target, camera, lights, draws, shadow_settings: scene.shadows, bounds };
         Ok(Renderer { frame, bounds })
     }
 

@@ -5,8 +5,8 @@
 use crate::camera::Camera;
 use crate::geometry::{flips_winding, normal_matrix, TriMesh};
 use crate::lighting::{LightSet, ShadeMaterial};
-use crate::shadow::Shadows;
-use crate::scene::{OutputEncoding, Shading, Transparency};
+use crate::camera::Bounds;
+use crate::scene::{OutputEncoding, ShadowSettings, Shading, Transparency};
 use glam::{Affine3A, Mat3, Vec3};
 use std::sync::Arc;
 
@@ -34,6 +34,8 @@ pub struct Draw {
     pub view_opacity: Vec<f32>,
     pub casts_shadows: bool,
     pub receives_shadows: bool,
+    /// World bounds of the placed mesh (None when it has no vertices).
+    pub bounds: Option<Bounds>,
 }
 
 /// How a triangle takes part in visibility.
@@ -73,6 +75,7 @@ impl Draw {
             view_opacity: Vec::new(),
             casts_shadows: true,
             receives_shadows: true,
+            bounds: None,
         }
     }
 
@@ -116,7 +119,9 @@ pub struct Frame {
     pub camera: Camera,
     pub lights: LightSet,
     pub draws: Vec<Draw>,
-    pub shadows: Shadows,
+    pub shadow_settings: ShadowSettings,
+    /// World bounds of everything drawn (None: nothing is).
+    pub bounds: Option<Bounds>,
 }
 
 /// A copy of `mesh` in which every vertex belongs to triangles of one

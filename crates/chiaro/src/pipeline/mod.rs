@@ -1,6 +1,7 @@
 //! The per-frame pipeline, one module per stage (data flows one way):
 //!
 //! frame (prepared draws, camera, lights)
+//!   → shadows (a depth map from each shadow-casting light, by this same pipeline)
 //!   → vertex (transform; Gouraud lighting)
 //!   → assemble (cull, clip against near plane and guard band, setup, bin)
 //!   → per tile, in parallel: raster (coverage, depth → triangle ids; opaque,
@@ -27,6 +28,7 @@ pub mod vertex;
 
 use assemble::{assemble_chunk, ChunkRange, SetupChunk, TRI_CHUNK};
 use bin::{TileGrid, TILE};
+use crate::shadow::Shadows;
 use frame::Frame;
 use composite::composite_tile;
 use raster::{collect_fragments, rasterize_tested, rasterize_triangle, TileBuffers, TileRect};
@@ -45,6 +47,8 @@ pub struct FrameStats {
     pub triangles: usize,
     /// Triangles (and clipped pieces) that reached rasterisation.
     pub triangles_setup: usize,
+    /// Shadow maps (or the rays' BVH) of every shadow-casting light.
+    pub shadow_ms: f64,
     pub vertex_ms: f64,
     pub setup_ms: f64,
     /// Wall time of the tile pass (raster + shade + resolve).
@@ -67,6 +71,9 @@ pub struct RgbImage {
 pub fn render_frame(frame: &Frame) -> (RgbImage, FrameStats) {
     let start = Instant::now();
     let mut stats = FrameStats { triangles: frame.draws.iter().map(|d| d.mesh.triangles.len()).sum(), ..Default::default() };
+    let shadows = Shadows::build(frame);
+    let t_shadows = Instant::now();
+    stats.shadow_ms = ms(t_shadows - start);
     let verts: Vec<DrawVertices> = frame.draws.iter().map(|d| run_vertex_stage(frame, d)).collect();
     let t_vertex = Instant::now();
     let pattern = SamplePattern::new(frame.target.samples);
@@ -74,7 +81,7 @@ pub fn render_frame(frame: &Frame) -> (RgbImage, FrameStats) {
     let chunks = assemble_frame(frame, &verts, &pattern, &grid);
     stats.triangles_setup = chunks.iter().map(|c| c.tris.len()).sum();
     let t_setup = Instant::now();
-    let inputs = ShadeInputs { frame, chunks: &chunks, verts: &verts };
+    let inputs = ShadeInputs { frame, shadows: &shadows, chunks: &chunks, verts: &verts };
     let (image, raster, shade) = match pattern.len() {
         4 => render_tiles::<4>(&inputs, &grid, &pattern),
         8 => render_tiles::<8>(&inputs, &grid, &pattern),
@@ -82,7 +89,7 @@ pub fn render_frame(frame: &Frame) -> (RgbImage, FrameStats) {
         _ => render_tiles::<1>(&inputs, &grid, &pattern),
     };
     let end = Instant::now();
-    stats.vertex_ms = ms(t_vertex - start);
+    stats.vertex_ms = ms(t_vertex - t_shadows);
     stats.setup_ms = ms(t_setup - t_vertex);
     stats.tiles_ms = ms(end - t_setup);
     stats.raster_cpu_ms = ms(raster);

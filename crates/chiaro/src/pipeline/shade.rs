@@ -17,7 +17,7 @@ use super::vertex::DrawVertices;
 use crate::lanes::{F32x8, Vec3x8, LANES};
 use crate::lighting::{illuminate_lanes, illuminate_terms, Terms};
 use crate::scene::Shading;
-use crate::shadow::ShadowPoint;
+use crate::shadow::{ShadowPoint, Shadows};
 use glam::Vec3;
 
 /// Where to find a triangle id's setup: chunk (high 16 bits), index (low 16).
@@ -29,6 +29,7 @@ pub fn triangle_id(chunk: usize, index: usize) -> u32 {
 /// Everything shading reads, bundled.
 pub struct ShadeInputs<'a> {
     pub frame: &'a Frame,
+    pub shadows: &'a Shadows,
     pub chunks: &'a [SetupChunk],
     pub verts: &'a [DrawVertices],
 }
@@ -114,12 +115,16 @@ fn light_lanes(inputs: &ShadeInputs, key: (u32, u32), p: Vec3x8, n: Vec3x8, ng: 
     let draw = &frame.draws[key.0 as usize];
     let material = &draw.materials[key.1 as usize];
     vis.clear();
-    if draw.receives_shadows && !frame.shadows.is_empty() {
+    if draw.receives_shadows && frame.lights.shadowed > 0 {
         for (source, shadow) in frame.lights.sources.iter().zip(&frame.lights.shadow_index) {
             let Some(j) = *shadow else { continue };
             let mut v = F32x8::ONE;
             for k in 0..LANES {
-                v.0[k] = frame.shadows.visibility(j, source, &ShadowPoint { p: p.lane(k), ng: ng.lane(k) });
+                // Where n·l ≤ 0 the light adds nothing: its visibility does not matter.
+                let at = ShadowPoint { p: p.lane(k), ng: ng.lane(k) };
+                if n.lane(k).dot(source.to_light(at.p)) > 0.0 {
+                    v.0[k] = inputs.shadows.visibility(j, source, &at);
+                }
             }
             vis.push(v);
         }
@@ -358,8 +363,10 @@ impl TriangleCache {
             let frame = inputs.frame;
             for (source, shadow) in frame.lights.sources.iter().zip(&frame.lights.shadow_index) {
                 let Some(j) = *shadow else { continue };
-                let vis = frame.shadows.visibility(j, source, &ShadowPoint { p, ng: self.ng });
-                c += vis * group(1 + j).combine(albedo);
+                let light = group(1 + j).combine(albedo);
+                if light != Vec3::ZERO {
+                    c += inputs.shadows.visibility(j, source, &ShadowPoint { p, ng: self.ng }) * light;
+                }
             }
         }
         c
@@ -369,7 +376,7 @@ impl TriangleCache {
 /// How many groups eq. 7 is split into for `draw`: one per shadow-casting
 /// light besides the rest, when the draw receives shadows.
 pub fn groups_of(frame: &Frame, draw: &Draw) -> usize {
-    if draw.receives_shadows && !frame.shadows.is_empty() {
+    if draw.receives_shadows && frame.lights.shadowed > 0 {
         1 + frame.lights.shadowed
     } else {
         1

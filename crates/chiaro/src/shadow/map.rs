@@ -16,8 +16,12 @@ struct Face {
     clip_from_world: Mat4,
     width: u32,
     height: u32,
-    /// Distance along the view axis per texel; +∞ where no caster is.
+    /// Distance from the light per texel (perspective: from its position,
+    /// so that depth changes across a surface as its slope to the light;
+    /// orthographic: along the light's direction); +∞ where no caster is.
     depth: Vec<f32>,
+    /// Perspective: the light's position.
+    origin: Vec3,
     /// World size of a texel: `texel_at_1 · d` (perspective) or `texel_at_1` (orthographic).
     texel_at_1: f32,
     perspective: bool,
@@ -65,6 +69,7 @@ impl LightMap {
 
     /// Fraction of the light reaching `p` (unit geometric normal `n` turned
     /// towards the light, `l` the unit vector to it): 1 lit, 0 in shadow.
+    #[inline]
     pub fn visibility(&self, p: Vec3, n: Vec3, l: Vec3) -> f32 {
         let face = match self.position {
             None => self.faces.first(),
@@ -122,7 +127,7 @@ fn directional_face(casters: &[Caster], casters_box: Bounds, direction: Vec3, ca
     let clip_from_world = clip_from_view * shift * view;
     let map = render_depth(casters, clip_from_world, width, height);
     let depth = map.depth.iter().map(|&z| if z > 0.0 { far - z * (far - near) } else { f32::INFINITY }).collect();
-    Some(Face { view_from_world: view, clip_from_world, width, height, depth, texel_at_1: texel, perspective: false })
+    Some(Face { view_from_world: view, clip_from_world, width, height, depth, origin: Vec3::ZERO, texel_at_1: texel, perspective: false })
 }
 
 /// The eight corners of the camera's view volume in the world.
@@ -195,9 +200,17 @@ fn point_face(casters: &[Caster], boxes: &[Bounds], all: Bounds, light: Vec3, f:
     let clip_from_world = crop * clip_from_face;
     let (width, height) = ((tx1 - tx0) as u32, (ty1 - ty0) as u32);
     let map = render_depth(casters, clip_from_world, width, height);
-    // Reversed perspective depth z = n(f − d) / (d(f − n)) ⇒ d = n·f / (z(f − n) + n).
-    let depth = map.depth.iter().map(|&z| if z > 0.0 { near * far / (z * (far - near) + near) } else { f32::INFINITY }).collect();
-    Some(Face { view_from_world: view, clip_from_world, width, height, depth, texel_at_1: 2.0 * half / full, perspective: true })
+    // Reversed perspective depth z = n(f − d) / (d(f − n)) ⇒ d = n·f / (z(f − n) + n);
+    // the distance along the texel's ray is d·√(1 + tx² + ty²), t the tangents of its centre.
+    let mut depth = map.depth;
+    for (k, z) in depth.iter_mut().enumerate() {
+        let (i, j) = ((k % width as usize) as f32, (k / width as usize) as f32);
+        let tx = from_texel(tx0 + i + 0.5) * half;
+        let ty = from_texel(ty1 - j - 0.5) * half;
+        let d = near * far / (*z * (far - near) + near);
+        *z = if *z > 0.0 { d * (1.0 + tx * tx + ty * ty).sqrt() } else { f32::INFINITY };
+    }
+    Some(Face { view_from_world: view, clip_from_world, width, height, depth, origin: light, texel_at_1: 2.0 * half / full, perspective: true })
 }
 
 /// NDC box of `b` ∩ {d ≥ near} seen through `clip_from_world`: the box's
@@ -232,6 +245,7 @@ const MAX_SLOPE: f32 = 8.0;
 impl Face {
     /// Percentage-closer filtered visibility at `p`: the fraction of a box of
     /// 2r + 1 texels around its projection whose depth is not nearer than p.
+    #[inline]
     fn lookup(&self, p: Vec3, n: Vec3, l: Vec3, r: f32) -> f32 {
         let d0 = -self.view_from_world.transform_point3(p).z;
         let texel = if self.perspective { self.texel_at_1 * d0 } else { self.texel_at_1 };
@@ -244,7 +258,7 @@ impl Face {
         if c.w <= 0.0 {
             return 1.0;
         }
-        let d = -self.view_from_world.transform_point3(q).z;
+        let d = if self.perspective { q.distance(self.origin) } else { -self.view_from_world.transform_point3(q).z };
         let reference = d - texel * (CONSTANT_BIAS_TEXELS + SLOPE_BIAS_TEXELS * (0.5 + r) * tan);
         let u = (c.x / c.w + 1.0) * 0.5 * self.width as f32;
         let v = (1.0 - c.y / c.w) * 0.5 * self.height as f32;
@@ -252,23 +266,45 @@ impl Face {
     }
 
     /// Σ overlap(texel, box) · [depth ≥ reference] / area of the box
-    /// [u − h, u + h] × [v − h, v + h] (texel i spans [i, i + 1]).
+    /// [u − h, u + h] × [v − h, v + h] (texel i spans [i, i + 1]); texels
+    /// outside the map hold no caster.
+    #[inline]
     fn filter(&self, u: f32, v: f32, h: f32, reference: f32) -> f32 {
-        let (x0, x1) = ((u - h).floor() as i64, (u + h).ceil() as i64 - 1);
-        let (y0, y1) = ((v - h).floor() as i64, (v + h).ceil() as i64 - 1);
-        let overlap = |i: i64, c: f32| ((i + 1) as f32).min(c + h) - (i as f32).max(c - h);
+        let (fx, fy) = ((u - h).floor(), (v - h).floor());
+        let count = (((u + h).ceil() - fx) as usize).max(((v + h).ceil() - fy) as usize).min(MAX_TAPS);
+        let (mut wx, mut wy) = ([0.0f32; MAX_TAPS], [0.0f32; MAX_TAPS]);
+        for i in 0..count {
+            let (x, y) = (fx + i as f32, fy + i as f32);
+            wx[i] = ((x + 1.0).min(u + h) - x.max(u - h)).max(0.0);
+            wy[i] = ((y + 1.0).min(v + h) - y.max(v - h)).max(0.0);
+        }
+        let (x0, y0) = (fx as i64, fy as i64);
+        let (w, ht) = (self.width as i64, self.height as i64);
         let mut lit = 0.0;
-        for y in y0..=y1 {
-            let wy = overlap(y, v);
-            let row = (y >= 0 && y < self.height as i64).then(|| y as usize * self.width as usize);
-            for x in x0..=x1 {
-                let inside = row.filter(|_| x >= 0 && x < self.width as i64);
-                let open = inside.is_none_or(|r| self.depth[r + x as usize] >= reference);
-                if open {
-                    lit += wy * overlap(x, u);
+        if x0 >= 0 && y0 >= 0 && x0 + count as i64 <= w && y0 + count as i64 <= ht {
+            for (j, &weight_y) in wy[..count].iter().enumerate() {
+                let start = (y0 as usize + j) * self.width as usize + x0 as usize;
+                let row = &self.depth[start..start + count];
+                let mut sum = 0.0;
+                for (&d, &weight_x) in row.iter().zip(&wx[..count]) {
+                    sum += if d >= reference { weight_x } else { 0.0 };
+                }
+                lit += weight_y * sum;
+            }
+        } else {
+            for (j, &weight_y) in wy[..count].iter().enumerate() {
+                for (i, &weight_x) in wx[..count].iter().enumerate() {
+                    let (x, y) = (x0 + i as i64, y0 + j as i64);
+                    let inside = x >= 0 && y >= 0 && x < w && y < ht;
+                    if !inside || self.depth[(y * w + x) as usize] >= reference {
+                        lit += weight_y * weight_x;
+                    }
                 }
             }
         }
         lit / (4.0 * h * h)
     }
 }
+
+/// Texels along one side of the largest filter box (softness up to 16).
+const MAX_TAPS: usize = 2 * crate::scene::limits::MAX_SHADOW_SOFTNESS as usize + 2;

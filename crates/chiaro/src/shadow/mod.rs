@@ -9,11 +9,10 @@
 
 pub mod map;
 
-use crate::camera::{Bounds, Camera};
-use crate::lighting::{LightSet, SourceLight};
+use crate::lighting::SourceLight;
 use crate::pipeline::depth::Caster;
-use crate::pipeline::frame::Draw;
-use crate::scene::{ShadowMethod, ShadowSettings};
+use crate::pipeline::frame::Frame;
+use crate::scene::ShadowMethod;
 use glam::Vec3;
 pub use map::LightMap;
 
@@ -38,16 +37,16 @@ pub struct ShadowPoint {
 }
 
 impl Shadows {
-    /// Builds the maps (or rays' BVH) of every shadow-casting light.
-    /// `boxes[i]` are the world bounds of `draws[i]`; `scene` their union.
-    pub fn build(settings: &ShadowSettings, lights: &LightSet, draws: &[Draw], boxes: &[Option<Bounds>], camera: &Camera, scene: Option<Bounds>) -> Shadows {
-        let Some(scene) = scene else {
+    /// Builds the maps (or rays' BVH) of every shadow-casting light of `frame`.
+    pub fn build(frame: &Frame) -> Shadows {
+        let (settings, lights, camera) = (&frame.shadow_settings, &frame.lights, &frame.camera);
+        let Some(scene) = frame.bounds else {
             return Shadows::default();
         };
         let mut casters = Vec::new();
         let mut caster_boxes = Vec::new();
-        for (draw, b) in draws.iter().zip(boxes) {
-            if let (true, Some(b)) = (draw.casts_shadows, b) {
+        for draw in &frame.draws {
+            if let (true, Some(b)) = (draw.casts_shadows, &draw.bounds) {
                 casters.push(Caster { draw, opacity: draw.materials.iter().map(|m| m.opacity).collect() });
                 caster_boxes.push(*b);
             }
@@ -79,8 +78,9 @@ impl Shadows {
     pub fn visibility(&self, j: usize, source: &SourceLight, at: &ShadowPoint) -> f32 {
         let l = source.to_light(at.p);
         let ng = if at.ng.dot(l) < 0.0 { -at.ng } else { at.ng };
-        match &self.lights[j] {
-            LightShadow::Map(map) => map.visibility(at.p, ng, l),
+        match self.lights.get(j) {
+            Some(LightShadow::Map(map)) => map.visibility(at.p, ng, l),
+            None => 1.0,
         }
     }
 }
