@@ -2,8 +2,9 @@
 //! load with the counts and topology their SOURCES.md records; small files
 //! written here cover each format feature and each kind of bad input.
 
-use chiaro::geometry::{FileMaterial, TriMesh};
+use chiaro::geometry::{AlphaMode, FileMaterial, TextureSource, TriMesh};
 use chiaro::import::{load_mesh, load_mesh_with_warnings, mesh_info, Defects, MAX_FILE_BYTES};
+use chiaro::scene::TextureWrap;
 use glam::{Vec2, Vec3};
 use std::path::{Path, PathBuf};
 
@@ -62,6 +63,14 @@ fn corners(mesh: &TriMesh, t: usize) -> [Vec3; 3] {
 
 fn material<'a>(mesh: &'a TriMesh, name: &str) -> &'a FileMaterial {
     mesh.materials.iter().find(|m| m.name == name).unwrap_or_else(|| panic!("no material {name}"))
+}
+
+/// The file of a texture that must be a file.
+fn texture_file(texture: &Option<TextureSource>) -> &Path {
+    match texture {
+        Some(TextureSource::File(path)) => path,
+        other => panic!("expected a texture file, found {other:?}"),
+    }
 }
 
 // ---------------------------------------------------------- real models
@@ -177,7 +186,7 @@ fn mcguire_cube_relative_v_vt_vn_indices_and_malformed_tr_line() {
     let m = &mesh.materials[0];
     assert_eq!((m.name.as_str(), m.opacity, m.shininess), ("default", 1.0, 10.0));
     assert_eq!((m.diffuse, m.specular), (Vec3::ONE, Vec3::splat(0.2)));
-    let texture = m.diffuse_texture.as_ref().expect("map_Kd");
+    let texture = texture_file(&m.diffuse_texture);
     assert!(texture.ends_with("textured/mcguire_cube/default.png") && texture.is_file());
 }
 
@@ -203,7 +212,7 @@ fn teapot_material_texture_is_resolved_next_to_the_mtl() {
     let mesh = load(&model("teapot/mcguire/teapot.obj"));
     let m = &mesh.materials[0];
     assert_eq!(m.opacity, 1.0);
-    assert!(m.diffuse_texture.as_ref().unwrap().ends_with("teapot/mcguire/default.png"));
+    assert!(texture_file(&m.diffuse_texture).ends_with("teapot/mcguire/default.png"));
     assert!(mesh.triangle_materials.iter().all(|&id| id == 0));
 }
 
@@ -490,10 +499,8 @@ fn mtl_values_are_parsed_and_bad_lines_only_warn() {
         (Vec3::new(0.1, 0.2, 0.3), Vec3::new(0.4, 0.5, 0.6), Vec3::new(0.7, 0.8, 0.9))
     );
     assert_eq!((a.shininess, a.opacity), (42.0, 0.25), "d wins over Tr");
-    assert_eq!(
-        a.diffuse_texture.as_deref(),
-        Some(dir.0.path().join("mats/textures/checker.png").as_path())
-    );
+    assert_eq!(texture_file(&a.diffuse_texture), dir.0.path().join("mats/textures/checker.png"));
+    assert_eq!(a.wrap, [TextureWrap::Clamp; 2], "-clamp on");
     let b = material(&mesh, "b");
     assert_eq!(b.diffuse, Vec3::splat(0.5));
     assert!((b.opacity - 0.7).abs() < 1e-6, "opacity = 1 - Tr without d: {}", b.opacity);
@@ -513,6 +520,38 @@ fn mtl_values_are_parsed_and_bad_lines_only_warn() {
         ],
     );
     assert_eq!(warnings.len(), 3, "{all}");
+}
+
+#[test]
+fn mtl_opacity_and_bump_maps_resolve_next_to_the_mtl_and_clamp_sets_the_wrap() {
+    let dir = Scratch::new();
+    for name in ["diffuse.png", "alpha.png", "height.png", "bumpy.png"] {
+        dir.write(&format!("mats/tex/{name}"), b"not really a png");
+    }
+    let mtl = "newmtl leaf\nmap_Kd -clamp on tex/diffuse.png\nmap_d -imfchan m tex/alpha.png\n\
+               map_Bump -bm 0.5 tex/height.png\n\
+               newmtl rock\nmap_Kd -clamp off tex\\diffuse.png\nbump -bm 2 -clamp on tex/bumpy.png\n\
+               norm tex/bumpy.png\nmap_d gone.png\n";
+    dir.write("mats/lib.mtl", mtl);
+    let obj = "mtllib mats/lib.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl leaf\nf 1 2 3\nusemtl rock\nf 1 2 3\n";
+    let (mesh, warnings) = load_mesh_with_warnings(&dir.write("plant.obj", obj)).unwrap();
+    let tex = |name: &str| dir.0.path().join("mats/tex").join(name);
+    let leaf = material(&mesh, "leaf");
+    assert_eq!(texture_file(&leaf.diffuse_texture), tex("diffuse.png"));
+    assert_eq!(texture_file(&leaf.opacity_texture), tex("alpha.png"));
+    assert_eq!(texture_file(&leaf.bump_texture), tex("height.png"));
+    assert_eq!((leaf.wrap, leaf.alpha), ([TextureWrap::Clamp; 2], AlphaMode::Blend));
+    let rock = material(&mesh, "rock");
+    assert_eq!(texture_file(&rock.diffuse_texture), tex("diffuse.png"));
+    assert_eq!(texture_file(&rock.bump_texture), tex("bumpy.png"));
+    assert_eq!(rock.wrap, [TextureWrap::Repeat; 2], "only map_Kd's -clamp sets the wrap");
+    assert_eq!(
+        (&rock.normal_texture, &rock.opacity_texture),
+        (&None, &None),
+        "norm is no normal map"
+    );
+    assert_mentions(&warnings.join("\n"), &["lib.mtl: line 9", "map_d: texture", "gone.png"]);
+    assert_eq!(warnings.len(), 1, "{warnings:?}");
 }
 
 #[test]

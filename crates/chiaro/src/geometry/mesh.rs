@@ -2,6 +2,7 @@
 //! renderer consumes: indexed triangles with optional per-vertex normals and
 //! UVs, and optional per-triangle material ids into the file's own materials.
 
+use crate::scene::TextureWrap;
 use glam::{Vec2, Vec3};
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -16,7 +17,7 @@ pub enum TextureSource {
     Embedded { name: String, bytes: Arc<[u8]> },
 }
 
-/// A material as a model file (MTL) describes it: colours per channel.
+/// A material as a model file (MTL, glTF) describes it: colours per channel.
 #[derive(Clone, Debug, PartialEq)]
 pub struct FileMaterial {
     pub name: String,
@@ -28,10 +29,30 @@ pub struct FileMaterial {
     pub specular: Vec3,
     /// Ns: the shininess exponent n.
     pub shininess: f32,
-    /// d (or 1 − Tr): opacity K.
+    /// d (or 1 − Tr) / glTF base colour alpha: opacity K.
     pub opacity: f32,
-    /// map_Kd, resolved against the file's folder.
-    pub diffuse_texture: Option<std::path::PathBuf>,
+    /// map_Kd / glTF baseColorTexture: replaces C (multiplies ambient and diffuse); its alpha per `alpha`.
+    pub diffuse_texture: Option<TextureSource>,
+    /// map_d: a scalar opacity texture (its first channel, or luminance) multiplying opacity.
+    pub opacity_texture: Option<TextureSource>,
+    /// glTF normalTexture (tangent-space normal map); MTL `norm` / `map_Bump`-as-bump is NOT this.
+    pub normal_texture: Option<TextureSource>,
+    /// MTL `bump` / `map_Bump`: a height map.
+    pub bump_texture: Option<TextureSource>,
+    /// Texture wrap in u and v (glTF sampler wrapS/wrapT; MTL: Repeat, or Clamp with `-clamp on`).
+    pub wrap: [TextureWrap; 2],
+    pub alpha: AlphaMode,
+}
+
+/// What the alpha of a diffuse texture (and base-colour alpha) means.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum AlphaMode {
+    /// Alpha is ignored: fully opaque.
+    Opaque,
+    /// Opaque where alpha ≥ `cutoff`, else not drawn.
+    Mask { cutoff: f32 },
+    /// Alpha multiplies opacity.
+    Blend,
 }
 
 impl FileMaterial {
@@ -44,6 +65,11 @@ impl FileMaterial {
         shininess: 32.0,
         opacity: 1.0,
         diffuse_texture: None,
+        opacity_texture: None,
+        normal_texture: None,
+        bump_texture: None,
+        wrap: [TextureWrap::Repeat; 2],
+        alpha: AlphaMode::Blend,
     };
 }
 

@@ -10,5 +10,5 @@ pub mod teapot;
 
 pub use bezier::{read_patches, BezierPatch};
 pub use build::{build_shape, flips_winding, normal_matrix, object_transform};
-pub use mesh::{FileMaterial, TriMesh};
+pub use mesh::{AlphaMode, FileMaterial, TextureSource, TriMesh};
 pub use normals::compute_normals;

@@ -2,15 +2,18 @@
 //!
 //! Consumes the `mtllib` statements of an OBJ file; produces `FileMaterial`s
 //! (Ka, Kd, Ks, Ns, opacity from `d`, or 1 − `Tr` when there is no `d`, and
-//! `map_Kd` resolved against the .mtl's folder).
+//! the textures `map_Kd`, `map_d` and `bump`/`map_Bump` resolved against the
+//! .mtl's folder, their options such as `-bm 0.5` skipped; `-clamp on` on
+//! `map_Kd` makes the wrap Clamp, else it is Repeat). Texture alpha blends.
 //!
 //! An MTL problem never fails the import: a missing library, a malformed line
 //! (such as `Tr 0  illum 2`) or a missing texture becomes a warning and the
 //! value keeps its default (`FileMaterial::DEFAULT_GREY`'s). Statements this
-//! renderer does not use (Ke, Ni, illum, Tf, bump, other maps ...) are skipped.
+//! renderer does not use (Ke, Ni, illum, Tf, norm, other maps ...) are skipped.
 
 use super::Warning;
-use crate::geometry::FileMaterial;
+use crate::geometry::{FileMaterial, TextureSource};
+use crate::scene::TextureWrap;
 use glam::Vec3;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -178,7 +181,15 @@ fn apply_statement(
             p.dissolve = Some(parse_number(keyword, rest.split_whitespace().last().unwrap_or(""))?)
         }
         "Tr" => p.transparency = Some(parse_number(keyword, rest)?),
-        "map_Kd" => m.diffuse_texture = Some(resolve_texture(folder, rest)?),
+        "map_Kd" => {
+            let (texture, clamp) = resolve_texture(folder, keyword, rest)?;
+            m.diffuse_texture = Some(texture);
+            m.wrap = [if clamp { TextureWrap::Clamp } else { TextureWrap::Repeat }; 2];
+        }
+        "map_d" => m.opacity_texture = Some(resolve_texture(folder, keyword, rest)?.0),
+        "bump" | "map_Bump" | "map_bump" => {
+            m.bump_texture = Some(resolve_texture(folder, keyword, rest)?.0)
+        }
         _ => {}
     }
     Ok(())
@@ -214,23 +225,29 @@ fn parse_color(keyword: &str, rest: &str) -> Result<Vec3, String> {
     }
 }
 
-/// The texture file of a `map_Kd` statement (options such as `-s 1 1 1`
-/// skipped), resolved against the .mtl's folder; it must exist.
-fn resolve_texture(folder: &Path, rest: &str) -> Result<PathBuf, String> {
-    let name = strip_map_options(rest);
+/// The texture file of a `map_Kd`-like statement (options such as `-s 1 1 1`
+/// skipped), resolved against the .mtl's folder (it must exist), and whether
+/// the statement says `-clamp on`.
+fn resolve_texture(
+    folder: &Path,
+    keyword: &str,
+    rest: &str,
+) -> Result<(TextureSource, bool), String> {
+    let (name, clamp) = strip_map_options(rest);
     if name.is_empty() {
-        return Err("map_Kd: no file name, ignored".into());
+        return Err(format!("{keyword}: no file name, ignored"));
     }
     let file = folder.join(portable(name));
     if file.is_file() {
-        Ok(file)
+        Ok((TextureSource::File(file), clamp))
     } else {
-        Err(format!("map_Kd: texture {} not found, ignored", file.display()))
+        Err(format!("{keyword}: texture {} not found, ignored", file.display()))
     }
 }
 
-/// What is left of a texture statement after its `-option value...` words.
-fn strip_map_options(mut rest: &str) -> &str {
+/// What is left of a texture statement after its `-option value...` words,
+/// and whether one of them is `-clamp on`.
+fn strip_map_options(mut rest: &str) -> (&str, bool) {
     // Options and how many values they take at most (numbers for -o -s -t).
     const OPTIONS: [(&str, usize); 13] = [
         ("-blendu", 1),
@@ -247,11 +264,12 @@ fn strip_map_options(mut rest: &str) -> &str {
         ("-texres", 1),
         ("-type", 1),
     ];
+    let mut clamp = false;
     loop {
         rest = rest.trim_start();
         let word = rest.split_whitespace().next().unwrap_or("");
-        let Some(&(_, max_values)) = OPTIONS.iter().find(|(o, _)| *o == word) else {
-            return rest.trim();
+        let Some(&(option, max_values)) = OPTIONS.iter().find(|(o, _)| *o == word) else {
+            return (rest.trim(), clamp);
         };
         rest = &rest[word.len()..];
         for taken in 0..max_values {
@@ -261,6 +279,9 @@ fn strip_map_options(mut rest: &str) -> &str {
             // The first value is always taken (it may be "on"); the rest only if numeric.
             if value.is_empty() || (taken > 0 && !numeric) {
                 break;
+            }
+            if option == "-clamp" {
+                clamp = value.eq_ignore_ascii_case("on");
             }
             rest = &trimmed[value.len()..];
         }
