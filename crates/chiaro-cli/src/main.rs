@@ -29,7 +29,7 @@ enum Command {
     },
     /// Print what a model file holds: counts, bounds, attributes, defects.
     Info {
-        /// A mesh file (.obj, .stl, .ply).
+        /// A mesh file (.obj, .stl, .ply, .gltf, .glb).
         model: PathBuf,
     },
     /// Load a scene once, render it repeatedly, print milliseconds per frame.

@@ -1,8 +1,9 @@
-//! Mesh import: a model file (OBJ + MTL, STL, PLY) becomes a `TriMesh`.
+//! Mesh import: a model file (OBJ + MTL, STL, PLY, glTF) becomes a `TriMesh`.
 //!
 //! Consumes a path; produces a validated `TriMesh` (finite positions, every
 //! index in range, at least one triangle) plus a list of warnings for things
-//! that were tolerated (a missing .mtl, a malformed MTL line, a missing texture).
+//! that were tolerated (a missing .mtl, a malformed MTL line, a missing texture,
+//! a glTF primitive of points or lines).
 //! The extension chooses the format, case-insensitively. Files are only read.
 //!
 //! Every failure is one `Error::File` line: the path, then what is wrong, with
@@ -12,6 +13,7 @@
 //!
 //! `info` computes the model statistics behind `chiaro info MODEL`.
 
+mod gltf;
 mod info;
 mod mtl;
 mod obj;
@@ -22,6 +24,7 @@ pub use info::{mesh_info, weld_positions, Defects, MeshInfo, WELD_TOLERANCE};
 
 use crate::geometry::TriMesh;
 use crate::{Error, Result};
+use glam::Vec3;
 use std::path::Path;
 
 /// The largest model file read, in bytes (2 GiB).
@@ -31,7 +34,7 @@ pub const MAX_TRIANGLES: usize = 50_000_000;
 /// The most vertices (positions, or OBJ/PLY vertex records) one model may have.
 pub const MAX_VERTICES: usize = 3 * MAX_TRIANGLES;
 /// The extensions `load_mesh` understands (compared case-insensitively).
-pub const SUPPORTED_EXTENSIONS: [&str; 3] = ["obj", "stl", "ply"];
+pub const SUPPORTED_EXTENSIONS: [&str; 5] = ["obj", "stl", "ply", "gltf", "glb"];
 
 /// One tolerated problem, as a line "path: what" (like an `Error` line).
 pub type Warning = String;
@@ -53,6 +56,7 @@ pub fn load_mesh_with_warnings(path: &Path) -> Result<(TriMesh, Vec<Warning>)> {
         Format::Obj => obj::read_obj(path, &mut warnings)?,
         Format::Stl => stl::read_stl(path)?,
         Format::Ply => ply::read_ply(path, &mut warnings)?,
+        Format::Gltf => gltf::read_gltf(path, &mut warnings)?,
     };
     validate(path, &mesh)?;
     Ok((mesh, warnings))
@@ -64,6 +68,8 @@ enum Format {
     Obj,
     Stl,
     Ply,
+    /// glTF 2.0: JSON (.gltf) or binary (.glb), told apart by content.
+    Gltf,
 }
 
 impl Format {
@@ -73,6 +79,7 @@ impl Format {
             "obj" => Ok(Format::Obj),
             "stl" => Ok(Format::Stl),
             "ply" => Ok(Format::Ply),
+            "gltf" | "glb" => Ok(Format::Gltf),
             _ => Err(Error::file(
                 path,
                 format!(
@@ -157,6 +164,24 @@ fn validate(path: &Path, mesh: &TriMesh) -> Result<()> {
         return Err(Error::file(path, "internal error: the importer built an inconsistent mesh"));
     }
     Ok(())
+}
+
+/// Makes file normals unit length; drops them all (with a warning) when one
+/// is zero or not finite, so the renderer computes normals instead.
+pub(crate) fn normalise_normals(path: &Path, mesh: &mut TriMesh, warnings: &mut Vec<Warning>) {
+    let usable = |n: &Vec3| n.length_squared() > 0.0 && n.is_finite();
+    let bad = mesh.normals.iter().filter(|n| !usable(n)).count();
+    if bad > 0 {
+        warnings.push(format!(
+            "{}: {bad} zero-length or non-finite normal(s); ignoring the file's normals",
+            path.display()
+        ));
+        mesh.normals.clear();
+        return;
+    }
+    for n in &mut mesh.normals {
+        *n = n.normalize();
+    }
 }
 
 /// Makes a message from a parser one line: newlines and tabs become spaces and

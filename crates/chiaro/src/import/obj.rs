@@ -325,7 +325,7 @@ fn build_mesh(
         }
     }
     mesh.materials = materials;
-    normalise_normals(path, &mut mesh, warnings);
+    super::normalise_normals(path, &mut mesh, warnings);
     warn_unused_vertices(path, data, warnings);
     Ok(mesh)
 }
@@ -385,21 +385,4 @@ fn resolve_materials(
     };
     let lookup = move |slot: u32| if slot == NONE { default_id } else { id_of_slot[slot as usize] };
     (materials, lookup)
-}
-
-/// Makes file normals unit length; drops them all (with a warning) when one
-/// is zero, so the renderer computes normals instead.
-fn normalise_normals(path: &Path, mesh: &mut TriMesh, warnings: &mut Vec<Warning>) {
-    let zero = mesh.normals.iter().filter(|n| n.length_squared() == 0.0).count();
-    if zero > 0 {
-        warnings.push(format!(
-            "{}: {zero} zero-length normal(s); ignoring the file's normals",
-            path.display()
-        ));
-        mesh.normals.clear();
-        return;
-    }
-    for n in &mut mesh.normals {
-        *n = n.normalize();
-    }
 }
