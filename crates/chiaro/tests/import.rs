@@ -533,7 +533,8 @@ fn mtl_opacity_and_bump_maps_resolve_next_to_the_mtl_and_clamp_sets_the_wrap() {
                newmtl rock\nmap_Kd -clamp off tex\\diffuse.png\nbump -bm 2 -clamp on tex/bumpy.png\n\
                norm tex/bumpy.png\nmap_d gone.png\n";
     dir.write("mats/lib.mtl", mtl);
-    let obj = "mtllib mats/lib.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl leaf\nf 1 2 3\nusemtl rock\nf 1 2 3\n";
+    let obj = "mtllib mats/lib.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\n\
+               usemtl leaf\nf 1 2 3\nusemtl rock\nf 1 2 3\n";
     let (mesh, warnings) = load_mesh_with_warnings(&dir.write("plant.obj", obj)).unwrap();
     let tex = |name: &str| dir.0.path().join("mats/tex").join(name);
     let leaf = material(&mesh, "leaf");
@@ -578,7 +579,7 @@ fn missing_directory_empty_and_unknown_files_are_refused() {
     for name in ["model.3ds", "model"] {
         assert_mentions(
             &load_err(&dir.write(name, b"solid x\nendsolid x\n")),
-            &["unknown model format", ".obj, .stl, .ply"],
+            &["unknown model format", ".obj, .stl, .ply, .gltf, .glb"],
         );
     }
     let big = dir.write("huge.stl", b"");
