@@ -11,5 +11,6 @@ pub mod output;
 pub mod pipeline;
 pub mod render;
 pub mod scene;
+pub mod texture;
 
 pub use error::{Error, Result};
