@@ -12,5 +12,6 @@ pub mod pipeline;
 pub mod render;
 pub mod scene;
 pub mod shadow;
+pub mod texture;
 
 pub use error::{Error, Result};
