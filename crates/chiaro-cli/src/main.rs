@@ -133,6 +133,9 @@ fn with_threads(threads: Option<usize>, f: impl FnOnce() -> chiaro::Result<()> +
 fn render(args: &SceneArgs, output: &Path) -> chiaro::Result<()> {
     let scene = args.load()?;
     let renderer = Renderer::new(&scene)?;
+    for w in renderer.warnings() {
+        eprintln!("chiaro: warning: {w}");
+    }
     let (image, stats) = renderer.render();
     write_png(&image, output)?;
     println!(
@@ -151,6 +154,9 @@ fn bench(args: &SceneArgs, frames: u32, json: bool) -> chiaro::Result<()> {
     const WARMUP_FRAMES: usize = 2;
     let scene = args.load()?;
     let renderer = Renderer::new(&scene)?;
+    for w in renderer.warnings() {
+        eprintln!("chiaro: warning: {w}");
+    }
     for _ in 0..WARMUP_FRAMES {
         renderer.render();
     }

@@ -7,6 +7,7 @@ pub mod geometry;
 pub mod import;
 pub mod lanes;
 pub mod lighting;
+pub mod materials;
 pub mod output;
 pub mod pipeline;
 pub mod render;

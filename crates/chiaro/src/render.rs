@@ -5,12 +5,14 @@
 use crate::camera::{Bounds, Camera};
 use crate::geometry::solid::is_closed_solid;
 use crate::geometry::{build_shape, object_transform, TriMesh};
-use crate::lighting::{LightSet, ShadeMaterial};
+use crate::lighting::LightSet;
+use crate::materials::{prepare_file_material, prepare_scene_material};
+use crate::texture::{project_uvs, tangent_frames};
 use crate::pipeline::frame::{Draw, Frame, Layer, Target};
 use crate::pipeline::samples::SUPPORTED_SAMPLES;
 use crate::pipeline::{render_frame, FrameStats, RgbImage};
 use crate::scene::limits::{MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE_PX as MAX_IMAGE_EDGE};
-use crate::scene::{Material, Object, Scene, Transparency};
+use crate::scene::{Material, Object, Scene, UvProjection};
 use crate::{Error, Result};
 use rayon::prelude::*;
 use std::sync::Arc;
@@ -22,18 +24,29 @@ pub const MAX_SCENE_TRIANGLES: usize = 100_000_000;
 pub struct Renderer {
     frame: Frame,
     bounds: Option<Bounds>,
+    warnings: Vec<String>,
 }
 
 impl Renderer {
     /// Builds the geometry of every object and prepares the frame.
     pub fn new(scene: &Scene) -> Result<Renderer> {
         let target = target_of(scene)?;
+        let mut warnings = Vec::new();
         let draws: Vec<Draw> = scene
             .objects
             .par_iter()
             .enumerate()
-            .map(|(i, object)| prepare_draw(scene, i, object))
-            .collect::<Result<_>>()?;
+            .map(|(i, object)| {
+                let mut warnings = Vec::new();
+                prepare_draw(scene, i, object, &mut warnings).map(|d| (d, warnings))
+            })
+            .collect::<Result<Vec<_>>>()?
+            .into_iter()
+            .map(|(d, w)| {
+                warnings.extend(w);
+                d
+            })
+            .collect();
         let triangles: usize = draws.iter().map(|d| d.mesh.triangles.len()).sum();
         if triangles > MAX_SCENE_TRIANGLES {
             return Err(Error::invalid(format!(
@@ -51,7 +64,7 @@ impl Renderer {
         }
         let lights = LightSet::new(&scene.lights);
         let frame = Frame { target, camera, lights, draws, shadow_settings: scene.shadows, bounds };
-        Ok(Renderer { frame, bounds })
+        Ok(Renderer { frame, bounds, warnings })
     }
 
     /// Renders one frame.
@@ -66,6 +79,11 @@ impl Renderer {
     /// World-space bounds of everything drawn (None for an empty scene).
     pub fn bounds(&self) -> Option<Bounds> {
         self.bounds
+    }
+
+    /// What was tolerated while loading (one line each).
+    pub fn warnings(&self) -> &[String] {
+        &self.warnings
     }
 
     pub fn triangle_count(&self) -> usize {
@@ -98,49 +116,55 @@ fn target_of(scene: &Scene) -> Result<Target> {
     })
 }
 
-/// Builds object `index`'s mesh and places it with its materials.
-fn prepare_draw(scene: &Scene, index: usize, object: &Object) -> Result<Draw> {
+/// Builds object `index`'s mesh and places it with its materials; what was
+/// tolerated on the way (a model's texture that cannot be read) is added to `warnings`.
+fn prepare_draw(scene: &Scene, index: usize, object: &Object, warnings: &mut Vec<String>) -> Result<Draw> {
+    let at = |key: &str| format!("{} objects.{index}{key}", scene.origin);
     let mesh: TriMesh = build_shape(&object.shape, object.normals, object.crease_angle_deg)
-        .map_err(|e| Error::scene(format!("{} objects.{index}", scene.origin), e.to_string()))?;
-    let materials = match &object.material {
+        .map_err(|e| Error::scene(at(""), e.to_string()))?;
+    let r = &scene.render;
+    let (prepared, projection) = match &object.material {
         Some(name) => {
-            let m = scene
-                .materials
-                .get(name)
-                .ok_or_else(|| Error::scene(format!("{} objects.{index}.material", scene.origin), format!("no material named `{name}`")))?;
-            vec![ShadeMaterial::from_scene(m)]
+            let m = scene.materials.get(name).ok_or_else(|| Error::scene(at(".material"), format!("no material named `{name}`")))?;
+            (vec![prepare_scene_material(m, r, &at(".material"))?], m.mapping.projection)
         }
-        None if !mesh.materials.is_empty() => mesh.materials.iter().map(ShadeMaterial::from_file).collect(),
-        None => vec![ShadeMaterial::from_scene(&Material::DEFAULT)],
+        None if !mesh.materials.is_empty() => {
+            let mut file_warnings = Vec::new();
+            let p = mesh.materials.iter().map(|m| prepare_file_material(m, r, &mut file_warnings)).collect();
+            warnings.extend(file_warnings.into_iter().map(|w| format!("{}: {w}", at(""))));
+            (p, UvProjection::Mesh)
+        }
+        None => (vec![prepare_scene_material(&Material::DEFAULT, r, &at(""))?], UvProjection::Mesh),
     };
     let mut mesh = mesh;
     if object.material.is_some() {
         mesh.triangle_materials.clear();
     }
+    let textured = prepared.iter().any(|p| p.maps.is_some());
+    // Meshes without UVs (STL, PLY) get a box projection unless one is chosen.
+    let projection = match projection {
+        UvProjection::Mesh if textured && mesh.uvs.is_empty() => UvProjection::Box,
+        p => p,
+    };
+    if textured && projection != UvProjection::Mesh {
+        mesh = project_uvs(&mesh, projection);
+    }
     let world_from_object = object_transform(object.position, object.rotation_deg, object.scale);
-    let shading = object.shading.unwrap_or(scene.render.shading);
+    let shading = object.shading.unwrap_or(r.shading);
     let closed = is_closed_solid(&mesh);
-    let r = &scene.render;
-    let view_opacity: Vec<f32> =
-        materials.iter().map(|m| if r.xray { m.opacity.min(r.xray_opacity) } else { m.opacity }).collect();
-    let layers = view_opacity.iter().map(|&k| layer_of(k, r.transparency)).collect();
+    let materials = prepared.iter().map(|p| p.shade).collect();
     let mut draw = Draw::new(Arc::new(mesh), world_from_object, shading, materials);
     draw.cull_backfaces = r.cull_backfaces;
     draw.closed = closed;
-    draw.view_opacity = view_opacity;
-    draw.layers = layers;
+    draw.view_opacity = prepared.iter().map(|p| p.view_opacity).collect();
+    draw.layers = prepared.iter().map(|p| p.layer).collect();
+    if prepared.iter().any(|p| p.maps.as_ref().is_some_and(|m| m.perturbs_normal())) {
+        draw.tangents = tangent_frames(&draw.mesh);
+    }
+    draw.maps = prepared.into_iter().map(|p| p.maps).collect();
     draw.casts_shadows = object.casts_shadows;
     draw.receives_shadows = object.receives_shadows;
     Ok(draw)
-}
-
-/// Opaque surfaces hide what is behind; others are composited (sorted) or stippled (screen door).
-fn layer_of(opacity: f32, mode: Transparency) -> Layer {
-    match (opacity < 1.0, mode) {
-        (false, _) => Layer::Opaque,
-        (true, Transparency::Sorted) => Layer::Transparent,
-        (true, Transparency::ScreenDoor) => Layer::Tested,
-    }
 }
 
 /// The box around one draw's world-space vertices.

@@ -72,8 +72,9 @@ fn shade_fragments<const N: usize>(inputs: &ShadeInputs, rect: &TileRect, offset
         let pixel = f.slot as usize / N;
         let (x, y) = (rect.x0 + (pixel as u32 % rect.pitch), rect.y0 + (pixel as u32 / rect.pitch));
         let sample = sample_pos(rect, x, y, offsets[f.slot as usize % N]);
-        frags[i].k = tri.opacity;
-        if let Some(c) = tri.shade(inputs, sample, i, batch, lit) {
+        let (c, alpha) = tri.shade(inputs, sample, i, batch, lit);
+        frags[i].k = tri.opacity * alpha;
+        if let Some(c) = c {
             lit[i] = c;
         }
     }

@@ -7,7 +7,8 @@ use crate::geometry::{flips_winding, normal_matrix, TriMesh};
 use crate::lighting::{LightSet, ShadeMaterial};
 use crate::camera::Bounds;
 use crate::scene::{OutputEncoding, ShadowSettings, Shading, Transparency};
-use glam::{Affine3A, Mat3, Vec3};
+use super::surface::SurfaceMaps;
+use glam::{Affine3A, Mat3, Vec3, Vec4};
 use std::sync::Arc;
 
 /// One object ready to draw.
@@ -36,6 +37,11 @@ pub struct Draw {
     pub receives_shadows: bool,
     /// World bounds of the placed mesh (None when it has no vertices).
     pub bounds: Option<Bounds>,
+    /// Each material's textures (by material id; None or absent: plain colour).
+    pub maps: Vec<Option<SurfaceMaps>>,
+    /// Object-space tangent frames per vertex (xyz, handedness w), where a
+    /// material perturbs the normal.
+    pub tangents: Vec<Vec4>,
 }
 
 /// How a triangle takes part in visibility.
@@ -76,13 +82,21 @@ impl Draw {
             casts_shadows: true,
             receives_shadows: true,
             bounds: None,
+            maps: Vec::new(),
+            tangents: Vec::new(),
         }
     }
 
     /// Some material of the draw has a texture.
     #[inline]
     pub fn textured(&self) -> bool {
-        false
+        self.maps.iter().any(Option::is_some)
+    }
+
+    /// The textures of material `m`, if it has any.
+    #[inline]
+    pub fn maps_of(&self, m: usize) -> Option<&SurfaceMaps> {
+        self.maps.get(m).and_then(Option::as_ref)
     }
 
     /// The layer of triangle `t` (opaque when none is set).

@@ -24,6 +24,8 @@ pub mod resolve;
 pub mod samples;
 pub mod setup;
 pub mod shade;
+pub mod surface;
+pub mod sample_test;
 pub mod vertex;
 
 use assemble::{assemble_chunk, ChunkRange, SetupChunk, TRI_CHUNK};
@@ -33,7 +35,8 @@ use frame::Frame;
 use composite::composite_tile;
 use raster::{collect_fragments, rasterize_tested, rasterize_triangle, TileBuffers, TileRect};
 use resolve::resolve_tile;
-use samples::screen_door;
+use shade::TriangleCache;
+use sample_test::SampleTest;
 use rayon::prelude::*;
 use samples::SamplePattern;
 use setup::Viewport;
@@ -149,21 +152,18 @@ fn render_tile<const N: usize>(
             }
         }
     }
-    let tested = std::mem::take(&mut buf.tested);
+    let (tested, transparent) = (std::mem::take(&mut buf.tested), std::mem::take(&mut buf.transparent));
+    let mut cache = std::mem::replace(&mut buf.cache, TriangleCache::new());
+    let origin = (x0 as i64 * samples::SUBPIXEL, y0 as i64 * samples::SUBPIXEL);
     for &id in &tested {
-        let tri = inputs.setup(id);
-        let k = inputs.frame.draws[tri.draw as usize].view_opacity[inputs.frame.draws[tri.draw as usize].material_of_triangle(tri.tri as usize)];
-        rasterize_tested::<N>(tri, id, &rect, offsets, buf, |slot| {
-            let pixel = (slot / N) as u32;
-            screen_door(x0 + pixel % rect.pitch, y0 + pixel / rect.pitch, slot % N, tri.draw) < k
-        });
+        let test = SampleTest::new(inputs, id, &mut cache, origin);
+        rasterize_tested::<N>(inputs.setup(id), id, &rect, offsets, buf, |slot| test.keep::<N>(inputs, &cache, &rect, offsets, slot));
     }
-    buf.tested = tested;
-    let transparent = std::mem::take(&mut buf.transparent);
     for &id in &transparent {
-        collect_fragments::<N>(inputs.setup(id), id, &rect, offsets, buf);
+        let test = SampleTest::new(inputs, id, &mut cache, origin);
+        collect_fragments::<N>(inputs.setup(id), id, &rect, offsets, buf, |slot| test.keep::<N>(inputs, &cache, &rect, offsets, slot));
     }
-    buf.transparent = transparent;
+    (buf.tested, buf.transparent, buf.cache) = (tested, transparent, cache);
     let rastered = Instant::now();
     shade_tile::<N>(inputs, &rect, offsets, buf);
     composite_tile::<N>(inputs, &rect, offsets, buf);

@@ -125,12 +125,19 @@ pub fn rasterize_tested<const N: usize>(
 }
 
 /// Collects the samples of a transparent triangle that lie in front of the
-/// opaque surfaces (the depth buffer is left as it is).
+/// opaque surfaces and where `keep(slot)` holds (the depth buffer is left as it is).
 #[inline(always)]
-pub fn collect_fragments<const N: usize>(tri: &TriSetup, id: u32, rect: &TileRect, offsets: &[(i32, i32); N], buf: &mut TileBuffers) {
+pub fn collect_fragments<const N: usize>(
+    tri: &TriSetup,
+    id: u32,
+    rect: &TileRect,
+    offsets: &[(i32, i32); N],
+    buf: &mut TileBuffers,
+    keep: impl Fn(usize) -> bool,
+) {
     let (depth, frags) = (&buf.depth, &mut buf.frags);
     cover_samples(tri, rect, offsets, |slot, z| {
-        if z > depth[slot] && z <= 1.0 && frags.len() < MAX_TILE_FRAGMENTS {
+        if z > depth[slot] && z <= 1.0 && frags.len() < MAX_TILE_FRAGMENTS && keep(slot) {
             frags.push(Fragment { slot: slot as u32, id, z, color: glam::Vec3::ZERO, k: 1.0 });
         }
     });

@@ -18,7 +18,8 @@ use crate::lanes::{F32x8, Vec3x8, LANES};
 use crate::lighting::{illuminate_lanes, illuminate_terms, Terms};
 use crate::scene::Shading;
 use crate::shadow::{ShadowPoint, Shadows};
-use glam::Vec3;
+use super::surface::SurfaceMaps;
+use glam::{Vec2, Vec3, Vec4};
 
 /// Where to find a triangle id's setup: chunk (high 16 bits), index (low 16).
 #[inline]
@@ -162,7 +163,7 @@ pub fn shade_tile<const N: usize>(inputs: &ShadeInputs, rect: &TileRect, offsets
                     tri.load(inputs, id, origin);
                 }
                 let sample = sample_pos(rect, x, y, offsets[s]);
-                if let Some(c) = tri.shade(inputs, sample, base + s, &mut batch, &mut buf.colors) {
+                if let (Some(c), _) = tri.shade(inputs, sample, base + s, &mut batch, &mut buf.colors) {
                     buf.colors[base + s] = c;
                 }
             }
@@ -230,6 +231,12 @@ pub struct TriangleCache {
     /// Gouraud: the groups at each setup vertex, vertex-major.
     gouraud: Vec<Terms>,
     textured: bool,
+    /// Texture coordinates (transformed by the material's UV transform).
+    uv: [Vec2; 3],
+    /// World tangent frames, where the material perturbs the normal.
+    tangent: [Vec4; 3],
+    /// 1 when the front is seen, −1 for the back.
+    side: f32,
     /// K the triangle is drawn with.
     pub opacity: f32,
 }
@@ -248,6 +255,9 @@ impl TriangleCache {
             flat: Vec::new(),
             gouraud: Vec::new(),
             textured: false,
+            uv: [Vec2::ZERO; 3],
+            tangent: [Vec4::ZERO; 3],
+            side: 1.0,
             opacity: 1.0,
         }
     }
@@ -280,6 +290,31 @@ impl TriangleCache {
         self.p = gather(&verts.p_world);
         self.ng = seen_face_normal(draw, verts, tri, corners);
         let side = if tri.back_facing { -1.0 } else { 1.0 };
+        self.side = side;
+        if let Some(maps) = draw.maps_of(material) {
+            self.textured = true;
+            let uvs = &draw.mesh.uvs;
+            let uv = |c: usize| uvs.get(corners[c]).copied().unwrap_or(Vec2::ZERO);
+            self.uv = match clipped {
+                None => tri.corner.map(|c| uv(c as usize)),
+                Some(rows) => rows.map(|r| r.x * uv(0) + r.y * uv(1) + r.z * uv(2)),
+            }
+            .map(|t| maps.transform(t));
+            if maps.perturbs_normal() {
+                let flip = if draw.flips_winding { -1.0 } else { 1.0 };
+                let t = |c: usize| {
+                    let t = draw.tangents.get(corners[c]).copied().unwrap_or(Vec4::X);
+                    (draw.world_from_object.matrix3 * t.truncate()).normalize_or_zero().extend(t.w * flip)
+                };
+                self.tangent = match clipped {
+                    None => tri.corner.map(|c| t(c as usize)),
+                    Some(rows) => rows.map(|r| {
+                        let blend = r.x * t(0) + r.y * t(1) + r.z * t(2);
+                        blend.truncate().normalize_or_zero().extend(t(0).w)
+                    }),
+                };
+            }
+        }
         match draw.shading {
             Shading::Flat => {
                 let centroid = (self.p[0] + self.p[1] + self.p[2]) / 3.0;
@@ -323,20 +358,67 @@ impl TriangleCache {
         q / (q.x + q.y + q.z)
     }
 
-    /// The intensity at `sample`, or (Phong) None with the sample queued in
-    /// `batch`, to be written to `out[slot]` when the batch is lit.
+    /// uv at `sample` and its derivatives per pixel along x and y:
+    /// uv = Σ q_i·uv_i / S and ∂uv/∂x = (Σ ∂q_i/∂x·uv_i − ∂S/∂x·uv) / S, S = Σ q_i.
     #[inline(always)]
-    pub fn shade(&self, inputs: &ShadeInputs, sample: SamplePos, slot: usize, batch: &mut PhongBatch, out: &mut [Vec3]) -> Option<Vec3> {
+    fn uv_at(&self, (x, y): SamplePos) -> (Vec2, Vec2, Vec2) {
+        let q = self.q.map(|q| q[0] * x + q[1] * y + q[2]);
+        let inv = 1.0 / (q[0] + q[1] + q[2]);
+        let uv = (q[0] * self.uv[0] + q[1] * self.uv[1] + q[2] * self.uv[2]) * inv;
+        let d = |k: usize| {
+            let weighted = self.q[0][k] * self.uv[0] + self.q[1][k] * self.uv[1] + self.q[2][k] * self.uv[2];
+            let total = self.q[0][k] + self.q[1][k] + self.q[2][k];
+            (weighted - total * uv) * (inv * SUBPIXEL as f32)
+        };
+        (uv, d(0), d(1))
+    }
+
+    /// The texel colour T and the textures' alpha at `sample` (1, 1 without textures).
+    #[inline(always)]
+    pub fn albedo_alpha(&self, inputs: &ShadeInputs, sample: SamplePos) -> (Vec3, f32) {
+        match self.maps(inputs) {
+            Some(maps) => {
+                let (uv, dx, dy) = self.uv_at(sample);
+                maps.albedo_alpha(uv, dx, dy)
+            }
+            None => (Vec3::ONE, 1.0),
+        }
+    }
+
+    #[inline(always)]
+    fn maps<'a>(&self, inputs: &ShadeInputs<'a>) -> Option<&'a SurfaceMaps> {
+        if !self.textured {
+            return None;
+        }
+        inputs.frame.draws[self.key.0 as usize].maps_of(self.key.1 as usize)
+    }
+
+    /// The intensity at `sample` and the opacity factor of its textures; for
+    /// Phong the intensity is None and the sample queued in `batch`, to be
+    /// written to `out[slot]` when the batch is lit.
+    #[inline(always)]
+    pub fn shade(&self, inputs: &ShadeInputs, sample: SamplePos, slot: usize, batch: &mut PhongBatch, out: &mut [Vec3]) -> (Option<Vec3>, f32) {
         let b = self.barycentrics(sample);
         let p = b.x * self.p[0] + b.y * self.p[1] + b.z * self.p[2];
-        let albedo = Vec3::ONE;
-        match self.shading {
+        let maps = self.maps(inputs);
+        let (uv, dx, dy) = if maps.is_some() { self.uv_at(sample) } else { (Vec2::ZERO, Vec2::ZERO, Vec2::ZERO) };
+        let (albedo, alpha) = maps.map_or((Vec3::ONE, 1.0), |m| {
+            let (t, a) = m.albedo_alpha(uv, dx, dy);
+            (t, m.blend(a))
+        });
+        let lit = match self.shading {
             Shading::Phong => {
                 if batch.key != self.key || batch.len == LANES {
                     batch.flush(inputs, out);
                     batch.key = self.key;
                 }
-                let n = (b.x * self.n[0] + b.y * self.n[1] + b.z * self.n[2]).normalize_or_zero();
+                let mut n = (b.x * self.n[0] + b.y * self.n[1] + b.z * self.n[2]).normalize_or_zero();
+                if let Some(m) = maps.filter(|m| m.perturbs_normal()) {
+                    // Perturb the front side's normal, then turn it to the seen side.
+                    let t = b.x * self.tangent[0] + b.y * self.tangent[1] + b.z * self.tangent[2];
+                    let t = t.truncate().normalize_or_zero().extend(self.tangent[0].w);
+                    n = self.side * m.perturb(self.side * n, t, uv, dx, dy);
+                }
                 batch.push(slot, p, n, self.ng, albedo);
                 None
             }
@@ -352,7 +434,8 @@ impl TriangleCache {
                 };
                 Some(self.with_shadows(inputs, p, albedo, at))
             }
-        }
+        };
+        (lit, alpha)
     }
 
     /// I = group 0 + Σ_j vis_j · group (1 + j), each group T·diffuse + specular.

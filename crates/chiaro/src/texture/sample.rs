@@ -15,8 +15,9 @@ pub const MAX_ANISOTROPY: u32 = 16;
 pub struct Sampler {
     /// Along u, then v. Patterns ignore it: they always repeat.
     pub wrap: [TextureWrap; 2],
-    /// Nearest and Bilinear read the mip level nearest the footprint's LOD
-    /// (level 0 when magnified), Trilinear blends the two around it.
+    /// Nearest and Bilinear read the full-size image (no mipmaps, as GL's
+    /// NEAREST and LINEAR); Trilinear blends the two mip levels around the
+    /// footprint's LOD (and takes anisotropic probes).
     pub filter: TextureFilter,
     /// Most probes along the footprint's major axis: 1 is isotropic, up to
     /// [`MAX_ANISOTROPY`] (larger values are clamped).
@@ -45,16 +46,18 @@ impl Texture {
             duv_dy * self.uv_scale,
         );
         let wrap = self.wrap(s);
+        let level0 = &self.levels[0];
+        match s.filter {
+            TextureFilter::Nearest => return self.unpremultiply(self.nearest(level0, wrap, uv)),
+            TextureFilter::Bilinear => return self.unpremultiply(self.bilinear(level0, wrap, uv)),
+            TextureFilter::Trilinear => {}
+        }
         let (px, py) = self.footprint(dx, dy);
         let (major, p_max, p_min) = if px >= py { (dx, px, py) } else { (dy, py, px) };
         let n = probe_count(p_max, p_min, s.anisotropy.clamp(1, MAX_ANISOTROPY));
         // Isotropic LOD: λ = log2 ρ, ρ = max(|∂uv/∂x ⊙ size|, |∂uv/∂y ⊙ size|).
         let lod = 0.5 * p_max.log2();
-        let texel = if n == 1 {
-            self.probe(s.filter, wrap, uv, lod)
-        } else {
-            self.anisotropic(s.filter, wrap, uv, major, n, lod)
-        };
+        let texel = if n == 1 { self.trilinear(wrap, uv, lod) } else { self.anisotropic(wrap, uv, major, n, lod) };
         self.unpremultiply(texel)
     }
 
@@ -77,11 +80,10 @@ impl Texture {
 
     // Anisotropic filtering (as GL's EXT_texture_filter_anisotropic): with
     // P ≥ Q the footprint's axis lengths in texels, N = min(⌈P/Q⌉, N_max)
-    // probes of the sampler's filter at uv + ((k + ½)/N − ½)·major, k = 0..N,
+    // trilinear probes at uv + ((k + ½)/N − ½)·major, k = 0..N,
     // each at λ = log2(P/N) (the minor axis's LOD while P/Q ≤ N_max), averaged.
     fn anisotropic(
         &self,
-        filter: TextureFilter,
         wrap: [TextureWrap; 2],
         uv: Vec2,
         major: Vec2,
@@ -93,19 +95,9 @@ impl Texture {
         let start = uv - 0.5 * major + 0.5 * step;
         let lod = lod - (n as f32).log2();
         let sum = (0..n).fold(Vec4::ZERO, |acc, k| {
-            acc + self.probe(filter, wrap, start + step * k as f32, lod)
+            acc + self.trilinear(wrap, start + step * k as f32, lod)
         });
         sum * inv_n
-    }
-
-    /// One filtered lookup at `lod`, premultiplied.
-    #[inline]
-    fn probe(&self, filter: TextureFilter, wrap: [TextureWrap; 2], uv: Vec2, lod: f32) -> Vec4 {
-        match filter {
-            TextureFilter::Nearest => self.nearest(self.nearest_level(lod), wrap, uv),
-            TextureFilter::Bilinear => self.bilinear(self.nearest_level(lod), wrap, uv),
-            TextureFilter::Trilinear => self.trilinear(wrap, uv, lod),
-        }
     }
 
     /// The level nearest `lod`: 0 when magnified, the last when beyond it.

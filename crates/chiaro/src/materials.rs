@@ -1,0 +1,99 @@
+//! Materials made ready to draw: consumes a scene material (or the
+//! materials a model file brings) and the render settings; produces the
+//! coefficients eq. 7 multiplies out (`ShadeMaterial`), the textures with
+//! their sampler and UV transform (`SurfaceMaps`), the opacity K it is drawn
+//! with and the visibility `Layer` that follows from them.
+
+use crate::geometry::{AlphaMode, FileMaterial, TextureSource};
+use crate::lighting::ShadeMaterial;
+use crate::pipeline::frame::Layer;
+use crate::pipeline::surface::{AlphaUse, SurfaceMaps};
+use crate::scene::{Material, RenderSettings, TextureMapping, TextureSpec, Transparency};
+use crate::texture::{ColorSpace, Sampler, Texture, UvTransform};
+use crate::{Error, Result};
+use glam::{Mat2, Vec2, Vec3};
+use std::sync::Arc;
+
+/// One material, ready to draw.
+pub struct Prepared {
+    pub shade: ShadeMaterial,
+    pub maps: Option<SurfaceMaps>,
+    /// K as drawn: the material's own, or at most the x-ray opacity.
+    pub view_opacity: f32,
+    pub layer: Layer,
+}
+
+/// A scene material: its texture replaces C (so C counts as white where
+/// there is one). A texture that cannot be read is an error: the scene asked for it.
+pub fn prepare_scene_material(m: &Material, render: &RenderSettings, at: &str) -> Result<Prepared> {
+    let load = |source: TextureSource, space| {
+        Texture::load(&source, space).map(Arc::new).map_err(|e| Error::scene(at.to_string(), e.to_string()))
+    };
+    let albedo = match &m.texture {
+        None => None,
+        Some(TextureSpec::File(path)) => Some(load(TextureSource::File(path.clone()), ColorSpace::Srgb)?),
+        Some(TextureSpec::Pattern(p)) => Some(Arc::new(Texture::from_pattern(p))),
+    };
+    let bump = match &m.bump {
+        Some(path) => Some((load(TextureSource::File(path.clone()), ColorSpace::Linear)?, m.bump_strength)),
+        None => None,
+    };
+    let normal = match &m.normal_map {
+        Some(path) => Some(load(TextureSource::File(path.clone()), ColorSpace::Linear)?),
+        None => None,
+    };
+    let mapping = &m.mapping;
+    let uv = UvTransform { scale: mapping.scale, offset: mapping.offset, rotation_deg: mapping.rotation_deg };
+    let maps = SurfaceMaps {
+        albedo,
+        opacity: None,
+        bump,
+        normal,
+        sampler: Sampler { wrap: [mapping.wrap; 2], filter: mapping.filter, anisotropy: mapping.anisotropy },
+        uv_matrix: uv.matrix(),
+        uv_offset: uv.offset,
+        alpha: m.alpha_cutoff.map_or(AlphaUse::Blend, AlphaUse::Cutout),
+    };
+    let shade = ShadeMaterial::from_scene(&Material { color: if maps.albedo.is_some() { Vec3::ONE } else { m.color }, ..m.clone() });
+    Ok(finish(shade, Some(maps).filter(SurfaceMaps::any), render))
+}
+
+/// A model file's material: map_Kd multiplies Kd and Ka. A texture that
+/// cannot be read is dropped with a warning, as the importer does.
+pub fn prepare_file_material(m: &FileMaterial, render: &RenderSettings, warnings: &mut Vec<String>) -> Prepared {
+    let mut load = |source: &Option<TextureSource>, space| {
+        let source = source.as_ref()?;
+        Texture::load(source, space).map(Arc::new).map_err(|e| warnings.push(format!("{e}; drawn without it"))).ok()
+    };
+    let maps = SurfaceMaps {
+        albedo: load(&m.diffuse_texture, ColorSpace::Srgb),
+        opacity: load(&m.opacity_texture, ColorSpace::Linear),
+        bump: load(&m.bump_texture, ColorSpace::Linear).map(|t| (t, 1.0)),
+        normal: load(&m.normal_texture, ColorSpace::Linear),
+        sampler: Sampler { wrap: m.wrap, filter: TextureMapping::DEFAULT.filter, anisotropy: TextureMapping::DEFAULT.anisotropy },
+        uv_matrix: Mat2::IDENTITY,
+        uv_offset: Vec2::ZERO,
+        alpha: match m.alpha {
+            AlphaMode::Opaque => AlphaUse::Ignore,
+            AlphaMode::Mask { cutoff } => AlphaUse::Cutout(cutoff),
+            AlphaMode::Blend => AlphaUse::Blend,
+        },
+    };
+    finish(ShadeMaterial::from_file(m), Some(maps).filter(SurfaceMaps::any), render)
+}
+
+/// K as drawn, and the layer: opaque surfaces hide what is behind them;
+/// cut-outs are tested per sample; the others are composited (sorted) or
+/// stippled (screen door).
+fn finish(shade: ShadeMaterial, maps: Option<SurfaceMaps>, render: &RenderSettings) -> Prepared {
+    let view_opacity = if render.xray { shade.opacity.min(render.xray_opacity) } else { shade.opacity };
+    let cutout = maps.as_ref().is_some_and(|m| matches!(m.alpha, AlphaUse::Cutout(_)));
+    let blends = view_opacity < 1.0 || maps.as_ref().is_some_and(|m| m.alpha == AlphaUse::Blend && m.has_alpha());
+    let layer = match (blends, render.transparency) {
+        (true, Transparency::Sorted) => Layer::Transparent,
+        (true, Transparency::ScreenDoor) => Layer::Tested,
+        (false, _) if cutout => Layer::Tested,
+        (false, _) => Layer::Opaque,
+    };
+    Prepared { shade, maps, view_opacity, layer }
+}
