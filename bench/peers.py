@@ -42,18 +42,20 @@ def prepare_peers(peers, work):
     return py
 
 
-def llvmpipe_ms(py, work, scene, res, msaa, frames):
-    out = sh([py, "bench_llvmpipe.py", scene, "--shading", "phong", "--shadows", "0", "--msaa", str(msaa),
+def llvmpipe_ms(py, work, scene, res, msaa, frames, shadows):
+    """llvmpipe's median ms per frame (with shadows: both maps re-rendered every frame)."""
+    out = sh([py, "bench_llvmpipe.py", scene, "--shading", "phong", "--shadows", str(int(shadows)), "--msaa", str(msaa),
               "--res", res, "--frames", str(frames), "--no-png"], cwd=work)
     rec = json.loads(out.strip().splitlines()[-1])
     return rec["ms_per_frame"]
 
 
-def chiaro_ms(chiaro, work, scene, res, msaa, frames):
+def chiaro_ms(chiaro, work, scene, res, msaa, frames, shadows):
+    """chiaro's median ms per frame (with shadows: its maps are rendered every frame too)."""
     sys.path.insert(0, work)
     import peer2chiaro
     w, h = (int(v) for v in res.split("x"))
-    toml = peer2chiaro.convert(os.path.join(work, scene), shading="phong", shadows=False, msaa=msaa, res=(w, h))
+    toml = peer2chiaro.convert(os.path.join(work, scene), shading="phong", shadows=shadows, msaa=msaa, res=(w, h))
     with tempfile.NamedTemporaryFile("w", suffix=".toml", delete=False) as f:
         f.write(toml)
     try:
@@ -69,21 +71,24 @@ def main():
     ap.add_argument("--work", default=os.path.join(tempfile.gettempdir(), "chiaro-peers"))
     ap.add_argument("--frames", type=int, default=20)
     ap.add_argument("--quick", action="store_true", help="100k scenes at 1024x1024 only")
+    ap.add_argument("--shadows", action="store_true",
+                    help="the peers' shadow configuration: 2 point lights with 2048^2 maps, PCF")
     args = ap.parse_args()
     subprocess.run(["cargo", "build", "--release", "-q", "-p", "chiaro-cli"], cwd=ROOT, check=True)
     chiaro = os.path.join(ROOT, "target", "release", "chiaro")
     py = prepare_peers(os.path.abspath(args.peers), os.path.abspath(args.work))
     scenes = ["sphere_100k", "torus_100k"] + ([] if args.quick else ["sphere_1m", "torus_1m"])
     resolutions = ["1024x1024"] + ([] if args.quick else ["1920x1080"])
-    print("| scene | resolution | samples | llvmpipe ms | chiaro ms | llvmpipe / chiaro |")
-    print("|---|---|---:|---:|---:|---:|")
+    print("| scene | resolution | samples | shadows | llvmpipe ms | chiaro ms | llvmpipe / chiaro |")
+    print("|---|---|---:|---|---:|---:|---:|")
     for scene in scenes:
         for res in resolutions:
             for msaa in (1, 4):
                 path = os.path.join("scenes", scene + ".json")
-                lp = llvmpipe_ms(py, args.work, path, res, msaa, args.frames)
-                ch = chiaro_ms(chiaro, args.work, path, res, msaa, args.frames)
-                print(f"| {scene} | {res} | {msaa} | {lp:.1f} | {ch:.1f} | {lp / ch:.2f} |", flush=True)
+                lp = llvmpipe_ms(py, args.work, path, res, msaa, args.frames, args.shadows)
+                ch = chiaro_ms(chiaro, args.work, path, res, msaa, args.frames, args.shadows)
+                sh_label = "maps" if args.shadows else "off"
+                print(f"| {scene} | {res} | {msaa} | {sh_label} | {lp:.1f} | {ch:.1f} | {lp / ch:.2f} |", flush=True)
 
 
 if __name__ == "__main__":

@@ -65,7 +65,9 @@ pub fn render_depth(casters: &[Caster], clip_from_world: Mat4, width: u32, heigh
     DepthMap { width, height, depth }
 }
 
-/// The depth of tile `t`: the greatest (nearest) depth per texel.
+/// The depth of tile `t`: the greatest (nearest) depth per texel. Compiled
+/// for wider SIMD too, chosen at run time where the CPU has it.
+#[multiversion::multiversion(targets("x86_64+avx2+fma"))]
 fn depth_tile(casters: &[Caster], chunks: &[SetupChunk], grid: &TileGrid, t: usize, offsets: &[(i32, i32); 1]) -> Vec<f32> {
     let [x0, y0, x1, y1] = grid.rect(t);
     let w = x1 - x0;

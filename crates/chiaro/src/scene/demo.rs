@@ -14,6 +14,9 @@ pub const DEMO_SCENE_TOML: &str = r#"# chiaro demo scene: the three shading algo
 #   cone    gouraud  intensities computed at the vertices and interpolated
 #   teapot  phong    normals interpolated, the model evaluated at every pixel
 #   torus   gouraud  the highlight smears and breaks along the coarse rings
+#   glass   phong    a transparent sphere (opacity 0.35) over the floor
+#
+# The key light casts shadows; the floor is a checker texture.
 #
 # y is up; the floor is the plane y = 0; every object stands on it.
 
@@ -30,6 +33,10 @@ fov = 34.0                       # vertical, degrees
 [render]
 shading = "phong"                # objects without their own `shading`
 
+[shadows]
+method = "map"                   # depth maps from the light, filtered
+softness = 1.5                   # filter radius in texels
+
 # Lights: a dim ambient term, a warm white key light above left, a cool fill
 # light low on the right so the shadowed sides are not flat.
 [[lights]]
@@ -40,6 +47,7 @@ intensity = [0.15, 0.15, 0.15]
 type = "point"
 position = [-4.0, 7.0, 6.0]
 intensity = [0.85, 0.83, 0.8]
+shadows = true
 
 [[lights]]
 type = "point"
@@ -71,11 +79,18 @@ color = [0.2, 0.6, 0.25]
 ks = 0.4
 shininess = 20.0
 
+[materials.glass]
+color = [0.75, 0.85, 0.95]
+ks = 0.9
+shininess = 120.0
+opacity = 0.35
+
 [materials.floor]
-color = [0.8, 0.8, 0.8]
 kd = 0.7
 ks = 0.05                        # nearly matte
 shininess = 4.0
+texture = { pattern = "checker", scale = 6.0, colors = [[0.82, 0.82, 0.8], [0.6, 0.6, 0.6]] }
+uv_scale = [1.5, 1.0]            # square checks on the 12 × 8 floor
 
 # The floor: 12 × 8 units, centred under the objects.
 [[objects]]
@@ -122,6 +137,14 @@ material = "gold"
 shading = "gouraud"
 position = [2.35, 0.82, 0.9]     # y = radius + tube
 rotation = [90.0, -35.0, 0.0]    # ring stood up (about x), then turned (about y)
+
+# A glass sphere in front, between the flat sphere and the teapot.
+[[objects]]
+shape = "sphere"
+radius = 0.45
+segments = 64
+material = "glass"
+position = [-0.9, 0.45, 1.9]
 "#;
 
 /// The built-in demo scene, with `overrides` (`PATH=VALUE`) applied.

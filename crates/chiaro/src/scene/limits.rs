@@ -39,4 +39,4 @@ pub const MAX_SHADOW_SAMPLES: u32 = 256;
 /// Angular radius of a directional light, degrees.
 pub const MAX_LIGHT_ANGLE_DEG: f32 = 45.0;
 /// Anisotropic filtering probes.
-pub const MAX_ANISOTROPY: u32 = 16;
+pub use crate::texture::MAX_ANISOTROPY;

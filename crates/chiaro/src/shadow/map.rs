@@ -8,6 +8,7 @@
 use crate::camera::{orthographic_reversed, perspective_reversed, Bounds, Camera};
 use crate::pipeline::depth::{render_depth, Caster};
 use glam::{Mat4, Vec2, Vec3, Vec4, Vec4Swizzles};
+use rayon::prelude::*;
 
 /// One face of a map: a light view, its cropped projection and the depth.
 struct Face {
@@ -20,6 +21,12 @@ struct Face {
     /// so that depth changes across a surface as its slope to the light;
     /// orthographic: along the light's direction); +∞ where no caster is.
     depth: Vec<f32>,
+    /// The least and greatest depth of each BLOCK × BLOCK block of texels
+    /// (row-major, `blocks_x` a row): a filter box whose blocks are all
+    /// beyond (or all nearer than) the reference needs no texel.
+    block_min: Vec<f32>,
+    block_max: Vec<f32>,
+    blocks_x: usize,
     /// Perspective: the light's position.
     origin: Vec3,
     /// World size of a texel: `texel_at_1 · d` (perspective) or `texel_at_1` (orthographic).
@@ -69,7 +76,7 @@ impl LightMap {
 
     /// Fraction of the light reaching `p` (unit geometric normal `n` turned
     /// towards the light, `l` the unit vector to it): 1 lit, 0 in shadow.
-    #[inline]
+    #[inline(always)]
     pub fn visibility(&self, p: Vec3, n: Vec3, l: Vec3) -> f32 {
         let face = match self.position {
             None => self.faces.first(),
@@ -127,7 +134,7 @@ fn directional_face(casters: &[Caster], casters_box: Bounds, direction: Vec3, ca
     let clip_from_world = clip_from_view * shift * view;
     let map = render_depth(casters, clip_from_world, width, height);
     let depth = map.depth.iter().map(|&z| if z > 0.0 { far - z * (far - near) } else { f32::INFINITY }).collect();
-    Some(Face { view_from_world: view, clip_from_world, width, height, depth, origin: Vec3::ZERO, texel_at_1: texel, perspective: false })
+    Some(Face::new(view, clip_from_world, (width, height), depth, Vec3::ZERO, texel, false))
 }
 
 /// The eight corners of the camera's view volume in the world.
@@ -203,14 +210,15 @@ fn point_face(casters: &[Caster], boxes: &[Bounds], all: Bounds, light: Vec3, f:
     // Reversed perspective depth z = n(f − d) / (d(f − n)) ⇒ d = n·f / (z(f − n) + n);
     // the distance along the texel's ray is d·√(1 + tx² + ty²), t the tangents of its centre.
     let mut depth = map.depth;
-    for (k, z) in depth.iter_mut().enumerate() {
-        let (i, j) = ((k % width as usize) as f32, (k / width as usize) as f32);
-        let tx = from_texel(tx0 + i + 0.5) * half;
-        let ty = from_texel(ty1 - j - 0.5) * half;
-        let d = near * far / (*z * (far - near) + near);
-        *z = if *z > 0.0 { d * (1.0 + tx * tx + ty * ty).sqrt() } else { f32::INFINITY };
-    }
-    Some(Face { view_from_world: view, clip_from_world, width, height, depth, origin: light, texel_at_1: 2.0 * half / full, perspective: true })
+    depth.par_chunks_mut(width as usize).enumerate().for_each(|(j, row)| {
+        let ty = from_texel(ty1 - j as f32 - 0.5) * half;
+        for (i, z) in row.iter_mut().enumerate() {
+            let tx = from_texel(tx0 + i as f32 + 0.5) * half;
+            let d = near * far / (*z * (far - near) + near);
+            *z = if *z > 0.0 { d * (1.0 + tx * tx + ty * ty).sqrt() } else { f32::INFINITY };
+        }
+    });
+    Some(Face::new(view, clip_from_world, (width, height), depth, light, 2.0 * half / full, true))
 }
 
 /// NDC box of `b` ∩ {d ≥ near} seen through `clip_from_world`: the box's
@@ -242,10 +250,28 @@ const SLOPE_BIAS_TEXELS: f32 = 1.0;
 const CONSTANT_BIAS_TEXELS: f32 = 0.5;
 const MAX_SLOPE: f32 = 8.0;
 
+/// Texels per side of a min/max block.
+const BLOCK: usize = 8;
+
 impl Face {
+    fn new(view_from_world: Mat4, clip_from_world: Mat4, (width, height): (u32, u32), depth: Vec<f32>, origin: Vec3, texel_at_1: f32, perspective: bool) -> Face {
+        let w = width as usize;
+        let blocks_x = w.div_ceil(BLOCK);
+        let (block_min, block_max): (Vec<f32>, Vec<f32>) = depth
+            .par_chunks(w * BLOCK)
+            .flat_map_iter(|rows| {
+                (0..blocks_x).map(move |bx| {
+                    let columns = bx * BLOCK..((bx + 1) * BLOCK).min(w);
+                    rows.chunks(w).flat_map(|row| &row[columns.clone()]).fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), &d| (lo.min(d), hi.max(d)))
+                })
+            })
+            .unzip();
+        Face { view_from_world, clip_from_world, width, height, depth, block_min, block_max, blocks_x, origin, texel_at_1, perspective }
+    }
+
     /// Percentage-closer filtered visibility at `p`: the fraction of a box of
     /// 2r + 1 texels around its projection whose depth is not nearer than p.
-    #[inline]
+    #[inline(always)]
     fn lookup(&self, p: Vec3, n: Vec3, l: Vec3, r: f32) -> f32 {
         let d0 = -self.view_from_world.transform_point3(p).z;
         let texel = if self.perspective { self.texel_at_1 * d0 } else { self.texel_at_1 };
@@ -268,7 +294,7 @@ impl Face {
     /// Σ overlap(texel, box) · [depth ≥ reference] / area of the box
     /// [u − h, u + h] × [v − h, v + h] (texel i spans [i, i + 1]); texels
     /// outside the map hold no caster.
-    #[inline]
+    #[inline(always)]
     fn filter(&self, u: f32, v: f32, h: f32, reference: f32) -> f32 {
         let (fx, fy) = ((u - h).floor(), (v - h).floor());
         let count = (((u + h).ceil() - fx) as usize).max(((v + h).ceil() - fy) as usize).min(MAX_TAPS);
@@ -282,6 +308,21 @@ impl Face {
         let (w, ht) = (self.width as i64, self.height as i64);
         let mut lit = 0.0;
         if x0 >= 0 && y0 >= 0 && x0 + count as i64 <= w && y0 + count as i64 <= ht {
+            let (bx0, by0) = (x0 as usize / BLOCK, y0 as usize / BLOCK);
+            let (bx1, by1) = ((x0 as usize + count - 1) / BLOCK, (y0 as usize + count - 1) / BLOCK);
+            let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
+            for by in by0..=by1 {
+                for b in by * self.blocks_x + bx0..=by * self.blocks_x + bx1 {
+                    lo = lo.min(self.block_min[b]);
+                    hi = hi.max(self.block_max[b]);
+                }
+            }
+            if lo >= reference {
+                return 1.0;
+            }
+            if hi < reference {
+                return 0.0;
+            }
             for (j, &weight_y) in wy[..count].iter().enumerate() {
                 let start = (y0 as usize + j) * self.width as usize + x0 as usize;
                 let row = &self.depth[start..start + count];

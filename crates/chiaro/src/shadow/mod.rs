@@ -74,7 +74,7 @@ impl Shadows {
     }
 
     /// The fraction of shadow-casting light `j` (`source`) that reaches `at`.
-    #[inline]
+    #[inline(always)]
     pub fn visibility(&self, j: usize, source: &SourceLight, at: &ShadowPoint) -> f32 {
         let l = source.to_light(at.p);
         let ng = if at.ng.dot(l) < 0.0 { -at.ng } else { at.ng };
