@@ -20,7 +20,7 @@ use std::time::{Duration, Instant};
 
 fn data(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/data/textures")
+        .join("../../tests/data/textures")
         .join(name)
 }
 
