@@ -9,6 +9,7 @@ pub mod lanes;
 pub mod lighting;
 pub mod output;
 pub mod pipeline;
+pub mod ray;
 pub mod render;
 pub mod scene;
 

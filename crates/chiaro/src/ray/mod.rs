@@ -1,0 +1,17 @@
+//! Ray casting for exact shadows, independent of the raster pipeline.
+//!
+//! Consumes world-space triangles, each with a transmittance (1 − K of its
+//! material: 0 for opaque), and produces, per query, the fraction of light
+//! that passes along a segment or toward a direction.
+//!
+//! - `bvh`: [`Occluders::build`], a binned-SAH bounding volume hierarchy
+//!   (2-wide, flattened depth first, leaves of at most four triangles), built
+//!   in parallel yet identical for any thread count.
+//! - `traverse`: [`Occluders::transmittance`] and
+//!   [`Occluders::transmittance_dir`], any-hit queries with the watertight
+//!   ray/triangle test; both faces of a triangle block.
+
+mod bvh;
+mod traverse;
+
+pub use bvh::Occluders;

@@ -1,0 +1,247 @@
+//! Queries: any-hit traversal of the BVH, near child first, with a fixed
+//! stack on the call's own stack frame (no allocation). Every triangle the
+//! ray crosses multiplies the light by its transmittance, each once (a
+//! triangle lives in one leaf); an opaque one ends the walk.
+
+use super::bvh::{Aabb, Node, Occluders, Tri, MAX_DEPTH};
+use glam::{Vec2, Vec3};
+
+/// The end of a segment in units of its length: t < 1 by a few roundings,
+/// so that a surface through the end point (t = 1 in exact arithmetic, up to
+/// ~4 ulps off in the test) never blocks.
+const SEGMENT_END: f32 = 1.0 - 16.0 * f32::EPSILON;
+/// 1 + 2γ₃ with γₙ = nε/(1 − nε), ε = 2⁻²⁴: the slab exit distance grown by
+/// the rounding of (b − o)·(1/d), so a box is never missed where a triangle
+/// on its boundary would be hit (Ize 2013, "Robust BVH Ray Traversal").
+const EXIT_SCALE: f32 = 1.0 + 2.0 * (3.0 * 0.5 * f32::EPSILON) / (1.0 - 3.0 * 0.5 * f32::EPSILON);
+
+impl Occluders {
+    /// Fraction of light that reaches `to` from `from` along the segment:
+    /// 1 = unblocked, 0 = blocked by an opaque triangle; transparent
+    /// triangles crossed multiply it by their transmittance. The end points
+    /// themselves are excluded (t in (0, 1)).
+    pub fn transmittance(&self, from: Vec3, to: Vec3) -> f32 {
+        Ray::new(from, to - from, SEGMENT_END).map_or(1.0, |ray| self.trace(&ray))
+    }
+
+    /// The same from `from` toward direction `dir` (any length), to infinity.
+    pub fn transmittance_dir(&self, from: Vec3, dir: Vec3) -> f32 {
+        Ray::new(from, dir, f32::INFINITY).map_or(1.0, |ray| self.trace(&ray))
+    }
+
+    fn trace(&self, ray: &Ray) -> f32 {
+        match self.nodes.first() {
+            Some(root) if ray.enter(&root.bounds).is_some() => {}
+            _ => return 1.0,
+        }
+        let mut stack = [0u32; MAX_DEPTH];
+        let mut top = 0;
+        let mut at = 0;
+        let mut light = 1.0;
+        loop {
+            let node = &self.nodes[at];
+            let next = if node.count > 0 {
+                light *= self.leaf(ray, node);
+                if light == 0.0 {
+                    return 0.0;
+                }
+                None
+            } else {
+                self.near_child(ray, at, node, &mut stack, &mut top)
+            };
+            at = match next {
+                Some(child) => child,
+                None if top > 0 => {
+                    top -= 1;
+                    stack[top] as usize
+                }
+                None => return light,
+            };
+        }
+    }
+
+    /// The product of the transmittances of the leaf's crossed triangles
+    /// (0 at the first opaque one).
+    fn leaf(&self, ray: &Ray, node: &Node) -> f32 {
+        let first = node.index as usize;
+        let mut light = 1.0;
+        for tri in &self.tris[first..first + node.count as usize] {
+            if ray.crosses(tri) {
+                light *= tri.transmittance;
+                if light == 0.0 {
+                    return 0.0;
+                }
+            }
+        }
+        light
+    }
+
+    /// Of an inner node's children that the ray enters, the nearer one to
+    /// visit now; the farther is pushed.
+    fn near_child(&self, ray: &Ray, at: usize, node: &Node, stack: &mut [u32], top: &mut usize) -> Option<usize> {
+        let (a, b) = (at + 1, node.index as usize);
+        match (ray.enter(&self.nodes[a].bounds), ray.enter(&self.nodes[b].bounds)) {
+            (Some(ta), Some(tb)) => {
+                let (near, far) = if ta <= tb { (a, b) } else { (b, a) };
+                stack[*top] = far as u32;
+                *top += 1;
+                Some(near)
+            }
+            (Some(_), None) => Some(a),
+            (None, Some(_)) => Some(b),
+            (None, None) => None,
+        }
+    }
+}
+
+/// A ray o + t·d, 0 < t < t_max, prepared for the slab and triangle tests.
+struct Ray {
+    origin: Vec3,
+    /// 1/d per axis; 0 where d is 0 (such an axis is tested apart).
+    inv_dir: Vec3,
+    /// The axes where d is 0: bit k for axis k.
+    parallel: u32,
+    t_max: f32,
+    /// Axes (k_x, k_y, k_z): k_z where |d| is largest; k_x, k_y swapped when
+    /// d_kz < 0 to keep the winding.
+    axes: [usize; 3],
+    /// Shear (S_x, S_y, S_z) = (d_kx / d_kz, d_ky / d_kz, 1 / d_kz).
+    shear: Vec3,
+}
+
+impl Ray {
+    /// None for a zero or non-finite direction or a non-finite origin.
+    fn new(origin: Vec3, dir: Vec3, t_max: f32) -> Option<Ray> {
+        if !origin.is_finite() || !dir.is_finite() || dir == Vec3::ZERO {
+            return None;
+        }
+        let m = dir.abs();
+        let kz = if m.x >= m.y && m.x >= m.z { 0 } else if m.y >= m.z { 1 } else { 2 };
+        let (mut kx, mut ky) = ((kz + 1) % 3, (kz + 2) % 3);
+        if dir[kz] < 0.0 {
+            std::mem::swap(&mut kx, &mut ky);
+        }
+        let shear = Vec3::new(dir[kx] / dir[kz], dir[ky] / dir[kz], 1.0 / dir[kz]);
+        let inv_dir = dir.map(|d| if d == 0.0 { 0.0 } else { 1.0 / d });
+        let parallel = (0..3).filter(|&k| dir[k] == 0.0).fold(0, |bits, k| bits | 1 << k);
+        Some(Ray { origin, inv_dir, parallel, t_max, axes: [kx, ky, kz], shear })
+    }
+
+    /// Where the ray enters `b` within (0, t_max), if it does: the slab test
+    /// t = (b − o)·(1/d) per axis; entry = max over axes of the smaller t,
+    /// exit = min over axes of the larger t (grown by EXIT_SCALE). An axis
+    /// where d = 0 (no 0·∞ = NaN) only asks lo ≤ o ≤ hi there, so rays in
+    /// the plane of a box face enter the box.
+    #[inline]
+    fn enter(&self, b: &Aabb) -> Option<f32> {
+        let t0 = (b.lo - self.origin) * self.inv_dir;
+        let t1 = (b.hi - self.origin) * self.inv_dir;
+        let (mut near, mut far) = (t0.min(t1), t0.max(t1));
+        if self.parallel != 0 {
+            for k in (0..3).filter(|k| self.parallel & 1 << k != 0) {
+                if self.origin[k] < b.lo[k] || self.origin[k] > b.hi[k] {
+                    return None;
+                }
+                (near[k], far[k]) = (f32::NEG_INFINITY, f32::INFINITY);
+            }
+        }
+        let entry = near.max_element().max(0.0);
+        let exit = (far.min_element() * EXIT_SCALE).min(self.t_max);
+        (entry <= exit).then_some(entry)
+    }
+
+    /// Whether the ray crosses the triangle, either face (Woop, Benthin &
+    /// Wald 2013, "Watertight Ray/Triangle Intersection"): with corners
+    /// relative to o sheared so d becomes the k_z axis, A' = (A_kx − S_x·A_kz,
+    /// A_ky − S_y·A_kz), the edge functions U = C'_x·B'_y − C'_y·B'_x,
+    /// V = A'_x·C'_y − A'_y·C'_x, W = B'_x·A'_y − B'_y·A'_x must share a sign;
+    /// then t = (U·S_z·A_kz + V·S_z·B_kz + W·S_z·C_kz) / (U + V + W).
+    #[inline]
+    fn crosses(&self, tri: &Tri) -> bool {
+        let [kx, ky, kz] = self.axes;
+        let s = self.shear;
+        let [a, b, c] = tri.v.map(|v| v - self.origin);
+        let sheared = |p: Vec3| Vec2::new(p[kx] - s.x * p[kz], p[ky] - s.y * p[kz]);
+        let (u, v, w) = edge_functions(sheared(a), sheared(b), sheared(c));
+        if (u < 0.0 || v < 0.0 || w < 0.0) && (u > 0.0 || v > 0.0 || w > 0.0) {
+            return false;
+        }
+        let det = u + v + w;
+        if det == 0.0 {
+            return false;
+        }
+        let t = u * (s.z * a[kz]) + v * (s.z * b[kz]) + w * (s.z * c[kz]);
+        let (t, det) = if det < 0.0 { (-t, -det) } else { (t, det) };
+        t > 0.0 && t < self.t_max * det
+    }
+}
+
+/// U, V, W in f32, each redone in f64 from the same sheared corners when
+/// one is exactly 0, so that the sign on an edge is the exact one.
+#[inline]
+fn edge_functions(a: Vec2, b: Vec2, c: Vec2) -> (f32, f32, f32) {
+    let (u, v, w) = (c.perp_dot(b), a.perp_dot(c), b.perp_dot(a));
+    if u != 0.0 && v != 0.0 && w != 0.0 {
+        return (u, v, w);
+    }
+    let f64_cross = |p: Vec2, q: Vec2| p.as_dvec2().perp_dot(q.as_dvec2()) as f32;
+    (f64_cross(c, b), f64_cross(a, c), f64_cross(b, a))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn tri(v: [Vec3; 3]) -> Tri {
+        Tri { v, transmittance: 0.0 }
+    }
+
+    fn segment(from: Vec3, to: Vec3) -> Ray {
+        Ray::new(from, to - from, SEGMENT_END).unwrap()
+    }
+
+    #[test]
+    fn both_faces_block() {
+        let t = tri([Vec3::ZERO, Vec3::X, Vec3::Y]);
+        let up = Vec3::new(0.2, 0.2, 1.0);
+        let down = Vec3::new(0.2, 0.2, -1.0);
+        assert!(segment(up, down).crosses(&t));
+        assert!(segment(down, up).crosses(&t));
+        assert!(!segment(up, up + Vec3::Z).crosses(&t));
+    }
+
+    #[test]
+    fn rays_through_a_shared_edge_or_vertex_hit_a_neighbour() {
+        // A fan of four triangles around the origin in the plane z = 0.
+        let ring = [Vec3::X, Vec3::Y, Vec3::NEG_X, Vec3::NEG_Y];
+        let fan: Vec<Tri> = (0..4).map(|i| tri([Vec3::ZERO, ring[i], ring[(i + 1) % 4]])).collect();
+        let through = |p: Vec3| {
+            let ray = segment(p + Vec3::new(0.0, 0.0, 1.0), p - Vec3::new(0.0, 0.0, 1.0));
+            fan.iter().any(|t| ray.crosses(t))
+        };
+        assert!(through(Vec3::ZERO), "the shared vertex (edge functions redone in f64)");
+        for k in 1..100 {
+            let s = k as f32 / 100.0;
+            assert!(through(Vec3::X * s) && through(Vec3::NEG_Y * s), "shared edge at {s}");
+        }
+    }
+
+    #[test]
+    fn slab_test_enters_boxes_the_ray_grazes_with_a_zero_direction_component() {
+        let b = Aabb { lo: Vec3::ZERO, hi: Vec3::ONE };
+        // Along x in the planes y = 0 and z = 1 of the box faces.
+        let ray = Ray::new(Vec3::new(-1.0, 0.0, 1.0), Vec3::X, f32::INFINITY).unwrap();
+        assert_eq!(ray.enter(&b), Some(1.0));
+        let outside = Ray::new(Vec3::new(-1.0, -1e-3, 0.5), Vec3::X, f32::INFINITY).unwrap();
+        assert_eq!(outside.enter(&b), None);
+        let short = Ray::new(Vec3::new(-1.0, 0.5, 0.5), Vec3::X, 0.5).unwrap();
+        assert_eq!(short.enter(&b), None, "the box starts past t_max");
+    }
+
+    #[test]
+    fn zero_or_non_finite_rays_are_rejected() {
+        assert!(Ray::new(Vec3::ZERO, Vec3::ZERO, 1.0).is_none());
+        assert!(Ray::new(Vec3::NAN, Vec3::X, 1.0).is_none());
+        assert!(Ray::new(Vec3::ZERO, Vec3::new(f32::INFINITY, 0.0, 0.0), 1.0).is_none());
+    }
+}
