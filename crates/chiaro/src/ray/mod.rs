@@ -10,8 +10,12 @@
 //! - `traverse`: [`Occluders::transmittance`] and
 //!   [`Occluders::transmittance_dir`], any-hit queries with the watertight
 //!   ray/triangle test; both faces of a triangle block.
+//! - `offset`: where a shadow ray starts: [`offset_origin`] (no
+//!   self-intersection) and [`terminator_point`] (no shadow terminator).
 
 mod bvh;
+mod offset;
 mod traverse;
 
 pub use bvh::Occluders;
+pub use offset::{offset_origin, terminator_point};
