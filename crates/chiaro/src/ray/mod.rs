@@ -12,10 +12,15 @@
 //!   ray/triangle test; both faces of a triangle block.
 //! - `offset`: where a shadow ray starts: [`offset_origin`] (no
 //!   self-intersection) and [`terminator_point`] (no shadow terminator).
+//! - `soft`: sample points on spherical lights and directions in the cone of
+//!   directional lights, for soft shadows: [`light_disk_samples`],
+//!   [`light_cone_samples`].
 
 mod bvh;
 mod offset;
+mod soft;
 mod traverse;
 
 pub use bvh::Occluders;
 pub use offset::{offset_origin, terminator_point};
+pub use soft::{light_cone_samples, light_disk_samples};
