@@ -4,7 +4,7 @@
 //! flattened depth first. Halves of large nodes are built in parallel and
 //! joined in a fixed order, so the tree is the same for any thread count.
 
-use glam::{DVec3, Vec3};
+use glam::{DVec3, Vec3, Vec3A};
 use rayon::prelude::*;
 
 /// Most triangles in one leaf.
@@ -14,38 +14,40 @@ pub(super) const MAX_DEPTH: usize = 64;
 /// From this depth on, nodes split at the object median, which halves them:
 /// a leaf is then at most SAH_DEPTH + log2(2³² / MAX_LEAF) = 62 deep.
 const SAH_DEPTH: usize = 32;
-/// Bins per axis for the SAH.
+/// Bins per axis for the SAH: at most this many, and at most one per
+/// triangle (more would cost more than they find).
 const BINS: usize = 16;
 /// The cost of visiting a node, relative to testing one triangle.
 const TRAVERSAL_COST: f32 = 1.0;
 /// Nodes of at least this many triangles build their two halves in parallel.
-const PARALLEL_MIN: usize = 16 * 1024;
+const PARALLEL_MIN: usize = 64 * 1024;
 
-/// An axis-aligned box.
+/// An axis-aligned box (SIMD lanes).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(super) struct Aabb {
-    pub lo: Vec3,
-    pub hi: Vec3,
+    pub lo: Vec3A,
+    pub hi: Vec3A,
 }
 
 impl Aabb {
-    const EMPTY: Aabb = Aabb { lo: Vec3::INFINITY, hi: Vec3::NEG_INFINITY };
+    const EMPTY: Aabb = Aabb { lo: Vec3A::INFINITY, hi: Vec3A::NEG_INFINITY };
 
     fn of(v: &[Vec3; 3]) -> Aabb {
-        Aabb { lo: v[0].min(v[1]).min(v[2]), hi: v[0].max(v[1]).max(v[2]) }
+        let [a, b, c] = v.map(Vec3A::from);
+        Aabb { lo: a.min(b).min(c), hi: a.max(b).max(c) }
     }
 
     fn grow(self, o: Aabb) -> Aabb {
         Aabb { lo: self.lo.min(o.lo), hi: self.hi.max(o.hi) }
     }
 
-    fn grow_point(self, p: Vec3) -> Aabb {
+    fn grow_point(self, p: Vec3A) -> Aabb {
         Aabb { lo: self.lo.min(p), hi: self.hi.max(p) }
     }
 
     /// Half the surface area: xy + yz + zx of the extent (0 when empty).
     fn half_area(self) -> f32 {
-        let e = (self.hi - self.lo).max(Vec3::ZERO);
+        let e = (self.hi - self.lo).max(Vec3A::ZERO);
         e.x * e.y + e.y * e.z + e.z * e.x
     }
 }
@@ -89,14 +91,12 @@ impl Occluders {
         if kept.is_empty() {
             return Occluders::default();
         }
-        let bounds: Vec<Aabb> = kept.par_iter().map(|t| Aabb::of(&t.v)).collect();
-        // Twice the box centres: only their order matters.
-        let centers: Vec<Vec3> = bounds.par_iter().map(|b| b.lo + b.hi).collect();
-        let mut order: Vec<u32> = (0..kept.len() as u32).collect();
-        let builder = Builder { bounds: &bounds, centers: &centers };
-        let mut nodes = Vec::with_capacity(kept.len());
-        builder.subtree(&mut order, 0, 0, &mut nodes);
-        let tris = order.par_iter().map(|&i| kept[i as usize]).collect();
+        let mut prims: Vec<Prim> =
+            kept.par_iter().enumerate().map(|(i, t)| Prim { bounds: Aabb::of(&t.v), index: i as u32 }).collect();
+        let mut nodes = Vec::with_capacity(2 * kept.len() - 1);
+        let root = extent(&prims);
+        Builder::new().subtree(&mut prims, root, 0, 0, &mut nodes);
+        let tris = prims.par_iter().map(|p| kept[p.index as usize]).collect();
         Occluders { nodes, tris }
     }
 
@@ -121,28 +121,48 @@ fn blocking(v: [Vec3; 3], transmittance: f32) -> Option<Tri> {
     keep.then_some(Tri { v, transmittance })
 }
 
-/// Per-triangle boxes and (doubled) box centres, indexed by `order` entries.
-struct Builder<'a> {
-    bounds: &'a [Aabb],
-    centers: &'a [Vec3],
+/// A triangle during the build: its box and its index in the input. The
+/// build reorders these records themselves, so each pass reads memory in
+/// order.
+#[derive(Clone, Copy)]
+struct Prim {
+    bounds: Aabb,
+    index: u32,
 }
 
-/// Bin k of an axis holds the centres c with ⌊(c − lo) · scale⌋ = k, where
-/// scale = BINS / extent (the last bin also takes c = hi).
+impl Prim {
+    /// Twice the box centre: only the order of centres matters.
+    fn center(&self) -> Vec3A {
+        self.bounds.lo + self.bounds.hi
+    }
+}
+
+/// Bin k of axis a holds the centres c with ⌊(c_a − lo_a) · scale_a⌋ = k
+/// (up to the rounding in `bins`), scale = count / extent (0 where the
+/// extent is 0: one bin; the last bin also takes c = hi).
 #[derive(Clone, Copy)]
 struct Binning {
-    lo: f32,
-    scale: f32,
+    lo: Vec3A,
+    scale: Vec3A,
+    count: usize,
 }
 
 impl Binning {
-    /// None when the centres do not spread along the axis.
-    fn new(lo: f32, hi: f32) -> Option<Binning> {
-        (hi > lo).then(|| Binning { lo, scale: BINS as f32 / (hi - lo) })
+    fn new(centers: Aabb, count: usize) -> Binning {
+        let extent = centers.hi - centers.lo;
+        let scale = Vec3A::select(extent.cmpgt(Vec3A::ZERO), count as f32 / extent, Vec3A::ZERO);
+        Binning { lo: centers.lo, scale, count }
     }
 
-    fn bin(&self, c: f32) -> usize {
-        (((c - self.lo) * self.scale) as usize).min(BINS - 1)
+    /// The bin on each axis, in SIMD lanes up to the last step: with
+    /// x = (c − lo) · scale clamped to [0, count − 1], the bin is x − ½
+    /// rounded to nearest, read from the low mantissa bits of
+    /// (x − ½) + 1.5·2²³ (⌊x⌋ but at exact integers, where it may be one
+    /// less: any fixed monotone map will do).
+    fn bins(&self, c: Vec3A) -> [usize; 3] {
+        const ROUND: f32 = 12_582_912.0;
+        let x = ((c - self.lo) * self.scale).clamp(Vec3A::ZERO, Vec3A::splat((self.count - 1) as f32));
+        ((x - 0.5) + ROUND).to_array().map(|r| (r.to_bits() - ROUND.to_bits()) as usize)
     }
 }
 
@@ -168,129 +188,143 @@ impl Bin {
 /// Centres in bins below `bin` along `axis` go to the first child.
 #[derive(Clone, Copy)]
 struct Split {
+    binning: Binning,
     axis: usize,
     bin: usize,
-    binning: Binning,
     cost: f32,
 }
 
-impl Builder<'_> {
-    /// Appends the subtree over `order` to `out`, depth first; `order`
-    /// starts at `first` in the final triangle order.
-    fn subtree(&self, order: &mut [u32], first: usize, depth: usize, out: &mut Vec<Node>) {
-        let (bounds, centers) = self.extent(order);
-        let n = order.len();
+/// The triangles' bounds and their centres' bounds, of a node.
+type Extent = (Aabb, Aabb);
+
+/// The build of one subtree, with its own bins (each node uses the first
+/// min(N, BINS) of each axis).
+struct Builder {
+    bins: [[Bin; BINS]; 3],
+}
+
+impl Builder {
+    fn new() -> Builder {
+        Builder { bins: [[Bin::EMPTY; BINS]; 3] }
+    }
+
+    /// Appends the subtree over `prims`, of extent `ext`, to `out`, depth
+    /// first; `prims` starts at `first` in the final triangle order.
+    fn subtree(&mut self, prims: &mut [Prim], ext: Extent, first: usize, depth: usize, out: &mut Vec<Node>) {
+        let n = prims.len();
         let at = out.len();
-        out.push(Node { bounds, index: first as u32, count: n as u32 });
-        let Some(mid) = self.split(order, bounds, centers, depth) else { return };
-        let (left, right) = order.split_at_mut(mid);
+        out.push(Node { bounds: ext.0, index: first as u32, count: n as u32 });
+        let Some((mid, [left_ext, right_ext])) = self.split(prims, ext, depth) else { return };
+        let (left, right) = prims.split_at_mut(mid);
         let second = if n >= PARALLEL_MIN {
             let (l, r) = rayon::join(
-                || self.detached(left, first, depth + 1),
-                || self.detached(right, first + mid, depth + 1),
+                || detached(left, left_ext, first, depth + 1),
+                || detached(right, right_ext, first + mid, depth + 1),
             );
             append_shifted(out, l);
             let second = out.len();
             append_shifted(out, r);
             second
         } else {
-            self.subtree(left, first, depth + 1, out);
+            self.subtree(left, left_ext, first, depth + 1, out);
             let second = out.len();
-            self.subtree(right, first + mid, depth + 1, out);
+            self.subtree(right, right_ext, first + mid, depth + 1, out);
             second
         };
         out[at].index = second as u32;
         out[at].count = 0;
     }
 
-    /// The subtree over `order` as a list of its own (child indices from 0).
-    fn detached(&self, order: &mut [u32], first: usize, depth: usize) -> Vec<Node> {
-        let mut nodes = Vec::with_capacity(order.len());
-        self.subtree(order, first, depth, &mut nodes);
-        nodes
-    }
-
-    /// Bounds of the triangles and of their centres.
-    fn extent(&self, order: &[u32]) -> (Aabb, Aabb) {
-        order.iter().fold((Aabb::EMPTY, Aabb::EMPTY), |(b, c), &i| {
-            (b.grow(self.bounds[i as usize]), c.grow_point(self.centers[i as usize]))
-        })
-    }
-
-    /// Partitions `order` for the node's children and returns the size of
-    /// the first, or None for a leaf. SAH cost of a split:
-    /// C_trav + (A_l·N_l + A_r·N_r) / A; of a leaf: N. Nodes too big for a
-    /// leaf that the SAH cannot split split at the object median.
-    fn split(&self, order: &mut [u32], bounds: Aabb, centers: Aabb, depth: usize) -> Option<usize> {
-        let n = order.len();
-        let sah = if depth < SAH_DEPTH && n > 1 { self.best_split(order, bounds, centers) } else { None };
+    /// Partitions `prims` for the node's children and returns the size of
+    /// the first and the children's extents, or None for a leaf. SAH cost of
+    /// a split: C_trav + (A_l·N_l + A_r·N_r) / A; of a leaf: N. Nodes too big
+    /// for a leaf that the SAH cannot split split at the object median.
+    fn split(&mut self, prims: &mut [Prim], ext: Extent, depth: usize) -> Option<(usize, [Extent; 2])> {
+        let n = prims.len();
+        let sah = if depth < SAH_DEPTH && n > 1 { self.best_split(prims, ext) } else { None };
         match sah {
             Some(s) if n > MAX_LEAF || s.cost < n as f32 => {
-                Some(partition(order, |i| s.binning.bin(self.centers[i as usize][s.axis]) < s.bin))
+                let bins = &self.bins[s.axis][..s.binning.count];
+                let side = |range: &[Bin]| range.iter().fold(Aabb::EMPTY, |b, bin| b.grow(bin.bounds));
+                let bounds = [side(&bins[..s.bin]), side(&bins[s.bin..])];
+                let (mid, centers) = partition(prims, |c| s.binning.bins(c)[s.axis] < s.bin);
+                Some((mid, [(bounds[0], centers[0]), (bounds[1], centers[1])]))
             }
-            _ if n > MAX_LEAF => Some(self.median(order, centers)),
+            _ if n > MAX_LEAF => {
+                let mid = median(prims, ext.1);
+                Some((mid, [extent(&prims[..mid]), extent(&prims[mid..])]))
+            }
             _ => None,
         }
     }
 
-    /// The cheapest SAH split over the bins of the three axes; None when the
-    /// centres all fall in one bin on every axis.
-    fn best_split(&self, order: &[u32], bounds: Aabb, centers: Aabb) -> Option<Split> {
-        let binnings: [Option<Binning>; 3] = std::array::from_fn(|a| Binning::new(centers.lo[a], centers.hi[a]));
-        let bins = self.fill_bins(order, &binnings);
-        let inv_area = 1.0 / bounds.half_area();
+    /// The cheapest SAH split over the bins of the three axes; None when
+    /// the centres all fall in one bin on every axis.
+    fn best_split(&mut self, prims: &[Prim], ext: Extent) -> Option<Split> {
+        let count = prims.len().min(BINS);
+        let binning = Binning::new(ext.1, count);
+        self.fill_bins(prims, binning);
+        let inv_area = 1.0 / ext.0.half_area();
         (0..3)
             .filter_map(|axis| {
-                let binning = binnings[axis]?;
-                let (bin, weight) = best_on_axis(&bins[axis])?;
-                Some(Split { axis, bin, binning, cost: TRAVERSAL_COST + weight * inv_area })
+                let (bin, weight) = best_on_axis(&self.bins[axis][..count])?;
+                Some(Split { binning, axis, bin, cost: TRAVERSAL_COST + weight * inv_area })
             })
             .min_by(|a, b| a.cost.total_cmp(&b.cost))
     }
 
-    fn fill_bins(&self, order: &[u32], binnings: &[Option<Binning>; 3]) -> [[Bin; BINS]; 3] {
-        let mut bins = [[Bin::EMPTY; BINS]; 3];
-        for &i in order {
-            let (bounds, center) = (self.bounds[i as usize], self.centers[i as usize]);
-            for (axis, binning) in binnings.iter().enumerate() {
-                if let Some(binning) = binning {
-                    let bin = &mut bins[axis][binning.bin(center[axis])];
-                    *bin = bin.merge(Bin { bounds, count: 1 });
-                }
+    fn fill_bins(&mut self, prims: &[Prim], binning: Binning) {
+        for axis in &mut self.bins {
+            axis[..binning.count].fill(Bin::EMPTY);
+        }
+        for p in prims {
+            for (axis, k) in binning.bins(p.center()).into_iter().enumerate() {
+                self.bins[axis][k] = self.bins[axis][k].merge(Bin { bounds: p.bounds, count: 1 });
             }
         }
-        bins
     }
+}
 
-    /// Splits at the object median of the centres along their widest axis,
-    /// ties broken by index so that the halves are unique.
-    fn median(&self, order: &mut [u32], centers: Aabb) -> usize {
-        let e = centers.hi - centers.lo;
-        let axis = if e.x >= e.y && e.x >= e.z { 0 } else if e.y >= e.z { 1 } else { 2 };
-        let key = |i: &u32| self.centers[*i as usize][axis];
-        let mid = order.len() / 2;
-        order.select_nth_unstable_by(mid, |a, b| key(a).total_cmp(&key(b)).then(a.cmp(b)));
-        mid
-    }
+/// The subtree over `prims` as a list of its own (child indices from 0).
+fn detached(prims: &mut [Prim], ext: Extent, first: usize, depth: usize) -> Vec<Node> {
+    let mut nodes = Vec::with_capacity(2 * prims.len() - 1);
+    Builder::new().subtree(prims, ext, first, depth, &mut nodes);
+    nodes
+}
+
+fn extent(prims: &[Prim]) -> Extent {
+    prims.iter().fold((Aabb::EMPTY, Aabb::EMPTY), |(b, c), p| (b.grow(p.bounds), c.grow_point(p.center())))
+}
+
+/// Splits at the object median of the centres along their widest axis,
+/// ties broken by input index so that the halves are unique.
+fn median(prims: &mut [Prim], centers: Aabb) -> usize {
+    let e = centers.hi - centers.lo;
+    let axis = if e.x >= e.y && e.x >= e.z { 0 } else if e.y >= e.z { 1 } else { 2 };
+    let mid = prims.len() / 2;
+    prims.select_nth_unstable_by(mid, |a, b| {
+        a.center()[axis].total_cmp(&b.center()[axis]).then(a.index.cmp(&b.index))
+    });
+    mid
 }
 
 /// The best boundary k (bins below k go left) of one axis: the least
 /// A_l·N_l + A_r·N_r with both sides non-empty, and that sum.
-fn best_on_axis(bins: &[Bin; BINS]) -> Option<(usize, f32)> {
-    let mut right = [Bin::EMPTY; BINS];
+fn best_on_axis(bins: &[Bin]) -> Option<(usize, f32)> {
+    let (mut right_weight, mut right_count) = ([0.0f32; BINS], [0u32; BINS]);
     let mut acc = Bin::EMPTY;
-    for k in (1..BINS).rev() {
+    for k in (1..bins.len()).rev() {
         acc = acc.merge(bins[k]);
-        right[k] = acc;
+        (right_weight[k], right_count[k]) = (acc.weight(), acc.count);
     }
     let mut left = Bin::EMPTY;
     let mut best: Option<(usize, f32)> = None;
-    for k in 1..BINS {
+    for k in 1..bins.len() {
         left = left.merge(bins[k - 1]);
-        if left.count == 0 || right[k].count == 0 {
+        if left.count == 0 || right_count[k] == 0 {
             continue;
         }
-        let weight = left.weight() + right[k].weight();
+        let weight = left.weight() + right_weight[k];
         if best.is_none_or(|(_, w)| weight < w) {
             best = Some((k, weight));
         }
@@ -298,18 +332,23 @@ fn best_on_axis(bins: &[Bin; BINS]) -> Option<(usize, f32)> {
     best
 }
 
-/// Moves the entries for which `left` holds to the front; returns how many.
-fn partition(order: &mut [u32], left: impl Fn(u32) -> bool) -> usize {
-    let (mut i, mut j) = (0, order.len());
+/// Moves the triangles whose centre `left` accepts to the front; returns
+/// how many, and the bounds of the centres of each part.
+fn partition(prims: &mut [Prim], left: impl Fn(Vec3A) -> bool) -> (usize, [Aabb; 2]) {
+    let mut centers = [Aabb::EMPTY; 2];
+    let (mut i, mut j) = (0, prims.len());
     while i < j {
-        if left(order[i]) {
+        let c = prims[i].center();
+        if left(c) {
+            centers[0] = centers[0].grow_point(c);
             i += 1;
         } else {
+            centers[1] = centers[1].grow_point(c);
             j -= 1;
-            order.swap(i, j);
+            prims.swap(i, j);
         }
     }
-    i
+    (i, centers)
 }
 
 /// Appends a detached subtree, moving its inner nodes' child indices to

@@ -4,29 +4,32 @@
 //! triangle lives in one leaf); an opaque one ends the walk.
 
 use super::bvh::{Aabb, Node, Occluders, Tri, MAX_DEPTH};
-use glam::{Vec2, Vec3};
+use glam::{DVec3, Vec2, Vec3, Vec3A};
 
-/// The end of a segment in units of its length: t < 1 by a few roundings,
-/// so that a surface through the end point (t = 1 in exact arithmetic, up to
-/// ~4 ulps off in the test) never blocks.
-const SEGMENT_END: f32 = 1.0 - 16.0 * f32::EPSILON;
-/// 1 + 2γ₃ with γₙ = nε/(1 − nε), ε = 2⁻²⁴: the slab exit distance grown by
-/// the rounding of (b − o)·(1/d), so a box is never missed where a triangle
-/// on its boundary would be hit (Ize 2013, "Robust BVH Ray Traversal").
-const EXIT_SCALE: f32 = 1.0 + 2.0 * (3.0 * 0.5 * f32::EPSILON) / (1.0 - 3.0 * 0.5 * f32::EPSILON);
+/// 1 + 2γ₃: the slab exit distance grown by the rounding of (b − o)·(1/d),
+/// so a box is never missed where a triangle on its boundary would be hit
+/// (Ize 2013, "Robust BVH Ray Traversal").
+const EXIT_SCALE: f32 = 1.0 + 2.0 * gamma(3);
+
+/// γₙ = nε/(1 − nε) with ε = 2⁻²⁴: the relative error bound of n roundings.
+const fn gamma(n: u32) -> f32 {
+    let e = n as f32 * 0.5 * f32::EPSILON;
+    e / (1.0 - e)
+}
 
 impl Occluders {
     /// Fraction of light that reaches `to` from `from` along the segment:
     /// 1 = unblocked, 0 = blocked by an opaque triangle; transparent
     /// triangles crossed multiply it by their transmittance. The end points
-    /// themselves are excluded (t in (0, 1)).
+    /// are excluded (t in (0, 1) open): a surface through `from` or `to`
+    /// does not block.
     pub fn transmittance(&self, from: Vec3, to: Vec3) -> f32 {
-        Ray::new(from, to - from, SEGMENT_END).map_or(1.0, |ray| self.trace(&ray))
+        Ray::segment(from, to).map_or(1.0, |ray| self.trace(&ray))
     }
 
     /// The same from `from` toward direction `dir` (any length), to infinity.
     pub fn transmittance_dir(&self, from: Vec3, dir: Vec3) -> f32 {
-        Ray::new(from, dir, f32::INFINITY).map_or(1.0, |ray| self.trace(&ray))
+        Ray::toward(from, dir).map_or(1.0, |ray| self.trace(&ray))
     }
 
     fn trace(&self, ray: &Ray) -> f32 {
@@ -94,13 +97,29 @@ impl Occluders {
     }
 }
 
+/// Where a ray ends.
+#[derive(Clone, Copy)]
+enum End {
+    /// A segment's end point, t = 1.
+    Point(DVec3),
+    /// No end (t = ∞); the direction.
+    Infinity(DVec3),
+}
+
 /// A ray o + t·d, 0 < t < t_max, prepared for the slab and triangle tests.
 struct Ray {
     origin: Vec3,
+    /// The origin in SIMD lanes, for the slab test.
+    origin_a: Vec3A,
+    /// The origin in f64, for the plane side test.
+    origin64: DVec3,
+    end: End,
     /// 1/d per axis; 0 where d is 0 (such an axis is tested apart).
-    inv_dir: Vec3,
+    inv_dir: Vec3A,
     /// The axes where d is 0: bit k for axis k.
     parallel: u32,
+    /// Boxes are entered before this t (then grown like slab exits, as the
+    /// end point test is exact): 1 or ∞.
     t_max: f32,
     /// Axes (k_x, k_y, k_z): k_z where |d| is largest; k_x, k_y swapped when
     /// d_kz < 0 to keep the winding.
@@ -110,8 +129,18 @@ struct Ray {
 }
 
 impl Ray {
-    /// None for a zero or non-finite direction or a non-finite origin.
-    fn new(origin: Vec3, dir: Vec3, t_max: f32) -> Option<Ray> {
+    /// From `from` to `to`; None when they are equal or not finite.
+    fn segment(from: Vec3, to: Vec3) -> Option<Ray> {
+        Ray::new(from, to - from, End::Point(to.as_dvec3()))
+    }
+
+    /// From `from` along `dir` to infinity; None for a zero or non-finite
+    /// direction or origin.
+    fn toward(from: Vec3, dir: Vec3) -> Option<Ray> {
+        Ray::new(from, dir, End::Infinity(dir.as_dvec3()))
+    }
+
+    fn new(origin: Vec3, dir: Vec3, end: End) -> Option<Ray> {
         if !origin.is_finite() || !dir.is_finite() || dir == Vec3::ZERO {
             return None;
         }
@@ -122,20 +151,26 @@ impl Ray {
             std::mem::swap(&mut kx, &mut ky);
         }
         let shear = Vec3::new(dir[kx] / dir[kz], dir[ky] / dir[kz], 1.0 / dir[kz]);
-        let inv_dir = dir.map(|d| if d == 0.0 { 0.0 } else { 1.0 / d });
+        let inv_dir = Vec3A::from(dir.map(|d| if d == 0.0 { 0.0 } else { 1.0 / d }));
         let parallel = (0..3).filter(|&k| dir[k] == 0.0).fold(0, |bits, k| bits | 1 << k);
-        Some(Ray { origin, inv_dir, parallel, t_max, axes: [kx, ky, kz], shear })
+        let t_max = match end {
+            End::Point(_) => 1.0,
+            End::Infinity(_) => f32::INFINITY,
+        };
+        let (origin_a, origin64) = (Vec3A::from(origin), origin.as_dvec3());
+        Some(Ray { origin, origin_a, origin64, end, inv_dir, parallel, t_max, axes: [kx, ky, kz], shear })
     }
 
     /// Where the ray enters `b` within (0, t_max), if it does: the slab test
-    /// t = (b − o)·(1/d) per axis; entry = max over axes of the smaller t,
-    /// exit = min over axes of the larger t (grown by EXIT_SCALE). An axis
+    /// t = (b − o)·(1/d) per axis; entry = max over axes of the smaller t
+    /// and 0, exit = min over axes of the larger t and t_max, grown by
+    /// EXIT_SCALE. An axis
     /// where d = 0 (no 0·∞ = NaN) only asks lo ≤ o ≤ hi there, so rays in
     /// the plane of a box face enter the box.
-    #[inline]
+    #[inline(always)]
     fn enter(&self, b: &Aabb) -> Option<f32> {
-        let t0 = (b.lo - self.origin) * self.inv_dir;
-        let t1 = (b.hi - self.origin) * self.inv_dir;
+        let t0 = (b.lo - self.origin_a) * self.inv_dir;
+        let t1 = (b.hi - self.origin_a) * self.inv_dir;
         let (mut near, mut far) = (t0.min(t1), t0.max(t1));
         if self.parallel != 0 {
             for k in (0..3).filter(|k| self.parallel & 1 << k != 0) {
@@ -145,34 +180,42 @@ impl Ray {
                 (near[k], far[k]) = (f32::NEG_INFINITY, f32::INFINITY);
             }
         }
-        let entry = near.max_element().max(0.0);
-        let exit = (far.min_element() * EXIT_SCALE).min(self.t_max);
+        let entry = near.max(Vec3A::ZERO).max_element();
+        let exit = far.min(Vec3A::splat(self.t_max)).min_element() * EXIT_SCALE;
         (entry <= exit).then_some(entry)
     }
 
-    /// Whether the ray crosses the triangle, either face (Woop, Benthin &
-    /// Wald 2013, "Watertight Ray/Triangle Intersection"): with corners
-    /// relative to o sheared so d becomes the k_z axis, A' = (A_kx − S_x·A_kz,
-    /// A_ky − S_y·A_kz), the edge functions U = C'_x·B'_y − C'_y·B'_x,
-    /// V = A'_x·C'_y − A'_y·C'_x, W = B'_x·A'_y − B'_y·A'_x must share a sign;
-    /// then t = (U·S_z·A_kz + V·S_z·B_kz + W·S_z·C_kz) / (U + V + W).
+    /// Whether the ray crosses the triangle, either face. The line: Woop,
+    /// Benthin & Wald 2013, "Watertight Ray/Triangle Intersection": with
+    /// corners relative to o sheared so d becomes the k_z axis,
+    /// A' = (A_kx − S_x·A_kz, A_ky − S_y·A_kz), the edge functions
+    /// U = C'_x·B'_y − C'_y·B'_x, V = A'_x·C'_y − A'_y·C'_x,
+    /// W = B'_x·A'_y − B'_y·A'_x must share a sign, U + V + W ≠ 0. Then
+    /// 0 < t < t_max: o and the end (o + t_max·d, or d itself for t_max = ∞)
+    /// lie strictly on opposite sides of the plane n·(x − a) = 0,
+    /// n = (b − a) × (c − a), taken in f64 from the exact corners.
     #[inline]
     fn crosses(&self, tri: &Tri) -> bool {
         let [kx, ky, kz] = self.axes;
         let s = self.shear;
-        let [a, b, c] = tri.v.map(|v| v - self.origin);
-        let sheared = |p: Vec3| Vec2::new(p[kx] - s.x * p[kz], p[ky] - s.y * p[kz]);
-        let (u, v, w) = edge_functions(sheared(a), sheared(b), sheared(c));
-        if (u < 0.0 || v < 0.0 || w < 0.0) && (u > 0.0 || v > 0.0 || w > 0.0) {
+        let sheared = |v: Vec3| {
+            let p = v - self.origin;
+            Vec2::new(p[kx] - s.x * p[kz], p[ky] - s.y * p[kz])
+        };
+        let [a, b, c] = tri.v.map(sheared);
+        let (u, v, w) = edge_functions(a, b, c);
+        let mixed = (u < 0.0 || v < 0.0 || w < 0.0) && (u > 0.0 || v > 0.0 || w > 0.0);
+        if mixed || u + v + w == 0.0 {
             return false;
         }
-        let det = u + v + w;
-        if det == 0.0 {
-            return false;
-        }
-        let t = u * (s.z * a[kz]) + v * (s.z * b[kz]) + w * (s.z * c[kz]);
-        let (t, det) = if det < 0.0 { (-t, -det) } else { (t, det) };
-        t > 0.0 && t < self.t_max * det
+        let [a, b, c] = tri.v.map(|v| v.as_dvec3());
+        let n = (b - a).cross(c - a);
+        let start = n.dot(self.origin64 - a);
+        let end = match self.end {
+            End::Point(p) => n.dot(p - a),
+            End::Infinity(d) => n.dot(d),
+        };
+        (start < 0.0 && end > 0.0) || (start > 0.0 && end < 0.0)
     }
 }
 
@@ -197,7 +240,7 @@ mod tests {
     }
 
     fn segment(from: Vec3, to: Vec3) -> Ray {
-        Ray::new(from, to - from, SEGMENT_END).unwrap()
+        Ray::segment(from, to).unwrap()
     }
 
     #[test]
@@ -228,20 +271,21 @@ mod tests {
 
     #[test]
     fn slab_test_enters_boxes_the_ray_grazes_with_a_zero_direction_component() {
-        let b = Aabb { lo: Vec3::ZERO, hi: Vec3::ONE };
+        let b = Aabb { lo: Vec3A::ZERO, hi: Vec3A::ONE };
         // Along x in the planes y = 0 and z = 1 of the box faces.
-        let ray = Ray::new(Vec3::new(-1.0, 0.0, 1.0), Vec3::X, f32::INFINITY).unwrap();
+        let ray = Ray::toward(Vec3::new(-1.0, 0.0, 1.0), Vec3::X).unwrap();
         assert_eq!(ray.enter(&b), Some(1.0));
-        let outside = Ray::new(Vec3::new(-1.0, -1e-3, 0.5), Vec3::X, f32::INFINITY).unwrap();
+        let outside = Ray::toward(Vec3::new(-1.0, -1e-3, 0.5), Vec3::X).unwrap();
         assert_eq!(outside.enter(&b), None);
-        let short = Ray::new(Vec3::new(-1.0, 0.5, 0.5), Vec3::X, 0.5).unwrap();
-        assert_eq!(short.enter(&b), None, "the box starts past t_max");
+        let short = Ray::segment(Vec3::new(-1.0, 0.5, 0.5), Vec3::new(-0.5, 0.5, 0.5)).unwrap();
+        assert_eq!(short.enter(&b), None, "the box starts past the end");
     }
 
     #[test]
     fn zero_or_non_finite_rays_are_rejected() {
-        assert!(Ray::new(Vec3::ZERO, Vec3::ZERO, 1.0).is_none());
-        assert!(Ray::new(Vec3::NAN, Vec3::X, 1.0).is_none());
-        assert!(Ray::new(Vec3::ZERO, Vec3::new(f32::INFINITY, 0.0, 0.0), 1.0).is_none());
+        assert!(Ray::segment(Vec3::ONE, Vec3::ONE).is_none());
+        assert!(Ray::toward(Vec3::ZERO, Vec3::ZERO).is_none());
+        assert!(Ray::toward(Vec3::NAN, Vec3::X).is_none());
+        assert!(Ray::segment(Vec3::ZERO, Vec3::new(f32::INFINITY, 0.0, 0.0)).is_none());
     }
 }
