@@ -86,17 +86,21 @@ impl Occluders {
     /// finite, or transmittance 1. Panics when the lengths differ.
     pub fn build(tris: Vec<[Vec3; 3]>, transmittance: Vec<f32>) -> Occluders {
         assert_eq!(tris.len(), transmittance.len(), "Occluders::build: one transmittance per triangle");
-        let kept: Vec<Tri> =
-            tris.into_par_iter().zip(transmittance).filter_map(|(v, t)| blocking(v, t)).collect();
-        if kept.is_empty() {
+        let mut prims: Vec<Prim> = (0..tris.len())
+            .into_par_iter()
+            .filter(|&i| blocking(&tris[i], transmittance[i]).is_some())
+            .map(|i| Prim { bounds: Aabb::of(&tris[i]), index: i as u32 })
+            .collect();
+        if prims.is_empty() {
             return Occluders::default();
         }
-        let mut prims: Vec<Prim> =
-            kept.par_iter().enumerate().map(|(i, t)| Prim { bounds: Aabb::of(&t.v), index: i as u32 }).collect();
-        let mut nodes = Vec::with_capacity(2 * kept.len() - 1);
+        let mut nodes = Vec::with_capacity(2 * prims.len() - 1);
         let root = extent(&prims);
         Builder::new().subtree(&mut prims, root, 0, 0, &mut nodes);
-        let tris = prims.par_iter().map(|p| kept[p.index as usize]).collect();
+        let tris = prims
+            .par_iter()
+            .filter_map(|p| blocking(&tris[p.index as usize], transmittance[p.index as usize]))
+            .collect();
         Occluders { nodes, tris }
     }
 
@@ -113,12 +117,12 @@ impl Occluders {
 /// The triangle as stored, or None when it never blocks light: its edge
 /// cross product (b − a) × (c − a), taken in f64, is zero, a corner is not
 /// finite, or its transmittance is 1.
-fn blocking(v: [Vec3; 3], transmittance: f32) -> Option<Tri> {
+fn blocking(v: &[Vec3; 3], transmittance: f32) -> Option<Tri> {
     let transmittance = if transmittance >= 0.0 { transmittance.min(1.0) } else { 0.0 };
     let [a, b, c] = v.map(|p| p.as_dvec3());
     let finite = v.iter().all(|p| p.is_finite());
     let keep = transmittance < 1.0 && finite && (b - a).cross(c - a) != DVec3::ZERO;
-    keep.then_some(Tri { v, transmittance })
+    keep.then_some(Tri { v: *v, transmittance })
 }
 
 /// A triangle during the build: its box and its index in the input. The
