@@ -164,9 +164,8 @@ impl Ray {
     /// Where the ray enters `b` within (0, t_max), if it does: the slab test
     /// t = (b − o)·(1/d) per axis; entry = max over axes of the smaller t
     /// and 0, exit = min over axes of the larger t and t_max, grown by
-    /// EXIT_SCALE. An axis
-    /// where d = 0 (no 0·∞ = NaN) only asks lo ≤ o ≤ hi there, so rays in
-    /// the plane of a box face enter the box.
+    /// EXIT_SCALE. An axis where d = 0 (no 0·∞ = NaN) only asks lo ≤ o ≤ hi
+    /// there, so rays in the plane of a box face enter the box.
     #[inline(always)]
     fn enter(&self, b: &Aabb) -> Option<f32> {
         let t0 = (b.lo - self.origin_a) * self.inv_dir;
@@ -191,9 +190,9 @@ impl Ray {
     /// A' = (A_kx − S_x·A_kz, A_ky − S_y·A_kz), the edge functions
     /// U = C'_x·B'_y − C'_y·B'_x, V = A'_x·C'_y − A'_y·C'_x,
     /// W = B'_x·A'_y − B'_y·A'_x must share a sign, U + V + W ≠ 0. Then
-    /// 0 < t < t_max: o and the end (o + t_max·d, or d itself for t_max = ∞)
-    /// lie strictly on opposite sides of the plane n·(x − a) = 0,
-    /// n = (b − a) × (c − a), taken in f64 from the exact corners.
+    /// 0 < t < t_max: n·(o − a) and n·(e − a) for the segment's end e (or n·d
+    /// toward infinity) are non-zero of opposite signs, n = (b − a) × (c − a),
+    /// all in f64 from the exact corners and end points.
     #[inline]
     fn crosses(&self, tri: &Tri) -> bool {
         let [kx, ky, kz] = self.axes;
