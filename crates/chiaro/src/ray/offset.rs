@@ -16,8 +16,9 @@ const INT_SCALE: f32 = 256.0;
 /// offset along the geometric normal `ng` (any length, oriented toward the
 /// side the ray leaves from) — "A Fast and Robust Method for Avoiding
 /// Self-Intersection", Ray Tracing Gems ch. 6. Per axis, with n = ng/|ng|:
-/// p + n·FLOAT_SCALE where |p| < ORIGIN, else p moved by ⌊INT_SCALE·n⌋ ulps
-/// (away from 0 where n has the sign of p). A zero `ng` returns `p`.
+/// p + n·FLOAT_SCALE where |p| < ORIGIN, else p moved by INT_SCALE·n ulps
+/// (truncated toward 0; away from 0 where n has the sign of p). A zero
+/// `ng` returns `p`.
 pub fn offset_origin(p: Vec3, ng: Vec3) -> Vec3 {
     let n = ng.normalize_or_zero();
     let axis = |p: f32, n: f32| {
