@@ -10,6 +10,7 @@ pub mod lighting;
 pub mod materials;
 pub mod output;
 pub mod pipeline;
+pub mod ray;
 pub mod render;
 pub mod scene;
 pub mod shadow;
