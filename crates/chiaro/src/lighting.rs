@@ -42,23 +42,28 @@ pub struct LightSet {
     pub shadow_index: Vec<Option<usize>>,
     /// How many sources cast shadows.
     pub shadowed: usize,
+    /// Per source: its size for soft ray-traced shadows (a point light's
+    /// radius, a directional light's angular radius in radians).
+    pub extent: Vec<f32>,
 }
 
 impl LightSet {
     pub fn new(lights: &[Light]) -> LightSet {
         let mut set = LightSet::default();
         for light in lights {
-            let (source, shadows) = match *light {
+            let (source, shadows, extent) = match *light {
                 Light::Ambient { intensity } => {
                     set.ambient += intensity;
                     continue;
                 }
-                Light::Point { position, intensity, shadows, .. } => (SourceLight::Point { position, intensity }, shadows),
-                Light::Directional { direction, intensity, shadows, .. } => {
-                    (SourceLight::Directional { to_light: -direction.normalize_or_zero(), intensity }, shadows)
+                Light::Point { position, intensity, shadows, radius } => (SourceLight::Point { position, intensity }, shadows, radius),
+                Light::Directional { direction, intensity, shadows, angle_deg } => {
+                    let to_light = -direction.normalize_or_zero();
+                    (SourceLight::Directional { to_light, intensity }, shadows, angle_deg.to_radians())
                 }
             };
             set.sources.push(source);
+            set.extent.push(extent);
             set.shadow_index.push(shadows.then_some(set.shadowed));
             set.shadowed += shadows as usize;
         }

@@ -242,3 +242,43 @@ fn each_of_eight_lights_makes_its_own_shadow() {
         }
     }
 }
+
+#[test]
+fn transparent_casters_let_through_one_minus_k() {
+    // The square occluder with K = 0.4: its shadow gets 0.6 of the light —
+    // exactly with rays; with maps, through a stipple covering 0.4 of the texels.
+    let occluder = SQUARE_OCCLUDER.replace("material = \"floor\"", "material = \"glass\"")
+        + "[materials.glass]\ncolor = [1, 1, 1]\nopacity = 0.4\n";
+    let want = AMBIENT as f32 + 0.6 * (LIT - AMBIENT) as f32;
+    for (method, tolerance) in [("ray", 1.0), ("map", 4.0)] {
+        let img = render(&floor_scene(method, &sun("[1, -1, 0]"), &occluder), &[]);
+        let mean = (230..270).flat_map(|y| (230..270).map(move |x| (x, y))).map(|(x, y)| red(&img, x, y - 50) as f32).sum::<f32>() / 1600.0;
+        assert!((mean - want).abs() <= tolerance, "{method}: shadow of a K = 0.4 surface is {mean}, expected {want}");
+    }
+}
+
+#[test]
+fn shadow_maps_and_rays_agree_except_at_shadow_edges() {
+    let scene = std::fs::read_to_string(common::data().join("../scenes/shadows_map.toml")).expect("scene");
+    let set = ["image.samples=1", "shadows.resolution=4096", "shadows.softness=0.5"];
+    let map = render(&scene, &set);
+    let ray = render(&scene, &[&set[..], &["shadows.method=\"ray\""]].concat());
+    let (w, h) = (map.width as i64, map.height as i64);
+    let at = |img: &chiaro::pipeline::RgbImage, x: i64, y: i64| red(img, x.clamp(0, w - 1) as u32, y.clamp(0, h - 1) as u32) as i32;
+    let (mut differ, mut off_edge) = (0, 0);
+    for y in 0..h {
+        for x in 0..w {
+            if (at(&map, x, y) - at(&ray, x, y)).abs() <= 3 {
+                continue;
+            }
+            differ += 1;
+            // An edge: the exact image changes by more than 5 levels within 2 pixels.
+            let edge = (-2..=2).any(|dy| (-2..=2).any(|dx| (at(&ray, x + dx, y + dy) - at(&ray, x, y)).abs() > 5));
+            if !edge {
+                off_edge += 1;
+            }
+        }
+    }
+    assert!(differ < (w * h / 50) as usize, "{differ} pixels differ between map and ray");
+    assert_eq!(off_edge, 0, "{off_edge} of {differ} differing pixels are more than 2 pixels from a shadow edge");
+}

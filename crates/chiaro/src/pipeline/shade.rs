@@ -17,6 +17,7 @@ use super::vertex::DrawVertices;
 use crate::lanes::{F32x8, Vec3x8, LANES};
 use crate::lighting::{illuminate_lanes, illuminate_terms, Terms};
 use crate::scene::Shading;
+use crate::ray::terminator_point;
 use crate::shadow::{ShadowPoint, Shadows};
 use super::surface::SurfaceMaps;
 use glam::{Vec2, Vec3, Vec4};
@@ -60,6 +61,8 @@ pub struct PhongBatch {
     n: Vec3x8,
     ng: Vec3x8,
     albedo: Vec3x8,
+    /// Where shadow rays start (`ShadowPoint::origin`).
+    origin: Vec3x8,
     /// Visibility of each shadow-casting light, per lane (reused).
     vis: Vec<F32x8>,
 }
@@ -74,13 +77,15 @@ impl PhongBatch {
             n: Vec3x8::default(),
             ng: Vec3x8::default(),
             albedo: Vec3x8::default(),
+            origin: Vec3x8::default(),
             vis: Vec::new(),
         }
     }
 
     #[inline(always)]
-    fn push(&mut self, slot: usize, p: Vec3, n: Vec3, ng: Vec3, albedo: Vec3) {
+    fn push(&mut self, slot: usize, p: Vec3, n: Vec3, ng: Vec3, albedo: Vec3, origin: Vec3) {
         self.p.set_lane(self.len, p);
+        self.origin.set_lane(self.len, origin);
         self.n.set_lane(self.len, n);
         self.ng.set_lane(self.len, ng);
         self.albedo.set_lane(self.len, albedo);
@@ -99,8 +104,9 @@ impl PhongBatch {
             self.n.set_lane(i, self.n.lane(0));
             self.ng.set_lane(i, self.ng.lane(0));
             self.albedo.set_lane(i, self.albedo.lane(0));
+            self.origin.set_lane(i, self.origin.lane(0));
         }
-        let lit = light_lanes(inputs, self.key, self.p, self.n, self.ng, &self.albedo, &mut self.vis);
+        let lit = light_lanes(inputs, self.key, [self.p, self.n, self.ng, self.origin], &self.albedo, &mut self.vis);
         for i in 0..self.len {
             out[self.slots[i]] = lit.lane(i);
         }
@@ -108,10 +114,12 @@ impl PhongBatch {
     }
 }
 
-/// Eq. 7 for eight samples of draw and material `key`, with the visibility
-/// of every shadow-casting light found per lane when the draw receives shadows.
+/// Eq. 7 for eight samples of draw and material `key` at positions `p`
+/// with normals `n`, geometric normals `ng` and shadow-ray origins `origin`,
+/// with the visibility of every shadow-casting light found per lane when the
+/// draw receives shadows.
 #[inline(always)]
-fn light_lanes(inputs: &ShadeInputs, key: (u32, u32), p: Vec3x8, n: Vec3x8, ng: Vec3x8, albedo: &Vec3x8, vis: &mut Vec<F32x8>) -> Vec3x8 {
+fn light_lanes(inputs: &ShadeInputs, key: (u32, u32), [p, n, ng, origin]: [Vec3x8; 4], albedo: &Vec3x8, vis: &mut Vec<F32x8>) -> Vec3x8 {
     let frame = inputs.frame;
     let draw = &frame.draws[key.0 as usize];
     let material = &draw.materials[key.1 as usize];
@@ -122,7 +130,7 @@ fn light_lanes(inputs: &ShadeInputs, key: (u32, u32), p: Vec3x8, n: Vec3x8, ng: 
             let mut v = F32x8::ONE;
             for k in 0..LANES {
                 // Where n·l ≤ 0 the light adds nothing: its visibility does not matter.
-                let at = ShadowPoint { p: p.lane(k), ng: ng.lane(k) };
+                let at = ShadowPoint { p: p.lane(k), ng: ng.lane(k), origin: origin.lane(k) };
                 if n.lane(k).dot(source.to_light(at.p)) > 0.0 {
                     v.0[k] = inputs.shadows.visibility(j, source, &at);
                 }
@@ -204,7 +212,13 @@ fn shade_span(inputs: &ShadeInputs, tri: &TriangleCache, start: SamplePos, vis: 
     let blend = |a: &[Vec3; 3]| Vec3x8::splat(a[0]).scale(b0) + Vec3x8::splat(a[1]).scale(b1) + Vec3x8::splat(a[2]).scale(b2);
     let p = blend(&tri.p);
     let n = blend(&tri.n).normalize_or_zero();
-    light_lanes(inputs, tri.key, p, n, Vec3x8::splat(tri.ng), &Vec3x8::splat(Vec3::ONE), vis)
+    let mut origin = p;
+    if inputs.shadows.casts_rays() {
+        for k in 0..LANES {
+            origin.set_lane(k, terminator_point(p.lane(k), Vec3::new(b0.0[k], b1.0[k], b2.0[k]), tri.p, tri.n));
+        }
+    }
+    light_lanes(inputs, tri.key, [p, n, Vec3x8::splat(tri.ng), origin], &Vec3x8::splat(Vec3::ONE), vis)
 }
 
 /// What shading needs of the triangle it is on, gathered once per run of
@@ -220,7 +234,7 @@ pub struct TriangleCache {
     /// pixel from the tile origin.
     q: [[f32; 3]; 3],
     p: [Vec3; 3],
-    /// Phong: normals turned to the seen side.
+    /// Vertex normals turned to the seen side.
     n: [Vec3; 3],
     /// Unit geometric normal of the seen side.
     ng: Vec3,
@@ -291,6 +305,7 @@ impl TriangleCache {
         self.ng = seen_face_normal(draw, verts, tri, corners);
         let side = if tri.back_facing { -1.0 } else { 1.0 };
         self.side = side;
+        self.n = gather(&verts.n_world).map(|n| side * n);
         if let Some(maps) = draw.maps_of(material) {
             self.textured = true;
             let uvs = &draw.mesh.uvs;
@@ -343,7 +358,7 @@ impl TriangleCache {
                 }
                 self.groups = g;
             }
-            Shading::Phong => self.n = gather(&verts.n_world).map(|n| side * n),
+            Shading::Phong => {}
         }
     }
 
@@ -406,6 +421,8 @@ impl TriangleCache {
             let (t, a) = m.albedo_alpha(uv, dx, dy);
             (t, m.blend(a))
         });
+        // Shadow rays leave smooth surfaces from the surface the vertex normals describe.
+        let origin = if inputs.shadows.casts_rays() && self.shading != Shading::Flat { terminator_point(p, b, self.p, self.n) } else { p };
         let lit = match self.shading {
             Shading::Phong => {
                 if batch.key != self.key || batch.len == LANES {
@@ -419,10 +436,10 @@ impl TriangleCache {
                     let t = t.truncate().normalize_or_zero().extend(self.tangent[0].w);
                     n = self.side * m.perturb(self.side * n, t, uv, dx, dy);
                 }
-                batch.push(slot, p, n, self.ng, albedo);
+                batch.push(slot, p, n, self.ng, albedo, origin);
                 None
             }
-            Shading::Flat => Some(self.with_shadows(inputs, p, albedo, |j| self.flat[j])),
+            Shading::Flat => Some(self.with_shadows(inputs, (p, origin), albedo, |j| self.flat[j])),
             Shading::Gouraud => {
                 let g = self.groups;
                 let at = |j: usize| {
@@ -432,7 +449,7 @@ impl TriangleCache {
                         specular: b.x * t0.specular + b.y * t1.specular + b.z * t2.specular,
                     }
                 };
-                Some(self.with_shadows(inputs, p, albedo, at))
+                Some(self.with_shadows(inputs, (p, origin), albedo, at))
             }
         };
         (lit, alpha)
@@ -440,7 +457,7 @@ impl TriangleCache {
 
     /// I = group 0 + Σ_j vis_j · group (1 + j), each group T·diffuse + specular.
     #[inline(always)]
-    fn with_shadows(&self, inputs: &ShadeInputs, p: Vec3, albedo: Vec3, group: impl Fn(usize) -> Terms) -> Vec3 {
+    fn with_shadows(&self, inputs: &ShadeInputs, (p, origin): (Vec3, Vec3), albedo: Vec3, group: impl Fn(usize) -> Terms) -> Vec3 {
         let mut c = group(0).combine(albedo);
         if self.groups > 1 {
             let frame = inputs.frame;
@@ -448,7 +465,7 @@ impl TriangleCache {
                 let Some(j) = *shadow else { continue };
                 let light = group(1 + j).combine(albedo);
                 if light != Vec3::ZERO {
-                    c += inputs.shadows.visibility(j, source, &ShadowPoint { p, ng: self.ng }) * light;
+                    c += inputs.shadows.visibility(j, source, &ShadowPoint { p, ng: self.ng, origin }) * light;
                 }
             }
         }

@@ -4,10 +4,11 @@
 //! per shaded sample for the fraction of the light that arrives there.
 //!
 //! `map` solves the hidden-surface problem from each light with the
-//! rasteriser (depth maps, percentage-closer filtered); `ray` casts a ray to
-//! the light through a BVH of the casters' triangles.
+//! rasteriser (depth maps, percentage-closer filtered); `ray` casts rays to
+//! the light through a BVH of the casters' triangles (`crate::ray`).
 
 pub mod map;
+pub mod ray;
 
 use crate::lighting::SourceLight;
 use crate::pipeline::depth::Caster;
@@ -15,10 +16,13 @@ use crate::pipeline::frame::Frame;
 use crate::scene::ShadowMethod;
 use glam::Vec3;
 pub use map::LightMap;
+pub use ray::RayScene;
 
 /// How one light finds what it reaches.
 pub enum LightShadow {
     Map(LightMap),
+    /// Rays through the scene's BVH towards a light of this size (0: hard).
+    Ray { extent: f32 },
 }
 
 /// The shadow data of every shadow-casting light, indexed as
@@ -26,6 +30,8 @@ pub enum LightShadow {
 #[derive(Default)]
 pub struct Shadows {
     pub lights: Vec<LightShadow>,
+    /// The casters' triangles, for `Ray` lights.
+    pub occluders: Option<RayScene>,
 }
 
 /// A point being shaded, as shadow queries need it.
@@ -34,6 +40,9 @@ pub struct ShadowPoint {
     pub p: Vec3,
     /// Unit geometric normal of the side that is seen.
     pub ng: Vec3,
+    /// Where shadow rays start: `p` moved off the flat triangle onto the
+    /// smooth surface its vertex normals describe (`ray::terminator_point`).
+    pub origin: Vec3,
 }
 
 impl Shadows {
@@ -52,21 +61,40 @@ impl Shadows {
             }
         }
         let mut out = Shadows::default();
-        for (source, shadow) in lights.sources.iter().zip(&lights.shadow_index) {
+        if settings.method == ShadowMethod::Ray && lights.shadowed > 0 {
+            out.occluders = Some(RayScene::build(&casters, settings.samples));
+        }
+        for ((source, shadow), &extent) in lights.sources.iter().zip(&lights.shadow_index).zip(&lights.extent) {
             if shadow.is_none() {
                 continue;
             }
-            let map = match (settings.method, *source) {
-                (ShadowMethod::Map | ShadowMethod::Ray, SourceLight::Directional { to_light, .. }) => {
-                    LightMap::directional(&casters, &caster_boxes, -to_light, camera, scene, settings.resolution, settings.softness)
-                }
-                (ShadowMethod::Map | ShadowMethod::Ray, SourceLight::Point { position, .. }) => {
-                    LightMap::point(&casters, &caster_boxes, position, settings.resolution, settings.softness)
-                }
+            let light = match (settings.method, *source) {
+                (ShadowMethod::Ray, _) => LightShadow::Ray { extent },
+                (ShadowMethod::Map, SourceLight::Directional { to_light, .. }) => LightShadow::Map(LightMap::directional(
+                    &casters,
+                    &caster_boxes,
+                    -to_light,
+                    camera,
+                    scene,
+                    settings.resolution,
+                    settings.softness,
+                )),
+                (ShadowMethod::Map, SourceLight::Point { position, .. }) => LightShadow::Map(LightMap::point(
+                    &casters,
+                    &caster_boxes,
+                    position,
+                    settings.resolution,
+                    settings.softness,
+                )),
             };
-            out.lights.push(LightShadow::Map(map));
+            out.lights.push(light);
         }
         out
+    }
+
+    /// Rays are cast (so shading should find `ShadowPoint::origin` with care).
+    pub fn casts_rays(&self) -> bool {
+        self.occluders.is_some()
     }
 
     pub fn is_empty(&self) -> bool {
@@ -78,9 +106,10 @@ impl Shadows {
     pub fn visibility(&self, j: usize, source: &SourceLight, at: &ShadowPoint) -> f32 {
         let l = source.to_light(at.p);
         let ng = if at.ng.dot(l) < 0.0 { -at.ng } else { at.ng };
-        match self.lights.get(j) {
-            Some(LightShadow::Map(map)) => map.visibility(at.p, ng, l),
-            None => 1.0,
+        match (self.lights.get(j), &self.occluders) {
+            (Some(LightShadow::Map(map)), _) => map.visibility(at.p, ng, l),
+            (Some(LightShadow::Ray { extent }), Some(scene)) => scene.visibility(source, *extent, at, ng),
+            _ => 1.0,
         }
     }
 }
