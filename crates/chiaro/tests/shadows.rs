@@ -282,3 +282,78 @@ fn shadow_maps_and_rays_agree_except_at_shadow_edges() {
     assert!(differ < (w * h / 50) as usize, "{differ} pixels differ between map and ray");
     assert_eq!(off_edge, 0, "{off_edge} of {differ} differing pixels are more than 2 pixels from a shadow edge");
 }
+
+#[test]
+fn a_sphere_on_the_floor_touches_its_shadow() {
+    // Seen from 8° above the floor, the floor just in front of the contact
+    // point shows under the sphere; under a light from straight above it is
+    // all in the umbra, so no lit gap may show between sphere and shadow.
+    let (s, c) = 8f32.to_radians().sin_cos();
+    for method in ["map", "ray"] {
+        let scene = format!(
+            r#"
+[image]
+width = 300
+height = 300
+background = [0, 0, 0]
+[camera]
+eye = [0, {}, {}]
+target = [0, 0, 0]
+projection = "orthographic"
+view_height = 1.5
+near = 1
+far = 30
+[shadows]
+method = "{method}"
+[[lights]]
+type = "ambient"
+intensity = [0.2, 0.2, 0.2]
+[[lights]]
+type = "directional"
+direction = [0, -1, 0]
+intensity = [0.8, 0.8, 0.8]
+shadows = true
+[materials.floor]
+color = [1, 1, 1]
+ka = 0.4
+kd = 0.6
+ks = 0
+[materials.red]
+color = [1, 0, 0]
+ka = 1
+[[objects]]
+shape = "plane"
+size = [8, 8]
+material = "floor"
+[[objects]]
+shape = "sphere"
+radius = 1
+segments = 192
+position = [0, 1, 0]
+material = "red"
+"#,
+            10.0 * s,
+            10.0 * c
+        );
+        let img = render(&scene, &[]);
+        let is_sphere = |y: u32| {
+            let p = pixel(&img, 150, y);
+            p.x > p.y + 0.05
+        };
+        let bottom = (0..300).filter(|&y| is_sphere(y)).max().expect("the sphere is in view");
+        for y in bottom + 2..bottom + 12 {
+            assert_eq!(red(&img, 150, y), AMBIENT, "{method}: lit gap under the sphere at row {y} (its bottom is row {bottom})");
+        }
+    }
+}
+
+#[test]
+fn objects_can_opt_out_of_casting_and_receiving() {
+    let base = floor_scene("map", &sun("[1, -1, 0]"), SQUARE_OCCLUDER);
+    let img = render(&base, &["objects.1.casts_shadows=false"]);
+    assert_eq!(red(&img, 250, 200), LIT, "an object with casts_shadows = false casts none");
+    let img = render(&base, &["objects.0.receives_shadows=false"]);
+    assert_eq!(red(&img, 250, 200), LIT, "a floor with receives_shadows = false shows none");
+    let img = render(&base, &[]);
+    assert_eq!(red(&img, 250, 200), AMBIENT, "by default the floor is shadowed");
+}

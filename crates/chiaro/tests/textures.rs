@@ -234,3 +234,22 @@ fn a_missing_or_corrupt_scene_texture_is_a_one_line_error() {
         assert!(err.contains(name) && !err.contains('\n'), "error: {err}");
     }
 }
+
+#[test]
+fn blended_texture_alpha_multiplies_opacity() {
+    // A texture of alpha 0.5 on a plane of K = 0.8 over a blue background:
+    // eq. 12 with K = 0.4.
+    let dir = tempfile::tempdir().expect("temp dir");
+    let file = dir.path().join("half.png");
+    image::RgbaImage::from_raw(1, 1, vec![255, 255, 255, 128]).expect("image").save(&file).expect("png");
+    let scene = format!(
+        "[image]\nwidth = 16\nheight = 16\nbackground = [0, 0, 1]\n[camera]\neye = [0, 10, 0]\ntarget = [0, 0, 0]\nup = [0, 0, -1]\n\
+         projection = \"orthographic\"\nview_height = 2\n[[lights]]\ntype = \"ambient\"\nintensity = [1, 1, 1]\n\
+         [materials.m]\ntexture = \"{}\"\nopacity = 0.8\nka = 1\nkd = 0\nks = 0\n[[objects]]\nshape = \"plane\"\nsize = [4, 4]\nmaterial = \"m\"\n",
+        file.display().to_string().replace('\\', "/")
+    );
+    let k = 0.8 * 128.0 / 255.0;
+    let want = Vec3::new(k, k, k + (1.0 - k));
+    let got = common::pixel(&render(&scene, &[]), 8, 8);
+    assert!((got - want).abs().max_element() <= 1.0 / 255.0, "got {got}, expected {want}");
+}
