@@ -273,8 +273,8 @@ impl Face {
     /// 2r + 1 texels around its projection whose depth is not nearer than p.
     #[inline(always)]
     fn lookup(&self, p: Vec3, n: Vec3, l: Vec3, r: f32) -> f32 {
-        let d0 = -self.view_from_world.transform_point3(p).z;
-        let texel = if self.perspective { self.texel_at_1 * d0 } else { self.texel_at_1 };
+        // A texel's world size at p (perspective: at p's distance, an upper bound).
+        let texel = if self.perspective { self.texel_at_1 * p.distance(self.origin) } else { self.texel_at_1 };
         let cos = n.dot(l).clamp(0.0, 1.0);
         let sin = (1.0 - cos * cos).sqrt();
         let tan = (sin / cos.max(1e-6)).min(MAX_SLOPE);
@@ -298,16 +298,10 @@ impl Face {
     fn filter(&self, u: f32, v: f32, h: f32, reference: f32) -> f32 {
         let (fx, fy) = ((u - h).floor(), (v - h).floor());
         let count = (((u + h).ceil() - fx) as usize).max(((v + h).ceil() - fy) as usize).min(MAX_TAPS);
-        let (mut wx, mut wy) = ([0.0f32; MAX_TAPS], [0.0f32; MAX_TAPS]);
-        for i in 0..count {
-            let (x, y) = (fx + i as f32, fy + i as f32);
-            wx[i] = ((x + 1.0).min(u + h) - x.max(u - h)).max(0.0);
-            wy[i] = ((y + 1.0).min(v + h) - y.max(v - h)).max(0.0);
-        }
         let (x0, y0) = (fx as i64, fy as i64);
         let (w, ht) = (self.width as i64, self.height as i64);
-        let mut lit = 0.0;
-        if x0 >= 0 && y0 >= 0 && x0 + count as i64 <= w && y0 + count as i64 <= ht {
+        let inside = x0 >= 0 && y0 >= 0 && x0 + count as i64 <= w && y0 + count as i64 <= ht;
+        if inside {
             let (bx0, by0) = (x0 as usize / BLOCK, y0 as usize / BLOCK);
             let (bx1, by1) = ((x0 as usize + count - 1) / BLOCK, (y0 as usize + count - 1) / BLOCK);
             let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
@@ -323,6 +317,15 @@ impl Face {
             if hi < reference {
                 return 0.0;
             }
+        }
+        let (mut wx, mut wy) = ([0.0f32; MAX_TAPS], [0.0f32; MAX_TAPS]);
+        for i in 0..count {
+            let (x, y) = (fx + i as f32, fy + i as f32);
+            wx[i] = ((x + 1.0).min(u + h) - x.max(u - h)).max(0.0);
+            wy[i] = ((y + 1.0).min(v + h) - y.max(v - h)).max(0.0);
+        }
+        let mut lit = 0.0;
+        if inside {
             for (j, &weight_y) in wy[..count].iter().enumerate() {
                 let start = (y0 as usize + j) * self.width as usize + x0 as usize;
                 let row = &self.depth[start..start + count];
