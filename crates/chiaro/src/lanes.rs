@@ -164,12 +164,6 @@ impl Vec3x8 {
         self.x * o.x + self.y * o.y + self.z * o.z
     }
 
-    /// Lane-wise product, component by component.
-    #[inline(always)]
-    pub fn mul(self, o: Vec3x8) -> Vec3x8 {
-        Vec3x8 { x: self.x * o.x, y: self.y * o.y, z: self.z * o.z }
-    }
-
     #[inline(always)]
     pub fn scale(self, s: F32x8) -> Vec3x8 {
         Vec3x8 { x: self.x * s, y: self.y * s, z: self.z * s }
@@ -203,6 +197,15 @@ impl Add for Vec3x8 {
     #[inline(always)]
     fn add(self, o: Vec3x8) -> Vec3x8 {
         Vec3x8 { x: self.x + o.x, y: self.y + o.y, z: self.z + o.z }
+    }
+}
+
+/// Lane-wise product, component by component.
+impl Mul for Vec3x8 {
+    type Output = Vec3x8;
+    #[inline(always)]
+    fn mul(self, o: Vec3x8) -> Vec3x8 {
+        Vec3x8 { x: self.x * o.x, y: self.y * o.y, z: self.z * o.z }
     }
 }
 

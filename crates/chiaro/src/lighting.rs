@@ -202,7 +202,7 @@ fn source_terms(light: &SourceLight, p: Vec3, n: Vec3, v: Vec3, m: &ShadeMateria
 #[inline(always)]
 pub fn illuminate_lanes(p: Vec3x8, n: Vec3x8, v: Vec3x8, m: &ShadeMaterial, lights: &LightSet, albedo: &Vec3x8, vis: &[F32x8]) -> Vec3x8 {
     let ambient = lights.ambient * m.ambient;
-    let mut intensity = albedo.mul(Vec3x8::splat(ambient));
+    let mut intensity = *albedo * Vec3x8::splat(ambient);
     for (light, shadow) in lights.sources.iter().zip(&lights.shadow_index) {
         let seen = match shadow {
             Some(j) if !vis.is_empty() => vis[*j],

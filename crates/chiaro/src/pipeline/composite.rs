@@ -29,9 +29,9 @@ pub fn composite_tile<const N: usize>(inputs: &ShadeInputs, rect: &TileRect, off
         // The opaque colour of every sample of the pixel, before any is overwritten.
         let base = pixel * N;
         let mut colors = [Vec3::ZERO; N];
-        for s in 0..N {
+        for (s, color) in colors.iter_mut().enumerate() {
             let id = buf.ids[base + s];
-            colors[s] = match id {
+            *color = match id {
                 NO_TRIANGLE => background,
                 COMPOSITED => buf.colors[base + s],
                 _ => clamp_sample(buf.colors[base + buf.ids[base..base + s].iter().position(|&j| j == id).unwrap_or(s)]),
@@ -42,10 +42,8 @@ pub fn composite_tile<const N: usize>(inputs: &ShadeInputs, rect: &TileRect, off
             let c = &mut colors[f.slot as usize - base];
             *c = f.k * clamp_sample(f.color) + (1.0 - f.k) * *c;
         }
-        for s in 0..N {
-            buf.colors[base + s] = colors[s];
-            buf.ids[base + s] = COMPOSITED;
-        }
+        buf.colors[base..base + N].copy_from_slice(&colors);
+        buf.ids[base..base + N].fill(COMPOSITED);
         i = end;
     }
     buf.frags = frags;

@@ -35,7 +35,6 @@ use frame::Frame;
 use composite::composite_tile;
 use raster::{collect_fragments, rasterize_tested, rasterize_triangle, TileBuffers, TileRect};
 use resolve::resolve_tile;
-use shade::TriangleCache;
 use sample_test::SampleTest;
 use rayon::prelude::*;
 use samples::SamplePattern;
@@ -153,7 +152,7 @@ fn render_tile<const N: usize>(
         }
     }
     let (tested, transparent) = (std::mem::take(&mut buf.tested), std::mem::take(&mut buf.transparent));
-    let mut cache = std::mem::replace(&mut buf.cache, TriangleCache::new());
+    let mut cache = std::mem::take(&mut buf.cache);
     let origin = (x0 as i64 * samples::SUBPIXEL, y0 as i64 * samples::SUBPIXEL);
     for &id in &tested {
         let test = SampleTest::new(inputs, id, &mut cache, origin);

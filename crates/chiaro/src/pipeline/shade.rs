@@ -67,6 +67,12 @@ pub struct PhongBatch {
     vis: Vec<F32x8>,
 }
 
+impl Default for PhongBatch {
+    fn default() -> PhongBatch {
+        PhongBatch::new()
+    }
+}
+
 impl PhongBatch {
     pub fn new() -> PhongBatch {
         PhongBatch {
@@ -145,8 +151,8 @@ fn light_lanes(inputs: &ShadeInputs, key: (u32, u32), [p, n, ng, origin]: [Vec3x
 /// the first sample of each triangle in a pixel).
 #[inline(always)]
 pub fn shade_tile<const N: usize>(inputs: &ShadeInputs, rect: &TileRect, offsets: &[(i32, i32); N], buf: &mut TileBuffers) {
-    let mut batch = std::mem::replace(&mut buf.batch, PhongBatch::new());
-    let mut tri = std::mem::replace(&mut buf.cache, TriangleCache::new());
+    let mut batch = std::mem::take(&mut buf.batch);
+    let mut tri = std::mem::take(&mut buf.cache);
     tri.id = NO_TRIANGLE;
     let origin = (rect.x0 as i64 * SUBPIXEL, rect.y0 as i64 * SUBPIXEL);
     for y in rect.y0..rect.y1 {
@@ -253,6 +259,12 @@ pub struct TriangleCache {
     side: f32,
     /// K the triangle is drawn with.
     pub opacity: f32,
+}
+
+impl Default for TriangleCache {
+    fn default() -> TriangleCache {
+        TriangleCache::new()
+    }
 }
 
 impl TriangleCache {
