@@ -18,6 +18,11 @@ pub struct Bounds {
 }
 
 impl Bounds {
+    /// The box around both.
+    pub fn union(self, o: Bounds) -> Bounds {
+        Bounds { min: self.min.min(o.min), max: self.max.max(o.max) }
+    }
+
     pub fn center(&self) -> Vec3 {
         0.5 * (self.min + self.max)
     }

@@ -54,7 +54,7 @@ impl Renderer {
             )));
         }
         let each: Vec<Option<Bounds>> = draws.par_iter().map(draw_bounds).collect();
-        let bounds = each.iter().flatten().copied().reduce(|a, b| Bounds { min: a.min.min(b.min), max: a.max.max(b.max) });
+        let bounds = each.iter().flatten().copied().reduce(Bounds::union);
         let camera = Camera::new(&scene.camera, target.width as f32 / target.height as f32, bounds)?;
         let mut draws = draws;
         for (draw, b) in draws.iter_mut().zip(&each) {

@@ -31,6 +31,18 @@ pub struct ChunkRange {
     pub end: u32,
 }
 
+/// Cuts the draws, whose triangle counts `counts` gives in order, into
+/// fixed chunks of at most TRI_CHUNK triangles.
+pub fn chunk_ranges(counts: impl Iterator<Item = usize>) -> Vec<ChunkRange> {
+    let mut ranges = Vec::new();
+    for (d, n) in counts.enumerate() {
+        for first in (0..n).step_by(TRI_CHUNK) {
+            ranges.push(ChunkRange { draw: d as u32, first: first as u32, end: (first + TRI_CHUNK).min(n) as u32 });
+        }
+    }
+    ranges
+}
+
 /// Culls, clips, sets up and bins the triangles of `range`; `layer(t)` is
 /// the `frame::Layer` of triangle t.
 pub fn assemble_chunk(

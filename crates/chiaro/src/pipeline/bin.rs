@@ -25,6 +25,22 @@ impl TileGrid {
         (self.cols * self.rows) as usize
     }
 
+    /// The whole image from its tiles (in tile order, each rect-sized rows
+    /// of `per_pixel` values), every row copied into place.
+    pub fn place<'a, T: Copy + Default + 'a>(&self, tiles: impl Iterator<Item = &'a [T]>, per_pixel: usize) -> Vec<T> {
+        let w = self.width as usize;
+        let mut out = vec![T::default(); w * self.height as usize * per_pixel];
+        for (t, tile) in tiles.enumerate() {
+            let [x0, y0, x1, y1] = self.rect(t);
+            let row = (x1 - x0) as usize * per_pixel;
+            for (k, y) in (y0..y1).enumerate() {
+                let dst = (y as usize * w + x0 as usize) * per_pixel;
+                out[dst..dst + row].copy_from_slice(&tile[k * row..(k + 1) * row]);
+            }
+        }
+        out
+    }
+
     /// Pixel rectangle of tile `t`: x0, y0, x1, y1 (exclusive ends).
     pub fn rect(&self, t: usize) -> [u32; 4] {
         let (tx, ty) = (t as u32 % self.cols, t as u32 / self.cols);

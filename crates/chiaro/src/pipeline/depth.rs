@@ -5,7 +5,7 @@
 //! Surfaces with opacity K < 1 cover a fraction K of the texels (a fixed
 //! stipple), so a filtered lookup lets through about 1 − K of the light.
 
-use super::assemble::{assemble_chunk, ChunkRange, SetupChunk, TRI_CHUNK};
+use super::assemble::{assemble_chunk, chunk_ranges, SetupChunk};
 use super::bin::TileGrid;
 use super::frame::Draw;
 use super::raster::{cover_samples, TileRect};
@@ -15,12 +15,6 @@ use super::vertex::{transform_vertices, DrawVertices};
 use glam::Mat4;
 use rayon::prelude::*;
 
-/// One draw as a shadow caster: its opacity per material.
-pub struct Caster<'a> {
-    pub draw: &'a Draw,
-    pub opacity: Vec<f32>,
-}
-
 /// A width × height depth map, rows top to bottom.
 pub struct DepthMap {
     pub width: u32,
@@ -29,23 +23,16 @@ pub struct DepthMap {
 }
 
 /// Renders the nearest depth of every caster through `clip_from_world`.
-pub fn render_depth(casters: &[Caster], clip_from_world: Mat4, width: u32, height: u32) -> DepthMap {
+pub fn render_depth(casters: &[&Draw], clip_from_world: Mat4, width: u32, height: u32) -> DepthMap {
     let verts: Vec<DrawVertices> =
-        casters.iter().map(|c| transform_vertices(c.draw, clip_from_world, width, height)).collect();
+        casters.iter().map(|d| transform_vertices(d, clip_from_world, width, height, false)).collect();
     let pattern = SamplePattern::new(1);
     let grid = TileGrid::new(width, height);
     let vp = Viewport::new(width, height, &pattern);
-    let mut ranges = Vec::new();
-    for (d, c) in casters.iter().enumerate() {
-        let n = c.draw.mesh.triangles.len();
-        for first in (0..n).step_by(TRI_CHUNK) {
-            ranges.push(ChunkRange { draw: d as u32, first: first as u32, end: (first + TRI_CHUNK).min(n) as u32 });
-        }
-    }
-    let chunks: Vec<SetupChunk> = ranges
+    let chunks: Vec<SetupChunk> = chunk_ranges(casters.iter().map(|d| d.mesh.triangles.len()))
         .par_iter()
         .map(|r| {
-            let draw = casters[r.draw as usize].draw;
+            let draw = casters[r.draw as usize];
             let vp = Viewport { flips_winding: draw.flips_winding, ..vp };
             assemble_chunk(*r, &draw.mesh.triangles, &verts[r.draw as usize], &vp, &grid, |_| 0)
         })
@@ -53,22 +40,13 @@ pub fn render_depth(casters: &[Caster], clip_from_world: Mat4, width: u32, heigh
     let offsets: [(i32, i32); 1] = [pattern.offsets[0]];
     let tiles: Vec<Vec<f32>> =
         (0..grid.count()).into_par_iter().map(|t| depth_tile(casters, &chunks, &grid, t, &offsets)).collect();
-    let mut depth = vec![0.0; width as usize * height as usize];
-    for (t, tile) in tiles.iter().enumerate() {
-        let [x0, y0, x1, y1] = grid.rect(t);
-        let w = (x1 - x0) as usize;
-        for (k, y) in (y0..y1).enumerate() {
-            let dst = y as usize * width as usize + x0 as usize;
-            depth[dst..dst + w].copy_from_slice(&tile[k * w..(k + 1) * w]);
-        }
-    }
-    DepthMap { width, height, depth }
+    DepthMap { width, height, depth: grid.place(tiles.iter().map(Vec::as_slice), 1) }
 }
 
 /// The depth of tile `t`: the greatest (nearest) depth per texel. Compiled
 /// for wider SIMD too, chosen at run time where the CPU has it.
 #[multiversion::multiversion(targets("x86_64+avx2+fma"))]
-fn depth_tile(casters: &[Caster], chunks: &[SetupChunk], grid: &TileGrid, t: usize, offsets: &[(i32, i32); 1]) -> Vec<f32> {
+fn depth_tile(casters: &[&Draw], chunks: &[SetupChunk], grid: &TileGrid, t: usize, offsets: &[(i32, i32); 1]) -> Vec<f32> {
     let [x0, y0, x1, y1] = grid.rect(t);
     let w = x1 - x0;
     let rect = TileRect { x0, y0, x1, y1, pitch: w };
@@ -76,8 +54,8 @@ fn depth_tile(casters: &[Caster], chunks: &[SetupChunk], grid: &TileGrid, t: usi
     for chunk in chunks {
         for &i in chunk.bins.tile(t) {
             let tri = &chunk.tris[i as usize];
-            let caster = &casters[tri.draw as usize];
-            let k = caster.opacity[caster.draw.material_of_triangle(tri.tri as usize)];
+            let draw = casters[tri.draw as usize];
+            let k = draw.materials[draw.material_of_triangle(tri.tri as usize)].opacity;
             cover_samples(tri, &rect, offsets, |slot, z| {
                 if z > depth[slot] && z <= 1.0 && (k >= 1.0 || stipple(x0 + slot as u32 % w, y0 + slot as u32 / w) < k) {
                     depth[slot] = z;

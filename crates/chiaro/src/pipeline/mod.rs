@@ -28,7 +28,7 @@ pub mod surface;
 pub mod sample_test;
 pub mod vertex;
 
-use assemble::{assemble_chunk, ChunkRange, SetupChunk, TRI_CHUNK};
+use assemble::{assemble_chunk, chunk_ranges, SetupChunk};
 use bin::{TileGrid, TILE};
 use crate::shadow::Shadows;
 use frame::Frame;
@@ -106,13 +106,7 @@ fn ms(d: Duration) -> f64 {
 
 /// Cuts every draw into fixed chunks of triangles and assembles them in parallel.
 fn assemble_frame(frame: &Frame, verts: &[DrawVertices], pattern: &SamplePattern, grid: &TileGrid) -> Vec<SetupChunk> {
-    let mut ranges = Vec::new();
-    for (d, draw) in frame.draws.iter().enumerate() {
-        let n = draw.mesh.triangles.len();
-        for first in (0..n).step_by(TRI_CHUNK) {
-            ranges.push(ChunkRange { draw: d as u32, first: first as u32, end: (first + TRI_CHUNK).min(n) as u32 });
-        }
-    }
+    let ranges = chunk_ranges(frame.draws.iter().map(|d| d.mesh.triangles.len()));
     let base = Viewport::new(frame.target.width, frame.target.height, pattern);
     ranges
         .par_iter()
@@ -182,18 +176,11 @@ fn render_tiles<const N: usize>(
         .into_par_iter()
         .map_init(|| TileBuffers::new(TILE, N), |buf, t| render_tile::<N>(inputs, grid, t, &offsets, buf))
         .collect();
-    let (w, h) = (grid.width as usize, grid.height as usize);
-    let mut pixels = vec![0u8; w * h * 3];
     let (mut raster, mut shade) = (Duration::ZERO, Duration::ZERO);
-    for (t, (out, r, s)) in tiles.iter().enumerate() {
-        let [x0, y0, x1, y1] = grid.rect(t);
-        let row_bytes = ((x1 - x0) * 3) as usize;
-        for (k, y) in (y0..y1).enumerate() {
-            let dst = (y as usize * w + x0 as usize) * 3;
-            pixels[dst..dst + row_bytes].copy_from_slice(&out[k * row_bytes..(k + 1) * row_bytes]);
-        }
+    for (_, r, s) in &tiles {
         raster += *r;
         shade += *s;
     }
-    (RgbImage { width: w as u32, height: h as u32, pixels }, raster, shade)
+    let pixels = grid.place(tiles.iter().map(|(out, _, _)| out.as_slice()), 3);
+    (RgbImage { width: grid.width, height: grid.height, pixels }, raster, shade)
 }

@@ -59,17 +59,17 @@ pub struct DrawVertices {
 
 /// Transforms (and for Gouraud, lights) every vertex of `draw`.
 pub fn run_vertex_stage(frame: &Frame, draw: &Draw) -> DrawVertices {
-    let mut out = transform_vertices(draw, frame.camera.clip_from_world, frame.target.width, frame.target.height);
+    let mut out = transform_vertices(draw, frame.camera.clip_from_world, frame.target.width, frame.target.height, true);
     if draw.shading == Shading::Gouraud {
         light_vertices(frame, draw, &mut out);
     }
     out
 }
 
-/// World-space positions and normals, clip and screen positions and
-/// outcodes of every vertex of `draw`, seen through `clip_from_world` on a
-/// `width` × `height` target.
-pub fn transform_vertices(draw: &Draw, clip_from_world: Mat4, width: u32, height: u32) -> DrawVertices {
+/// World-space positions (and, `with_normals`, normals), clip and screen
+/// positions and outcodes of every vertex of `draw`, seen through
+/// `clip_from_world` on a `width` × `height` target.
+pub fn transform_vertices(draw: &Draw, clip_from_world: Mat4, width: u32, height: u32, with_normals: bool) -> DrawVertices {
     let mesh = &draw.mesh;
     let n = mesh.positions.len();
     let mut out = DrawVertices {
@@ -92,7 +92,9 @@ pub fn transform_vertices(draw: &Draw, clip_from_world: Mat4, width: u32, height
             for i in 0..p_out.len() {
                 let p = draw.world_from_object.transform_point3(mesh.positions[base + i]);
                 p_out[i] = p;
-                n_out[i] = (draw.normal_from_object * mesh.normals[base + i]).normalize_or_zero();
+                if with_normals {
+                    n_out[i] = (draw.normal_from_object * mesh.normals[base + i]).normalize_or_zero();
+                }
                 let clip = clip_from_world * p.extend(1.0);
                 clip_out[i] = clip;
                 code_out[i] = outcode(clip, &planes);

@@ -6,7 +6,8 @@
 //! as distance along the face's axis, so biases are lengths in the world.
 
 use crate::camera::{orthographic_reversed, perspective_reversed, Bounds, Camera};
-use crate::pipeline::depth::{render_depth, Caster};
+use crate::pipeline::depth::render_depth;
+use crate::pipeline::frame::Draw;
 use glam::{Mat4, Vec2, Vec3, Vec4, Vec4Swizzles};
 use rayon::prelude::*;
 
@@ -51,8 +52,8 @@ impl LightMap {
     /// A directional light travelling along `direction`: an orthographic
     /// map over the casters, cropped to the part of them the camera can see
     /// shadows on (`camera`'s frustum within `scene`).
-    pub fn directional(casters: &[Caster], boxes: &[Bounds], direction: Vec3, camera: &Camera, scene: Bounds, resolution: u32, softness: f32) -> LightMap {
-        let faces = match union(boxes) {
+    pub fn directional(casters: &[&Draw], direction: Vec3, camera: &Camera, scene: Bounds, resolution: u32, softness: f32) -> LightMap {
+        let faces = match casters_box(casters) {
             Some(casters_box) => vec![directional_face(casters, casters_box, direction, camera, scene, resolution)],
             None => vec![None],
         };
@@ -61,9 +62,9 @@ impl LightMap {
 
     /// A point light at `position`: a cube map of `resolution` texels per
     /// 90°, each face cropped to the casters' boxes seen from the light.
-    pub fn point(casters: &[Caster], boxes: &[Bounds], position: Vec3, resolution: u32, softness: f32) -> LightMap {
-        let faces = match union(boxes) {
-            Some(all) => (0..6).map(|f| point_face(casters, boxes, all, position, f, resolution, softness)).collect(),
+    pub fn point(casters: &[&Draw], position: Vec3, resolution: u32, softness: f32) -> LightMap {
+        let faces = match casters_box(casters) {
+            Some(all) => (0..6).map(|f| point_face(casters, all, position, f, resolution, softness)).collect(),
             None => Vec::new(),
         };
         LightMap { position: Some(position), faces, softness }
@@ -103,11 +104,12 @@ fn cube_face(d: Vec3) -> usize {
     }
 }
 
-fn union(boxes: &[Bounds]) -> Option<Bounds> {
-    boxes.iter().copied().reduce(|a, b| Bounds { min: a.min.min(b.min), max: a.max.max(b.max) })
+/// The box around every caster's bounds.
+fn casters_box(casters: &[&Draw]) -> Option<Bounds> {
+    casters.iter().filter_map(|d| d.bounds).reduce(Bounds::union)
 }
 
-fn directional_face(casters: &[Caster], casters_box: Bounds, direction: Vec3, camera: &Camera, scene: Bounds, resolution: u32) -> Option<Face> {
+fn directional_face(casters: &[&Draw], casters_box: Bounds, direction: Vec3, camera: &Camera, scene: Bounds, resolution: u32) -> Option<Face> {
     let dir = direction.normalize_or_zero();
     let center = casters_box.center();
     let radius = (casters_box.max - casters_box.min).length() * 0.5 + 1e-3;
@@ -166,7 +168,7 @@ fn face_axes(f: usize) -> (Vec3, Vec3) {
     }
 }
 
-fn point_face(casters: &[Caster], boxes: &[Bounds], all: Bounds, light: Vec3, f: usize, resolution: u32, softness: f32) -> Option<Face> {
+fn point_face(casters: &[&Draw], all: Bounds, light: Vec3, f: usize, resolution: u32, softness: f32) -> Option<Face> {
     let (axis, up) = face_axes(f);
     let view = Mat4::look_at_rh(light, light + axis, up);
     let far = all.corners().iter().map(|c| c.distance(light)).fold(0.0f32, f32::max) * 1.01 + 1e-3;
@@ -179,7 +181,7 @@ fn point_face(casters: &[Caster], boxes: &[Bounds], all: Bounds, light: Vec3, f:
     let clip_from_face = proj * view;
     // The window: where any caster box (cut at the near plane) lands, in NDC.
     let mut window: Option<(Vec2, Vec2)> = None;
-    for b in boxes {
+    for b in casters.iter().filter_map(|d| d.bounds.as_ref()) {
         if let Some((lo, hi)) = projected_box(b, &view, clip_from_face, near) {
             window = Some(window.map_or((lo, hi), |(a, c)| (a.min(lo), c.max(hi))));
         }

@@ -11,8 +11,7 @@ pub mod map;
 pub mod ray;
 
 use crate::lighting::SourceLight;
-use crate::pipeline::depth::Caster;
-use crate::pipeline::frame::Frame;
+use crate::pipeline::frame::{Draw, Frame};
 use crate::scene::ShadowMethod;
 use glam::Vec3;
 pub use map::LightMap;
@@ -52,14 +51,7 @@ impl Shadows {
         let Some(scene) = frame.bounds else {
             return Shadows::default();
         };
-        let mut casters = Vec::new();
-        let mut caster_boxes = Vec::new();
-        for draw in &frame.draws {
-            if let (true, Some(b)) = (draw.casts_shadows, &draw.bounds) {
-                casters.push(Caster { draw, opacity: draw.materials.iter().map(|m| m.opacity).collect() });
-                caster_boxes.push(*b);
-            }
-        }
+        let casters: Vec<&Draw> = frame.draws.iter().filter(|d| d.casts_shadows && d.bounds.is_some()).collect();
         let mut out = Shadows::default();
         if settings.method == ShadowMethod::Ray && lights.shadowed > 0 {
             out.occluders = Some(RayScene::build(&casters, settings.samples));
@@ -72,7 +64,6 @@ impl Shadows {
                 (ShadowMethod::Ray, _) => LightShadow::Ray { extent },
                 (ShadowMethod::Map, SourceLight::Directional { to_light, .. }) => LightShadow::Map(LightMap::directional(
                     &casters,
-                    &caster_boxes,
                     -to_light,
                     camera,
                     scene,
@@ -81,7 +72,6 @@ impl Shadows {
                 )),
                 (ShadowMethod::Map, SourceLight::Point { position, .. }) => LightShadow::Map(LightMap::point(
                     &casters,
-                    &caster_boxes,
                     position,
                     settings.resolution,
                     settings.softness,

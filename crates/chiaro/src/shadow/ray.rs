@@ -5,7 +5,7 @@
 
 use super::ShadowPoint;
 use crate::lighting::SourceLight;
-use crate::pipeline::depth::Caster;
+use crate::pipeline::frame::Draw;
 use crate::ray::{light_cone_samples, light_disk_samples, offset_origin, Occluders};
 use crate::scene::limits::MAX_SHADOW_SAMPLES;
 use glam::Vec3;
@@ -18,14 +18,13 @@ pub struct RayScene {
 }
 
 impl RayScene {
-    pub fn build(casters: &[Caster], samples: u32) -> RayScene {
+    pub fn build(casters: &[&Draw], samples: u32) -> RayScene {
         let (mut tris, mut transmittance) = (Vec::new(), Vec::new());
-        for c in casters {
-            let d = c.draw;
+        for d in casters {
             let world: Vec<Vec3> = d.mesh.positions.iter().map(|&p| d.world_from_object.transform_point3(p)).collect();
             for (t, tri) in d.mesh.triangles.iter().enumerate() {
                 tris.push(tri.map(|i| world[i as usize]));
-                transmittance.push(1.0 - c.opacity[d.material_of_triangle(t)]);
+                transmittance.push(1.0 - d.materials[d.material_of_triangle(t)].opacity);
             }
         }
         RayScene { occluders: Occluders::build(tris, transmittance), samples: samples.min(MAX_SHADOW_SAMPLES) }
