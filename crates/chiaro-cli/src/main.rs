@@ -2,7 +2,7 @@
 //! what a model holds, or benchmark a scene. Every failure is one line on
 //! stderr and a non-zero exit status.
 
-use chiaro::output::write_png;
+use chiaro::output::{write_png, write_svg};
 use chiaro::pipeline::FrameStats;
 use chiaro::render::Renderer;
 use chiaro::scene::{demo_scene, load_scene, Scene};
@@ -23,7 +23,7 @@ enum Command {
     Render {
         #[command(flatten)]
         scene: SceneArgs,
-        /// The PNG file to write.
+        /// The file to write: a PNG image, or an SVG drawing of a line view.
         #[arg(short, long, default_value = "out.png")]
         output: PathBuf,
     },
@@ -136,13 +136,21 @@ fn render(args: &SceneArgs, output: &Path) -> chiaro::Result<()> {
     for w in renderer.warnings() {
         eprintln!("chiaro: warning: {w}");
     }
-    let (image, stats) = renderer.render();
-    write_png(&image, output)?;
+    let is_svg = output.extension().is_some_and(|e| e.eq_ignore_ascii_case("svg"));
+    let stats = if is_svg {
+        let (drawing, stats) = renderer.render_drawing()?;
+        write_svg(&drawing, output)?;
+        stats
+    } else {
+        let (image, stats) = renderer.render();
+        write_png(&image, output)?;
+        stats
+    };
     println!(
         "{}: {}x{} px, {} samples, {} triangles, {:.1} ms",
         output.display(),
-        image.width,
-        image.height,
+        scene.image.width,
+        scene.image.height,
         scene.image.samples,
         stats.triangles,
         stats.total_ms

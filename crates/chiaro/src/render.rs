@@ -3,6 +3,7 @@
 //! sets up camera and lights, and renders frames of it.
 
 use crate::camera::{Bounds, Camera};
+use crate::geometry::edges::EdgeGraph;
 use crate::geometry::solid::is_closed_solid;
 use crate::geometry::{build_shape, object_transform, TriMesh};
 use crate::lighting::LightSet;
@@ -10,9 +11,13 @@ use crate::materials::{prepare_file_material, prepare_scene_material};
 use crate::texture::{project_uvs, tangent_frames};
 use crate::pipeline::frame::{Draw, Frame, Layer, Target};
 use crate::pipeline::samples::SUPPORTED_SAMPLES;
-use crate::pipeline::{render_frame, FrameStats, RgbImage};
+use crate::output::LineDrawing;
+use crate::pipeline::overlay::{DASH_GAP, DASH_ON, FAINT_MIX};
+use crate::pipeline::resolve::{clamp_sample, encode};
+use crate::pipeline::{render_frame, render_frame_with_lines, FrameStats, RgbImage};
 use crate::scene::limits::{MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE_PX as MAX_IMAGE_EDGE};
-use crate::scene::{Material, Object, Scene, UvProjection};
+use crate::scene::{HiddenEdges, LineStyle, Material, Object, Scene, UvProjection};
+use glam::Vec3;
 use crate::{Error, Result};
 use rayon::prelude::*;
 use std::sync::Arc;
@@ -63,13 +68,44 @@ impl Renderer {
             draw.bounds = *b;
         }
         let lights = LightSet::new(&scene.lights);
-        let frame = Frame { target, camera, lights, draws, shadow_settings: scene.shadows, bounds };
+        let frame = Frame { target, camera, lights, draws, shadow_settings: scene.shadows, lines: scene.render.lines, bounds };
         Ok(Renderer { frame, bounds, warnings })
     }
 
     /// Renders one frame.
     pub fn render(&self) -> (RgbImage, FrameStats) {
         render_frame(&self.frame)
+    }
+
+    /// Renders a line view (wireframe or hidden-line) as vector polylines.
+    pub fn render_drawing(&self) -> Result<(LineDrawing, FrameStats)> {
+        let lines = &self.frame.lines;
+        if lines.style == LineStyle::Shaded {
+            return Err(Error::invalid("a vector drawing needs a line view: set render.style to \"wireframe\" or \"hidden-line\""));
+        }
+        let (_, paths, stats) = render_frame_with_lines(&self.frame);
+        let target = &self.frame.target;
+        let bytes = |c: Vec3| {
+            let mut out = [0u8; 3];
+            encode(&clamp_sample(c).to_array(), target.output, &mut out);
+            out
+        };
+        let unit = lines.width.max(1.0);
+        let hidden = match lines.hidden {
+            HiddenEdges::None => None,
+            HiddenEdges::Dashed => Some((bytes(lines.color), Some((DASH_ON * unit, DASH_GAP * unit)))),
+            HiddenEdges::Faint => Some((bytes(lines.color.lerp(target.background, FAINT_MIX)), None)),
+        };
+        let drawing = LineDrawing {
+            width: target.width,
+            height: target.height,
+            background: bytes(target.background),
+            color: bytes(lines.color),
+            line_width: lines.width,
+            hidden,
+            paths,
+        };
+        Ok((drawing, stats))
     }
 
     pub fn frame(&self) -> &Frame {
@@ -164,6 +200,10 @@ fn prepare_draw(scene: &Scene, index: usize, object: &Object, warnings: &mut Vec
     draw.maps = prepared.into_iter().map(|p| p.maps).collect();
     draw.casts_shadows = object.casts_shadows;
     draw.receives_shadows = object.receives_shadows;
+    draw.edge_modes = object.edges.unwrap_or(r.lines.edges);
+    if !draw.edge_modes.is_empty() {
+        draw.edges = Some(Arc::new(EdgeGraph::build(&draw.mesh, &draw.world_from_object)));
+    }
     Ok(draw)
 }
 

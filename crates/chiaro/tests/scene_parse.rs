@@ -81,6 +81,14 @@ fn expected_full_scene(base: &Path) -> Scene {
             transparency: Transparency::ScreenDoor,
             xray: true,
             xray_opacity: 0.5,
+            lines: LineSettings {
+                style: LineStyle::HiddenLine,
+                edges: EdgeModes::FEATURE.union(EdgeModes::BOUNDARY),
+                color: Vec3::new(0.2, 0.1, 0.0),
+                width: 2.5,
+                angle_deg: 25.0,
+                hidden: HiddenEdges::Faint,
+            },
         },
         shadows: ShadowSettings { method: ShadowMethod::Ray, resolution: 1024, softness: 2.0, samples: 8 },
         lights: vec![
@@ -155,6 +163,7 @@ fn expected_full_objects(base: &Path) -> Vec<Object> {
         crease_angle_deg: None,
         casts_shadows: true,
         receives_shadows: true,
+        edges: None,
     };
     let profile =
         vec![Vec2::new(0.0, 0.0), Vec2::new(1.0, 0.0), Vec2::new(1.0, 1.0), Vec2::new(0.0, 2.0)];

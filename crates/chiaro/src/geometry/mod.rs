@@ -2,6 +2,7 @@
 
 pub mod bezier;
 pub mod build;
+pub mod edges;
 pub mod mesh;
 pub mod solid;
 pub mod normals;

@@ -1,6 +1,7 @@
-//! Binning: consumes the set-up triangles of one chunk; produces, for every
-//! screen tile, the list of those triangles whose pixel box touches it, in
-//! submission order (a counting sort: one pass to count, one to fill).
+//! Binning: consumes the set-up triangles of one chunk (or the frame's edge
+//! segments); produces, for every screen tile, the list of those whose pixel
+//! box touches it, in submission order (a counting sort: one pass to count,
+//! one to fill).
 
 use super::setup::TriSetup;
 
@@ -55,46 +56,60 @@ impl TileGrid {
     }
 }
 
-/// Per tile, the indices (within the chunk) of the triangles touching it:
-/// tile t's list is `items[offsets[t]..offsets[t + 1]]`.
+/// Per tile, the indices of the items touching it: tile t's list is
+/// `items[offsets[t]..offsets[t + 1]]`.
 #[derive(Clone, Debug, Default)]
-pub struct TileBins {
+pub struct TileBins<T = u16> {
     pub offsets: Vec<u32>,
-    pub items: Vec<u16>,
+    pub items: Vec<T>,
 }
 
-impl TileBins {
+impl<T> TileBins<T> {
     #[inline]
-    pub fn tile(&self, t: usize) -> &[u16] {
+    pub fn tile(&self, t: usize) -> &[T] {
         &self.items[self.offsets[t] as usize..self.offsets[t + 1] as usize]
     }
 }
 
-/// Bins `tris` into the tiles of `grid`.
+/// Bins `tris` (of one chunk) into the tiles of `grid`.
 pub fn bin_triangles(tris: &[TriSetup], grid: &TileGrid) -> TileBins {
+    bin_boxes(tris.len(), |i| Some(tris[i].pixel_box()), |i| i as u16, grid)
+}
+
+/// Bins `count` items, item i covering the inclusive pixel box `box_of(i)`
+/// (None: no pixel), as `index(i)`, in order (a counting sort).
+pub fn bin_boxes<T: Copy + Default>(
+    count: usize,
+    box_of: impl Fn(usize) -> Option<[u32; 4]>,
+    index: impl Fn(usize) -> T,
+    grid: &TileGrid,
+) -> TileBins<T> {
     let mut offsets = vec![0u32; grid.count() + 1];
-    for tri in tris {
-        let [tx0, ty0, tx1, ty1] = grid.tiles_of(tri.pixel_box());
-        for ty in ty0..=ty1 {
-            for tx in tx0..=tx1 {
-                offsets[(ty * grid.cols + tx) as usize + 1] += 1;
-            }
-        }
+    for i in 0..count {
+        for_each_tile(grid, box_of(i), |t| offsets[t + 1] += 1);
     }
     for t in 1..offsets.len() {
         offsets[t] += offsets[t - 1];
     }
     let mut cursor = offsets.clone();
-    let mut items = vec![0u16; offsets[grid.count()] as usize];
-    for (i, tri) in tris.iter().enumerate() {
-        let [tx0, ty0, tx1, ty1] = grid.tiles_of(tri.pixel_box());
-        for ty in ty0..=ty1 {
-            for tx in tx0..=tx1 {
-                let slot = &mut cursor[(ty * grid.cols + tx) as usize];
-                items[*slot as usize] = i as u16;
-                *slot += 1;
-            }
-        }
+    let mut items = vec![T::default(); offsets[grid.count()] as usize];
+    for i in 0..count {
+        for_each_tile(grid, box_of(i), |t| {
+            items[cursor[t] as usize] = index(i);
+            cursor[t] += 1;
+        });
     }
     TileBins { offsets, items }
+}
+
+/// Calls `f` with every tile the pixel box touches.
+#[inline]
+fn for_each_tile(grid: &TileGrid, pixel_box: Option<[u32; 4]>, mut f: impl FnMut(usize)) {
+    let Some(b) = pixel_box else { return };
+    let [tx0, ty0, tx1, ty1] = grid.tiles_of(b);
+    for ty in ty0..=ty1 {
+        for tx in tx0..=tx1 {
+            f((ty * grid.cols + tx) as usize);
+        }
+    }
 }

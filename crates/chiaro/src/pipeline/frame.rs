@@ -6,7 +6,8 @@ use crate::camera::Camera;
 use crate::geometry::{flips_winding, normal_matrix, TriMesh};
 use crate::lighting::{LightSet, ShadeMaterial};
 use crate::camera::Bounds;
-use crate::scene::{OutputEncoding, ShadowSettings, Shading, Transparency};
+use crate::geometry::edges::EdgeGraph;
+use crate::scene::{EdgeModes, LineSettings, OutputEncoding, ShadowSettings, Shading, Transparency};
 use super::surface::SurfaceMaps;
 use glam::{Affine3A, Mat3, Vec3, Vec4};
 use std::sync::Arc;
@@ -42,6 +43,9 @@ pub struct Draw {
     /// Object-space tangent frames per vertex (xyz, handedness w), where a
     /// material perturbs the normal.
     pub tangents: Vec<Vec4>,
+    /// The mesh's edges, where some are drawn, and which kinds are.
+    pub edges: Option<Arc<EdgeGraph>>,
+    pub edge_modes: EdgeModes,
 }
 
 /// How a triangle takes part in visibility.
@@ -84,6 +88,8 @@ impl Draw {
             bounds: None,
             maps: Vec::new(),
             tangents: Vec::new(),
+            edges: None,
+            edge_modes: EdgeModes::NONE,
         }
     }
 
@@ -134,6 +140,8 @@ pub struct Frame {
     pub lights: LightSet,
     pub draws: Vec<Draw>,
     pub shadow_settings: ShadowSettings,
+    /// Edges and line views.
+    pub lines: LineSettings,
     /// World bounds of everything drawn (None: nothing is).
     pub bounds: Option<Bounds>,
 }

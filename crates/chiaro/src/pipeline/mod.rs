@@ -4,10 +4,13 @@
 //!   → shadows (a depth map from each shadow-casting light, by this same pipeline)
 //!   → vertex (transform; Gouraud lighting)
 //!   → assemble (cull, clip against near plane and guard band, setup, bin)
+//!   → edges (chosen edges clipped, projected, chained, cut in steps, binned)
 //!   → per tile, in parallel: raster (coverage, depth → triangle ids; opaque,
-//!     then tested, then transparent fragments) → shade (eq. 7 once per
+//!     then tested, then transparent fragments) → edge visibility (each
+//!     step against the ids and depth planes) → shade (eq. 7 once per
 //!     visible triangle and pixel) → composite (transparent fragments in
-//!     depth order) → resolve (AA, encoding)
+//!     depth order) → resolve (AA) → encoding
+//!   → with edges, per tile again: overlay (anti-aliased lines) → encoding
 //!   → image
 //!
 //! Every stage runs over fixed-size work items in a fixed order, so the
@@ -18,7 +21,9 @@ pub mod bin;
 pub mod clip;
 pub mod composite;
 pub mod depth;
+pub mod edges;
 pub mod frame;
+pub mod overlay;
 pub mod raster;
 pub mod resolve;
 pub mod samples;
@@ -31,10 +36,13 @@ pub mod vertex;
 use assemble::{assemble_chunk, chunk_ranges, SetupChunk};
 use bin::{TileGrid, TILE};
 use crate::shadow::Shadows;
-use frame::Frame;
+use frame::{Frame, Target};
 use composite::composite_tile;
 use raster::{collect_fragments, rasterize_tested, rasterize_triangle, TileBuffers, TileRect};
-use resolve::resolve_tile;
+use edges::{prepare_edges, ScreenEdges};
+use overlay::{decide_visibility, draw_lines, line_paths, settle_short_runs, LineCoverage, LinePath};
+use crate::scene::LineStyle;
+use resolve::{encode, resolve_background, resolve_tile};
 use sample_test::SampleTest;
 use rayon::prelude::*;
 use samples::SamplePattern;
@@ -58,6 +66,8 @@ pub struct FrameStats {
     /// CPU time summed over threads inside the tile pass.
     pub raster_cpu_ms: f64,
     pub shade_cpu_ms: f64,
+    /// Choosing and projecting edges, and drawing them over the tiles.
+    pub edges_ms: f64,
     pub total_ms: f64,
 }
 
@@ -71,33 +81,53 @@ pub struct RgbImage {
 
 /// Renders one frame.
 pub fn render_frame(frame: &Frame) -> (RgbImage, FrameStats) {
+    let (image, _, stats) = render_frame_with_lines(frame);
+    (image, stats)
+}
+
+/// Renders one frame, and the visible (and hidden) runs of its edges as
+/// polylines in pixels, for vector output.
+pub fn render_frame_with_lines(frame: &Frame) -> (RgbImage, Vec<LinePath>, FrameStats) {
     let start = Instant::now();
     let mut stats = FrameStats { triangles: frame.draws.iter().map(|d| d.mesh.triangles.len()).sum(), ..Default::default() };
-    let shadows = Shadows::build(frame);
+    let shaded = frame.lines.style == LineStyle::Shaded;
+    let shadows = if shaded { Shadows::build(frame) } else { Shadows::default() };
     let t_shadows = Instant::now();
     stats.shadow_ms = ms(t_shadows - start);
     let verts: Vec<DrawVertices> = frame.draws.iter().map(|d| run_vertex_stage(frame, d)).collect();
     let t_vertex = Instant::now();
     let pattern = SamplePattern::new(frame.target.samples);
     let grid = TileGrid::new(frame.target.width, frame.target.height);
-    let chunks = assemble_frame(frame, &verts, &pattern, &grid);
+    let chunks = if frame.lines.style == LineStyle::Wireframe { Vec::new() } else { assemble_frame(frame, &verts, &pattern, &grid) };
     stats.triangles_setup = chunks.iter().map(|c| c.tris.len()).sum();
     let t_setup = Instant::now();
+    let edges = prepare_edges(frame, &verts, &grid);
+    let t_edges = Instant::now();
     let inputs = ShadeInputs { frame, shadows: &shadows, chunks: &chunks, verts: &verts };
-    let (image, raster, shade) = match pattern.len() {
-        4 => render_tiles::<4>(&inputs, &grid, &pattern),
-        8 => render_tiles::<8>(&inputs, &grid, &pattern),
-        16 => render_tiles::<16>(&inputs, &grid, &pattern),
-        _ => render_tiles::<1>(&inputs, &grid, &pattern),
+    let edges_ref = edges.as_ref();
+    let (tiles, raster, shade) = match pattern.len() {
+        4 => render_tiles::<4>(&inputs, edges_ref, &grid, &pattern),
+        8 => render_tiles::<8>(&inputs, edges_ref, &grid, &pattern),
+        16 => render_tiles::<16>(&inputs, edges_ref, &grid, &pattern),
+        _ => render_tiles::<1>(&inputs, edges_ref, &grid, &pattern),
+    };
+    let t_tiles = Instant::now();
+    if let Some(e) = edges.as_ref().filter(|e| e.test_visibility) {
+        settle_short_runs(e);
+    }
+    let (pixels, paths) = match &edges {
+        Some(e) => (overlay_tiles(&frame.target, e, &grid, tiles), line_paths(e)),
+        None => (grid.place(tiles.iter().map(|t| t.rgb8.as_slice()), 3), Vec::new()),
     };
     let end = Instant::now();
     stats.vertex_ms = ms(t_vertex - t_shadows);
     stats.setup_ms = ms(t_setup - t_vertex);
-    stats.tiles_ms = ms(end - t_setup);
+    stats.tiles_ms = ms(t_tiles - t_edges);
     stats.raster_cpu_ms = ms(raster);
     stats.shade_cpu_ms = ms(shade);
+    stats.edges_ms = ms(t_edges - t_setup) + ms(end - t_tiles);
     stats.total_ms = ms(end - start);
-    (image, stats)
+    (RgbImage { width: grid.width, height: grid.height, pixels }, paths, stats)
 }
 
 fn ms(d: Duration) -> f64 {
@@ -118,28 +148,63 @@ fn assemble_frame(frame: &Frame, verts: &[DrawVertices], pattern: &SamplePattern
         .collect()
 }
 
-/// Rasterises, shades and resolves tile `t`: its RGB8 pixels, and the time
-/// spent rasterising and shading. Compiled for wider SIMD too, chosen at run
-/// time where the CPU has it.
+/// A tile's pixels: encoded, or linear RGB when edges are still to be drawn over them.
+#[derive(Default)]
+struct TilePixels {
+    rgb8: Vec<u8>,
+    linear: Vec<f32>,
+}
+
+/// Rasterises, shades and resolves tile `t` (deciding the visibility of the
+/// edge steps in it on the way): its pixels, and the time spent rasterising
+/// and shading. Compiled for wider SIMD too, chosen at run time where the
+/// CPU has it.
 #[multiversion::multiversion(targets("x86_64+avx2+fma"))]
 fn render_tile<const N: usize>(
     inputs: &ShadeInputs,
+    edges: Option<&ScreenEdges>,
     grid: &TileGrid,
     t: usize,
     offsets: &[(i32, i32); N],
     buf: &mut TileBuffers,
-) -> (Vec<u8>, Duration, Duration) {
+) -> (TilePixels, Duration, Duration) {
     let [x0, y0, x1, y1] = grid.rect(t);
     let rect = TileRect { x0, y0, x1, y1, pitch: TILE };
     let start = Instant::now();
     buf.clear();
-    // Opaque triangles first, in order; the others are kept for after them.
+    rasterize_tile::<N>(inputs, t, &rect, offsets, buf);
+    if let Some(e) = edges.filter(|e| e.test_visibility) {
+        decide_visibility::<N>(inputs, e, t, &rect, buf);
+    }
+    let rastered = Instant::now();
+    let target = &inputs.frame.target;
+    if inputs.frame.lines.style == LineStyle::Shaded {
+        shade_tile::<N>(inputs, &rect, offsets, buf);
+        composite_tile::<N>(inputs, &rect, offsets, buf);
+        resolve_tile::<N>(target, &rect, buf);
+    } else {
+        resolve_background(target, &rect, buf);
+    }
+    let pixels = if edges.is_some() {
+        TilePixels { linear: buf.resolved.clone(), ..Default::default() }
+    } else {
+        let mut rgb8 = vec![0u8; buf.resolved.len()];
+        encode(&buf.resolved, target.output, &mut rgb8);
+        TilePixels { rgb8, ..Default::default() }
+    };
+    (pixels, rastered - start, rastered.elapsed())
+}
+
+/// The visibility buffer of tile `t`: opaque triangles first, in order; then
+/// the tested ones, then the transparent ones' fragments.
+#[inline(always)]
+fn rasterize_tile<const N: usize>(inputs: &ShadeInputs, t: usize, rect: &TileRect, offsets: &[(i32, i32); N], buf: &mut TileBuffers) {
     for (c, chunk) in inputs.chunks.iter().enumerate() {
         for &i in chunk.bins.tile(t) {
             let tri = &chunk.tris[i as usize];
             let id = triangle_id(c, i as usize);
             match tri.layer {
-                0 => rasterize_triangle::<N>(tri, id, &rect, offsets, buf),
+                0 => rasterize_triangle::<N>(tri, id, rect, offsets, buf),
                 1 => buf.tested.push(id),
                 _ => buf.transparent.push(id),
             }
@@ -147,40 +212,50 @@ fn render_tile<const N: usize>(
     }
     let (tested, transparent) = (std::mem::take(&mut buf.tested), std::mem::take(&mut buf.transparent));
     let mut cache = std::mem::take(&mut buf.cache);
-    let origin = (x0 as i64 * samples::SUBPIXEL, y0 as i64 * samples::SUBPIXEL);
+    let origin = (rect.x0 as i64 * samples::SUBPIXEL, rect.y0 as i64 * samples::SUBPIXEL);
     for &id in &tested {
         let test = SampleTest::new(inputs, id, &mut cache, origin);
-        rasterize_tested::<N>(inputs.setup(id), id, &rect, offsets, buf, |slot| test.keep::<N>(inputs, &cache, &rect, offsets, slot));
+        rasterize_tested::<N>(inputs.setup(id), id, rect, offsets, buf, |slot| test.keep::<N>(inputs, &cache, rect, offsets, slot));
     }
     for &id in &transparent {
         let test = SampleTest::new(inputs, id, &mut cache, origin);
-        collect_fragments::<N>(inputs.setup(id), id, &rect, offsets, buf, |slot| test.keep::<N>(inputs, &cache, &rect, offsets, slot));
+        collect_fragments::<N>(inputs.setup(id), id, rect, offsets, buf, |slot| test.keep::<N>(inputs, &cache, rect, offsets, slot));
     }
     (buf.tested, buf.transparent, buf.cache) = (tested, transparent, cache);
-    let rastered = Instant::now();
-    shade_tile::<N>(inputs, &rect, offsets, buf);
-    composite_tile::<N>(inputs, &rect, offsets, buf);
-    let mut out = vec![0u8; ((x1 - x0) * (y1 - y0) * 3) as usize];
-    resolve_tile::<N>(&inputs.frame.target, &rect, buf, &mut out);
-    (out, rastered - start, rastered.elapsed())
 }
 
-/// Rasterises and shades every tile in parallel, then assembles the image.
+/// Rasterises and shades every tile in parallel; the tiles' pixels, in order.
 fn render_tiles<const N: usize>(
     inputs: &ShadeInputs,
+    edges: Option<&ScreenEdges>,
     grid: &TileGrid,
     pattern: &SamplePattern,
-) -> (RgbImage, Duration, Duration) {
+) -> (Vec<TilePixels>, Duration, Duration) {
     let offsets: [(i32, i32); N] = pattern.offsets[..N].try_into().expect("pattern has N samples");
-    let tiles: Vec<(Vec<u8>, Duration, Duration)> = (0..grid.count())
+    let tiles: Vec<(TilePixels, Duration, Duration)> = (0..grid.count())
         .into_par_iter()
-        .map_init(|| TileBuffers::new(TILE, N), |buf, t| render_tile::<N>(inputs, grid, t, &offsets, buf))
+        .map_init(|| TileBuffers::new(TILE, N), |buf, t| render_tile::<N>(inputs, edges, grid, t, &offsets, buf))
         .collect();
     let (mut raster, mut shade) = (Duration::ZERO, Duration::ZERO);
     for (_, r, s) in &tiles {
         raster += *r;
         shade += *s;
     }
-    let pixels = grid.place(tiles.iter().map(|(out, _, _)| out.as_slice()), 3);
-    (RgbImage { width: grid.width, height: grid.height, pixels }, raster, shade)
+    (tiles.into_iter().map(|(p, _, _)| p).collect(), raster, shade)
+}
+
+/// Draws the edges over every tile in parallel, encodes, and assembles the image.
+fn overlay_tiles(target: &Target, edges: &ScreenEdges, grid: &TileGrid, mut tiles: Vec<TilePixels>) -> Vec<u8> {
+    let background = resolve::clamp_sample(target.background);
+    tiles.par_iter_mut().enumerate().for_each_init(
+        || LineCoverage::new(TILE),
+        |cov, (t, tile)| {
+            let [x0, y0, x1, y1] = grid.rect(t);
+            let rect = TileRect { x0, y0, x1, y1, pitch: TILE };
+            draw_lines(edges, t, &rect, background, &mut tile.linear, cov);
+            tile.rgb8 = vec![0u8; tile.linear.len()];
+            encode(&tile.linear, target.output, &mut tile.rgb8);
+        },
+    );
+    grid.place(tiles.iter().map(|t| t.rgb8.as_slice()), 3)
 }

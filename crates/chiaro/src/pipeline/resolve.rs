@@ -14,13 +14,13 @@ pub fn clamp_sample(c: Vec3) -> Vec3 {
     c.clamp(Vec3::ZERO, Vec3::ONE)
 }
 
-/// Resolves the tile into `out` (RGB8, rect-sized rows). In a pixel, a
-/// sample takes the colour of the first sample its triangle covers (only
-/// that one was shaded), its own when it was composited, or the background.
+/// Resolves the tile into `buf.resolved` (linear RGB, rect-sized rows). In
+/// a pixel, a sample takes the colour of the first sample its triangle
+/// covers (only that one was shaded), its own when it was composited, or
+/// the background.
 #[inline(always)]
-pub fn resolve_tile<const N: usize>(target: &Target, rect: &TileRect, buf: &mut TileBuffers, out: &mut [u8]) {
+pub fn resolve_tile<const N: usize>(target: &Target, rect: &TileRect, buf: &mut TileBuffers) {
     let background = clamp_sample(target.background);
-    let width = (rect.x1 - rect.x0) as usize;
     let resolved = &mut buf.resolved;
     resolved.clear();
     for y in rect.y0..rect.y1 {
@@ -43,12 +43,19 @@ pub fn resolve_tile<const N: usize>(target: &Target, rect: &TileRect, buf: &mut 
             resolved.extend_from_slice(&[c.x, c.y, c.z]);
         }
     }
-    encode(resolved, target.output, &mut out[..width * (rect.y1 - rect.y0) as usize * 3]);
+}
+
+/// Fills `buf.resolved` with the background: a line view shows no surface.
+pub fn resolve_background(target: &Target, rect: &TileRect, buf: &mut TileBuffers) {
+    let c = clamp_sample(target.background).to_array();
+    let pixels = ((rect.x1 - rect.x0) * (rect.y1 - rect.y0)) as usize;
+    buf.resolved.clear();
+    buf.resolved.extend(std::iter::repeat_n(c, pixels).flatten());
 }
 
 /// Encodes linear values in [0, 1] as 8 bits, rounding to nearest.
 #[inline(always)]
-fn encode(values: &[f32], output: OutputEncoding, out: &mut [u8]) {
+pub fn encode(values: &[f32], output: OutputEncoding, out: &mut [u8]) {
     match output {
         OutputEncoding::Linear => quantize(values, out, |v| v),
         OutputEncoding::Srgb => quantize(values, out, srgb),

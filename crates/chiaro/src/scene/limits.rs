@@ -25,6 +25,9 @@ pub const MAX_FOV_Y_DEG: f32 = 180.0;
 
 /// `crease_angle` lies in 0..=this, in degrees.
 pub const MAX_CREASE_ANGLE_DEG: f32 = 180.0;
+/// Edge widths in pixels.
+pub const MIN_EDGE_WIDTH_PX: f32 = 0.25;
+pub const MAX_EDGE_WIDTH_PX: f32 = 32.0;
 
 /// A revolution profile needs at least this many points [r, y].
 pub const MIN_PROFILE_POINTS: usize = 2;

@@ -98,6 +98,8 @@ pub struct RenderSettings {
     /// Show every object translucent, with opacity `xray_opacity`.
     pub xray: bool,
     pub xray_opacity: f32,
+    /// Edges over the image, and the line views.
+    pub lines: LineSettings,
 }
 
 impl RenderSettings {
@@ -108,7 +110,86 @@ impl RenderSettings {
         transparency: Transparency::Sorted,
         xray: false,
         xray_opacity: 0.3,
+        lines: LineSettings::DEFAULT,
     };
+}
+
+/// A set of the kinds of edges to draw (`render.edges` may name several).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct EdgeModes(pub u8);
+
+impl EdgeModes {
+    pub const NONE: EdgeModes = EdgeModes(0);
+    /// Every edge of the triangulation.
+    pub const ALL: EdgeModes = EdgeModes(1);
+    /// Edges whose faces meet at more than `edge_angle`, and boundaries.
+    pub const FEATURE: EdgeModes = EdgeModes(2);
+    /// Where a front face meets a back face, seen from the camera.
+    pub const SILHOUETTE: EdgeModes = EdgeModes(4);
+    /// Edges with a face on one side only.
+    pub const BOUNDARY: EdgeModes = EdgeModes(8);
+
+    pub fn contains(self, m: EdgeModes) -> bool {
+        self.0 & m.0 != 0
+    }
+
+    pub fn is_empty(self) -> bool {
+        self.0 == 0
+    }
+
+    pub fn union(self, m: EdgeModes) -> EdgeModes {
+        EdgeModes(self.0 | m.0)
+    }
+}
+
+/// What the picture shows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LineStyle {
+    /// Shaded surfaces, with the chosen edges over them.
+    Shaded,
+    /// The chosen edges only, all of them, hidden or not.
+    Wireframe,
+    /// The chosen edges where visible, over the background, as a drawing.
+    HiddenLine,
+}
+
+/// How a hidden-line view draws the edges that surfaces hide.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum HiddenEdges {
+    None,
+    Dashed,
+    /// In a colour between the edge colour and the background.
+    Faint,
+}
+
+/// `[render]` keys of the edges and line views.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LineSettings {
+    pub style: LineStyle,
+    pub edges: EdgeModes,
+    /// Linear RGB.
+    pub color: Vec3,
+    /// Width in pixels.
+    pub width: f32,
+    /// Degrees: faces meeting at a larger angle make a feature edge.
+    pub angle_deg: f32,
+    pub hidden: HiddenEdges,
+}
+
+impl LineSettings {
+    pub const DEFAULT: LineSettings = LineSettings {
+        style: LineStyle::Shaded,
+        edges: EdgeModes::NONE,
+        color: Vec3::ZERO,
+        width: 1.0,
+        angle_deg: 30.0,
+        hidden: HiddenEdges::None,
+    };
+
+    /// Some edges are drawn (or the view is made of lines).
+    pub fn any(&self) -> bool {
+        !self.edges.is_empty() || self.style != LineStyle::Shaded
+    }
 }
 
 /// How transparent surfaces are composited.
@@ -279,6 +360,8 @@ pub struct Object {
     pub casts_shadows: bool,
     /// Darkened where a shadow-casting light is blocked.
     pub receives_shadows: bool,
+    /// None uses `RenderSettings::lines.edges`.
+    pub edges: Option<EdgeModes>,
 }
 
 /// A shape and its parameters, with every default applied.

@@ -5,7 +5,7 @@
 
 use super::limits::*;
 use super::model::*;
-use super::parse::SHADINGS;
+use super::parse::{read_edge_modes, SHADINGS};
 use super::read::{choice_of, number_in, type_error, vector, Bounds, Section};
 use super::tree::{At, Node, Value};
 use crate::Result;
@@ -14,7 +14,7 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 /// Keys every object takes, whatever its shape.
-const COMMON_KEYS: [&str; 10] = [
+const COMMON_KEYS: [&str; 11] = [
     "shape",
     "material",
     "shading",
@@ -25,6 +25,7 @@ const COMMON_KEYS: [&str; 10] = [
     "crease_angle",
     "casts_shadows",
     "receives_shadows",
+    "edges",
 ];
 
 /// Every shape with the keys that apply to it (besides the common ones).
@@ -88,6 +89,7 @@ fn read_object(
             .opt_number("crease_angle", Bounds::Closed(0.0, MAX_CREASE_ANGLE_DEG))?,
         casts_shadows: s.boolean("casts_shadows", true)?,
         receives_shadows: s.boolean("receives_shadows", true)?,
+        edges: read_edge_modes(s, "edges")?,
     })
 }
 

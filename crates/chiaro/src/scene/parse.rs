@@ -10,7 +10,7 @@
 use super::limits::*;
 use super::model::*;
 use super::read::{choice_of, vector, Bounds, Ctx, Section};
-use super::tree::At;
+use super::tree::{At, Value};
 use super::{json, materials, objects, overrides, tree};
 use crate::{Error, Result};
 use glam::Vec3;
@@ -78,11 +78,17 @@ const TOP_KEYS: [&str; 7] =
 fn read_scene(top: &Section, base_dir: &Path) -> Result<Scene> {
     top.check_keys(&TOP_KEYS)?;
     let materials = materials::read_materials(&top.section("materials")?, base_dir)?;
+    let (image_section, render) = (top.section("image")?, read_render(&top.section("render")?)?);
+    let mut image = read_image(&image_section)?;
+    // A line view is a drawing: on white unless a background is given.
+    if render.lines.style != LineStyle::Shaded && image_section.node("background").is_none() {
+        image.background = Vec3::ONE;
+    }
     Ok(Scene {
         origin: String::new(),
-        image: read_image(&top.section("image")?)?,
+        image,
         camera: read_camera(&top.section("camera")?)?,
-        render: read_render(&top.section("render")?)?,
+        render,
         shadows: read_shadows(&top.section("shadows")?)?,
         lights: top.list("lights")?.iter().map(read_light).collect::<Result<_>>()?,
         objects: objects::read_objects(&top.list("objects")?, &materials, base_dir)?,
@@ -194,7 +200,19 @@ pub(crate) fn show(v: Vec3) -> String {
     format!("[{}, {}, {}]", v.x, v.y, v.z)
 }
 
-const RENDER_KEYS: [&str; 5] = ["shading", "cull_backfaces", "transparency", "xray", "xray_opacity"];
+const RENDER_KEYS: [&str; 11] = [
+    "shading",
+    "cull_backfaces",
+    "transparency",
+    "xray",
+    "xray_opacity",
+    "style",
+    "edges",
+    "edge_color",
+    "edge_width",
+    "edge_angle",
+    "hidden_edges",
+];
 const TRANSPARENCIES: [(&str, Transparency); 2] =
     [("sorted", Transparency::Sorted), ("screen-door", Transparency::ScreenDoor)];
 pub(crate) const SHADINGS: [(&str, Shading); 3] =
@@ -209,7 +227,55 @@ fn read_render(s: &Section) -> Result<RenderSettings> {
         transparency: s.choice("transparency", &TRANSPARENCIES, d.transparency)?,
         xray: s.boolean("xray", d.xray)?,
         xray_opacity: s.number("xray_opacity", d.xray_opacity, Bounds::UNIT)?,
+        lines: read_lines(s)?,
     })
+}
+
+const STYLES: [(&str, LineStyle); 3] =
+    [("shaded", LineStyle::Shaded), ("wireframe", LineStyle::Wireframe), ("hidden-line", LineStyle::HiddenLine)];
+const HIDDEN_EDGES: [(&str, HiddenEdges); 3] =
+    [("none", HiddenEdges::None), ("dashed", HiddenEdges::Dashed), ("faint", HiddenEdges::Faint)];
+const EDGE_MODES: [(&str, EdgeModes); 5] = [
+    ("none", EdgeModes::NONE),
+    ("all", EdgeModes::ALL),
+    ("feature", EdgeModes::FEATURE),
+    ("silhouette", EdgeModes::SILHOUETTE),
+    ("boundary", EdgeModes::BOUNDARY),
+];
+
+/// The edge keys of `[render]`. Without `edges`, a wireframe shows all
+/// edges, a hidden-line view its feature edges and silhouettes.
+fn read_lines(s: &Section) -> Result<LineSettings> {
+    let d = LineSettings::DEFAULT;
+    let style = s.choice("style", &STYLES, d.style)?;
+    let implied = match style {
+        LineStyle::Shaded => EdgeModes::NONE,
+        LineStyle::Wireframe => EdgeModes::ALL,
+        LineStyle::HiddenLine => EdgeModes::FEATURE.union(EdgeModes::SILHOUETTE),
+    };
+    Ok(LineSettings {
+        style,
+        edges: read_edge_modes(s, "edges")?.unwrap_or(implied),
+        color: s.vec3("edge_color", d.color, Bounds::NonNegative)?,
+        width: s.number("edge_width", d.width, Bounds::Closed(MIN_EDGE_WIDTH_PX, MAX_EDGE_WIDTH_PX))?,
+        angle_deg: s.number("edge_angle", d.angle_deg, Bounds::Closed(0.0, 180.0))?,
+        hidden: s.choice("hidden_edges", &HIDDEN_EDGES, d.hidden)?,
+    })
+}
+
+/// `key` as one edge kind ("feature") or a list of them (["feature", "silhouette"]).
+pub(crate) fn read_edge_modes(s: &Section, key: &str) -> Result<Option<EdgeModes>> {
+    let Some(node) = s.node(key) else {
+        return Ok(None);
+    };
+    let path = s.key_path(key);
+    match &node.value {
+        Value::Array(items) => items
+            .iter()
+            .try_fold(EdgeModes::NONE, |all, item| Ok(all.union(choice_of(s.ctx, item, &path, &EDGE_MODES)?)))
+            .map(Some),
+        _ => choice_of(s.ctx, node, &path, &EDGE_MODES).map(Some),
+    }
 }
 
 const SHADOW_KEYS: [&str; 4] = ["method", "resolution", "softness", "samples"];

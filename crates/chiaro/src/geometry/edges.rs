@@ -1,0 +1,103 @@
+//! Mesh edges: consumes a mesh placed in the world; produces its unique
+//! edges after welding bitwise-equal positions, each with the triangles that
+//! share it and the angle between their faces. Feature, boundary and
+//! silhouette edges are chosen from these (`pipeline::edges`).
+
+use super::mesh::TriMesh;
+use super::normals::weld_positions;
+use glam::{Affine3A, Vec3};
+use rayon::prelude::*;
+
+/// No second triangle: the edge lies on the mesh's boundary.
+pub const NO_FACE: u32 = u32::MAX;
+
+/// How many triangles share an edge.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EdgeKind {
+    /// Two: the edge lies inside the surface.
+    Interior,
+    /// One: the edge is on the boundary of an open surface.
+    Boundary,
+    /// Three or more (the first two are kept).
+    NonManifold,
+}
+
+/// One edge of the welded mesh.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MeshEdge {
+    /// A mesh vertex at each end (positions and clip coordinates are read there).
+    pub ends: [u32; 2],
+    /// The welded vertex ids of its ends, which link edges into chains.
+    pub welded: [u32; 2],
+    /// The triangles on either side (`NO_FACE` on a boundary).
+    pub faces: [u32; 2],
+    pub kind: EdgeKind,
+    /// cos θ of the angle θ between the two faces' world normals (1: coplanar).
+    pub cos_angle: f32,
+}
+
+/// The edges of one mesh.
+#[derive(Clone, Debug, Default)]
+pub struct EdgeGraph {
+    pub edges: Vec<MeshEdge>,
+}
+
+impl EdgeGraph {
+    /// The edges of `mesh`, its face angles measured once it is placed by `world_from_object`.
+    pub fn build(mesh: &TriMesh, world_from_object: &Affine3A) -> EdgeGraph {
+        let (welded, _) = weld_positions(&mesh.positions);
+        let normals: Vec<Vec3> = mesh
+            .triangles
+            .par_iter()
+            .map(|t| {
+                let [a, b, c] = t.map(|i| world_from_object.transform_point3(mesh.positions[i as usize]));
+                (b - a).cross(c - a).normalize_or_zero()
+            })
+            .collect();
+        // Each triangle side as (welded min, welded max, triangle, a, b).
+        let mut sides: Vec<(u32, u32, u32, u32, u32)> = mesh
+            .triangles
+            .iter()
+            .enumerate()
+            .flat_map(|(f, t)| [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])].map(|(a, b)| (f as u32, a, b)))
+            .filter_map(|(f, a, b)| {
+                let (wa, wb) = (welded[a as usize], welded[b as usize]);
+                (wa != wb).then_some((wa.min(wb), wa.max(wb), f, a, b))
+            })
+            .collect();
+        sides.par_sort_unstable();
+        let edges = sides
+            .chunk_by(|x, y| (x.0, x.1) == (y.0, y.1))
+            .map(|run| edge_of(run, &welded, &normals))
+            .collect();
+        EdgeGraph { edges }
+    }
+}
+
+/// The edge shared by the triangle sides of `run` (all on one welded pair).
+fn edge_of(run: &[(u32, u32, u32, u32, u32)], welded: &[u32], normals: &[Vec3]) -> MeshEdge {
+    let (_, _, f0, a, b) = run[0];
+    let kind = match run.len() {
+        1 => EdgeKind::Boundary,
+        2 => EdgeKind::Interior,
+        _ => EdgeKind::NonManifold,
+    };
+    let f1 = run.get(1).map_or(NO_FACE, |s| s.2);
+    let cos_angle = if f1 == NO_FACE {
+        1.0
+    } else {
+        let (n0, mut n1) = (normals[f0 as usize], normals[f1 as usize]);
+        // Sides running the same way belong to faces wound oppositely: one is turned over.
+        if welded[run[1].3 as usize] == welded[a as usize] {
+            n1 = -n1;
+        }
+        if n0 == Vec3::ZERO || n1 == Vec3::ZERO { 1.0 } else { n0.dot(n1) }
+    };
+    MeshEdge {
+        ends: [a, b],
+        welded: [welded[a as usize], welded[b as usize]],
+        faces: [f0, f1],
+        kind,
+        cos_angle,
+    }
+}

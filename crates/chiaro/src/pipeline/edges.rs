@@ -1,0 +1,232 @@
+//! Edges stage: consumes the draws' edge graphs and the vertex stage's clip
+//! positions; produces the frame's screen segments — the chosen edges
+//! (all, feature, silhouette, boundary), clipped to the view, projected to
+//! pixels, linked into chains (dash phase, SVG paths), cut into steps of at
+//! most a pixel whose visibility the tiles decide (`overlay`), and binned.
+
+use super::bin::{bin_boxes, TileBins, TileGrid};
+use super::frame::{Draw, Frame};
+use super::vertex::DrawVertices;
+use crate::geometry::edges::{EdgeKind, MeshEdge};
+use crate::scene::{EdgeModes, LineSettings, LineStyle};
+use glam::{Vec3, Vec4};
+use rayon::prelude::*;
+use rustc_hash::FxHashMap;
+use std::sync::atomic::AtomicU8;
+
+/// A step's visibility, as the tile that holds it decided.
+pub const HIDDEN: u8 = 0;
+pub const VISIBLE: u8 = 1;
+/// Outside the image: no tile holds it.
+pub const OUTSIDE: u8 = 2;
+
+/// No chain joint at this end (the segment was clipped there).
+const NO_JOINT: u64 = u64::MAX;
+
+/// One edge on the screen.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Segment {
+    /// Ends in pixels (x right, y down) with their depth z/w.
+    pub a: Vec3,
+    pub b: Vec3,
+    pub draw: u32,
+    /// The mesh triangles on either side (`NO_FACE` on a boundary).
+    pub faces: [u32; 2],
+    /// Its steps are `first_step .. first_step + steps` of `ScreenEdges::visibility`.
+    pub first_step: u32,
+    pub steps: u32,
+    /// Arc length along its chain at `a`, in pixels.
+    pub dash_start: f32,
+    /// Does not continue the segment before it.
+    pub chain_start: bool,
+}
+
+impl Segment {
+    #[inline]
+    pub fn length(&self) -> f32 {
+        (self.b - self.a).truncate().length()
+    }
+
+    /// The point at parameter t (pixels and depth).
+    #[inline]
+    pub fn at(&self, t: f32) -> Vec3 {
+        self.a + (self.b - self.a) * t
+    }
+}
+
+/// The frame's edges on the screen.
+pub struct ScreenEdges {
+    pub segments: Vec<Segment>,
+    pub bins: TileBins<u32>,
+    /// Per step: `HIDDEN`, `VISIBLE` or `OUTSIDE`.
+    pub visibility: Vec<AtomicU8>,
+    pub settings: LineSettings,
+    /// Line views without surfaces (wireframe) show every edge.
+    pub test_visibility: bool,
+}
+
+/// Margin kept around the image when clipping, in pixels beyond the line's half width.
+const CLIP_MARGIN_PX: f32 = 2.0;
+
+/// Chooses, clips, links and bins the frame's edges; None when no draw has any.
+pub fn prepare_edges(frame: &Frame, verts: &[DrawVertices], grid: &TileGrid) -> Option<ScreenEdges> {
+    let settings = frame.lines;
+    let (w, h) = (frame.target.width as f32, frame.target.height as f32);
+    let margin = settings.width * 0.5 + CLIP_MARGIN_PX;
+    let band = (1.0 + 2.0 * margin / w, 1.0 + 2.0 * margin / h);
+    let cos_limit = settings.angle_deg.to_radians().cos();
+    let mut pieces: Vec<(Segment, [u64; 2])> = Vec::new();
+    for (d, (draw, v)) in frame.draws.iter().zip(verts).enumerate() {
+        let Some(graph) = &draw.edges else { continue };
+        let chosen: Vec<(Segment, [u64; 2])> = graph
+            .edges
+            .par_iter()
+            .filter(|e| chosen(e, draw.edge_modes, cos_limit, draw, v))
+            .filter_map(|e| screen_segment(e, d as u32, v, band, (w, h)))
+            .collect();
+        pieces.extend(chosen);
+    }
+    if pieces.is_empty() {
+        return None;
+    }
+    let mut segments = link_chains(pieces);
+    let mut steps = 0u32;
+    for s in &mut segments {
+        s.first_step = steps;
+        s.steps = (s.length().ceil() as u32).max(1);
+        steps += s.steps;
+    }
+    let reach = settings.width * 0.5 + 1.0;
+    let bins = bin_boxes(segments.len(), |i| pixel_box(&segments[i], reach, grid), |i| i as u32, grid);
+    let test_visibility = settings.style != LineStyle::Wireframe;
+    let initial = if test_visibility { OUTSIDE } else { VISIBLE };
+    let visibility = (0..steps).map(|_| AtomicU8::new(initial)).collect();
+    Some(ScreenEdges { segments, bins, visibility, settings, test_visibility })
+}
+
+/// Whether edge `e` of `draw` is one of the kinds `modes` asks for.
+fn chosen(e: &MeshEdge, modes: EdgeModes, cos_limit: f32, draw: &Draw, v: &DrawVertices) -> bool {
+    (modes.contains(EdgeModes::ALL))
+        || (modes.contains(EdgeModes::BOUNDARY) && e.kind == EdgeKind::Boundary)
+        || (modes.contains(EdgeModes::FEATURE) && (e.kind != EdgeKind::Interior || e.cos_angle < cos_limit))
+        || (modes.contains(EdgeModes::SILHOUETTE)
+            && e.kind == EdgeKind::Interior
+            && front_facing(draw, v, e.faces[0]) != front_facing(draw, v, e.faces[1]))
+}
+
+/// det[c0.xyw; c1.xyw; c2.xyw] > 0: the triangle winds counter-clockwise on
+/// the screen (y up), in front or behind the eye alike; a mirroring
+/// transform turns the sense.
+fn front_facing(draw: &Draw, v: &DrawVertices, face: u32) -> bool {
+    let [c0, c1, c2] = draw.mesh.triangles[face as usize].map(|i| {
+        let c = v.clip[i as usize];
+        Vec3::new(c.x, c.y, c.w)
+    });
+    (c0.dot(c1.cross(c2)) > 0.0) != draw.flips_winding
+}
+
+/// Edge `e` clipped to the view (near and far planes, the image widened by
+/// `band`) and projected: x = (x/w + 1)·W/2, y = (1 − y/w)·H/2, z = z/w; with
+/// its chain joints (draw and welded vertex) where it was not clipped.
+fn screen_segment(e: &MeshEdge, draw: u32, v: &DrawVertices, band: (f32, f32), size: (f32, f32)) -> Option<(Segment, [u64; 2])> {
+    let (c0, c1) = (v.clip[e.ends[0] as usize], v.clip[e.ends[1] as usize]);
+    let (t0, t1) = clip_range(c0, c1, band)?;
+    let project = |c: Vec4| {
+        let inv_w = 1.0 / c.w;
+        Vec3::new((c.x * inv_w + 1.0) * 0.5 * size.0, (1.0 - c.y * inv_w) * 0.5 * size.1, c.z * inv_w)
+    };
+    let joint = |t: f32, end: usize| if t == end as f32 { (draw as u64) << 32 | e.welded[end] as u64 } else { NO_JOINT };
+    let segment = Segment {
+        a: project(if t0 == 0.0 { c0 } else { c0.lerp(c1, t0) }),
+        b: project(if t1 == 1.0 { c1 } else { c0.lerp(c1, t1) }),
+        draw,
+        faces: e.faces,
+        first_step: 0,
+        steps: 0,
+        dash_start: 0.0,
+        chain_start: true,
+    };
+    Some((segment, [joint(t0, 0), joint(t1, 1)]))
+}
+
+/// The part t0..t1 of c0 → c1 inside every plane d(c) ≥ 0 (Liang–Barsky:
+/// d is linear along the segment, so it crosses 0 at t = d0 / (d0 − d1)).
+fn clip_range(c0: Vec4, c1: Vec4, band: (f32, f32)) -> Option<(f32, f32)> {
+    let planes = |c: Vec4| [c.w - c.z, c.z, band.0 * c.w - c.x, band.0 * c.w + c.x, band.1 * c.w - c.y, band.1 * c.w + c.y];
+    let (d0, d1) = (planes(c0), planes(c1));
+    let (mut t0, mut t1) = (0.0f32, 1.0f32);
+    for (a, b) in d0.into_iter().zip(d1) {
+        if a < 0.0 && b < 0.0 {
+            return None;
+        }
+        if a < 0.0 {
+            t0 = t0.max(a / (a - b));
+        } else if b < 0.0 {
+            t1 = t1.min(a / (a - b));
+        }
+    }
+    (t0 < t1).then_some((t0, t1))
+}
+
+/// Orders segments along chains — runs through joints shared by exactly two
+/// segments — turning each to run on from the one before, and sets each
+/// one's arc length from its chain's start. Chains start at open ends
+/// first, then closed loops; otherwise the order of `pieces` is kept.
+fn link_chains(mut pieces: Vec<(Segment, [u64; 2])>) -> Vec<Segment> {
+    let mut at: FxHashMap<u64, Vec<u32>> = FxHashMap::default();
+    for (i, (_, joints)) in pieces.iter().enumerate() {
+        for &j in joints.iter().filter(|&&j| j != NO_JOINT) {
+            at.entry(j).or_default().push(i as u32);
+        }
+    }
+    let degree = |j: u64| if j == NO_JOINT { 0 } else { at[&j].len() };
+    let mut done = vec![false; pieces.len()];
+    let mut out = Vec::with_capacity(pieces.len());
+    for open_ends_first in [true, false] {
+        for i in 0..pieces.len() {
+            let [ja, jb] = pieces[i].1;
+            if done[i] || (open_ends_first && degree(ja) == 2 && degree(jb) == 2) {
+                continue;
+            }
+            if open_ends_first && degree(ja) == 2 {
+                flip(&mut pieces[i]);
+            }
+            let (mut cur, mut length) = (i, 0.0f32);
+            loop {
+                done[cur] = true;
+                let (mut s, [_, end]) = pieces[cur];
+                (s.dash_start, s.chain_start) = (length, cur == i);
+                length += s.length();
+                out.push(s);
+                let Some(&next) = (degree(end) == 2).then(|| at[&end].iter().find(|&&n| n as usize != cur)).flatten() else { break };
+                let next = next as usize;
+                if done[next] {
+                    break;
+                }
+                if pieces[next].1[0] != end {
+                    flip(&mut pieces[next]);
+                }
+                cur = next;
+            }
+        }
+    }
+    out
+}
+
+fn flip(piece: &mut (Segment, [u64; 2])) {
+    let (s, j) = piece;
+    std::mem::swap(&mut s.a, &mut s.b);
+    j.swap(0, 1);
+}
+
+/// The pixels within `reach` of the segment, clamped to the image (inclusive box).
+fn pixel_box(s: &Segment, reach: f32, grid: &TileGrid) -> Option<[u32; 4]> {
+    let lo = s.a.truncate().min(s.b.truncate()) - reach;
+    let hi = s.a.truncate().max(s.b.truncate()) + reach;
+    let (w, h) = (grid.width as f32, grid.height as f32);
+    if hi.x < 0.0 || hi.y < 0.0 || lo.x >= w || lo.y >= h {
+        return None;
+    }
+    let clamp = |v: f32, max: f32| v.floor().clamp(0.0, max - 1.0) as u32;
+    Some([clamp(lo.x, w), clamp(lo.y, h), clamp(hi.x, w), clamp(hi.y, h)])
+}
