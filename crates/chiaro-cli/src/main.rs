@@ -187,6 +187,7 @@ fn bench(args: &SceneArgs, frames: u32, json: bool) -> chiaro::Result<()> {
             "vertex": pick(|s| s.vertex_ms),
             "setup": pick(|s| s.setup_ms),
             "tiles": pick(|s| s.tiles_ms),
+            "edges": pick(|s| s.edges_ms),
             "raster_cpu": pick(|s| s.raster_cpu_ms),
             "shade_cpu": pick(|s| s.shade_cpu_ms),
         },
@@ -197,11 +198,11 @@ fn bench(args: &SceneArgs, frames: u32, json: bool) -> chiaro::Result<()> {
         let st = &report["stages_median_ms"];
         println!(
             "{} frames of {}x{} ({} samples, {} triangles, {} threads): median {:.2} ms, min {:.2}, max {:.2}\n  \
-             stages (median ms): shadows {:.2}, vertex {:.2}, setup+bin {:.2}, tiles {:.2} (CPU: raster {:.2}, shade {:.2})",
+             stages (median ms): shadows {:.2}, vertex {:.2}, setup+bin {:.2}, tiles {:.2} (CPU: raster {:.2}, shade {:.2}), edges {:.2}",
             stats.len(), scene.image.width, scene.image.height, scene.image.samples, renderer.triangle_count(),
             rayon::current_num_threads(), report["median_ms"].as_f64().unwrap_or(0.0), min, max,
             st["shadows"].as_f64().unwrap_or(0.0), st["vertex"].as_f64().unwrap_or(0.0), st["setup"].as_f64().unwrap_or(0.0), st["tiles"].as_f64().unwrap_or(0.0),
-            st["raster_cpu"].as_f64().unwrap_or(0.0), st["shade_cpu"].as_f64().unwrap_or(0.0)
+            st["raster_cpu"].as_f64().unwrap_or(0.0), st["shade_cpu"].as_f64().unwrap_or(0.0), st["edges"].as_f64().unwrap_or(0.0)
         );
     }
     Ok(())

@@ -8,7 +8,7 @@ use super::bin::{bin_boxes, TileBins, TileGrid};
 use super::frame::{Draw, Frame};
 use super::vertex::DrawVertices;
 use crate::geometry::edges::{EdgeKind, MeshEdge};
-use crate::scene::{EdgeModes, LineSettings, LineStyle};
+use crate::scene::{EdgeModes, HiddenEdges, LineSettings, LineStyle};
 use glam::{Vec3, Vec4};
 use rayon::prelude::*;
 use rustc_hash::FxHashMap;
@@ -68,8 +68,9 @@ pub struct ScreenEdges {
 /// Margin kept around the image when clipping, in pixels beyond the line's half width.
 const CLIP_MARGIN_PX: f32 = 2.0;
 
-/// Chooses, clips, links and bins the frame's edges; None when no draw has any.
-pub fn prepare_edges(frame: &Frame, verts: &[DrawVertices], grid: &TileGrid) -> Option<ScreenEdges> {
+/// Chooses, clips, bins and (with `chains`, or for dashes) links the
+/// frame's edges; None when no draw has any.
+pub fn prepare_edges(frame: &Frame, verts: &[DrawVertices], grid: &TileGrid, chains: bool) -> Option<ScreenEdges> {
     let settings = frame.lines;
     let (w, h) = (frame.target.width as f32, frame.target.height as f32);
     let margin = settings.width * 0.5 + CLIP_MARGIN_PX;
@@ -89,7 +90,12 @@ pub fn prepare_edges(frame: &Frame, verts: &[DrawVertices], grid: &TileGrid) -> 
     if pieces.is_empty() {
         return None;
     }
-    let mut segments = link_chains(pieces);
+    // Chains give dashes their phase and drawings their paths; else order is free.
+    let mut segments = if chains || settings.hidden == HiddenEdges::Dashed {
+        link_chains(pieces)
+    } else {
+        pieces.into_iter().map(|(s, _)| s).collect()
+    };
     let mut steps = 0u32;
     for s in &mut segments {
         s.first_step = steps;
@@ -173,22 +179,17 @@ fn clip_range(c0: Vec4, c1: Vec4, band: (f32, f32)) -> Option<(f32, f32)> {
 /// one's arc length from its chain's start. Chains start at open ends
 /// first, then closed loops; otherwise the order of `pieces` is kept.
 fn link_chains(mut pieces: Vec<(Segment, [u64; 2])>) -> Vec<Segment> {
-    let mut at: FxHashMap<u64, Vec<u32>> = FxHashMap::default();
-    for (i, (_, joints)) in pieces.iter().enumerate() {
-        for &j in joints.iter().filter(|&&j| j != NO_JOINT) {
-            at.entry(j).or_default().push(i as u32);
-        }
-    }
-    let degree = |j: u64| if j == NO_JOINT { 0 } else { at[&j].len() };
+    let links = joint_links(&pieces);
     let mut done = vec![false; pieces.len()];
     let mut out = Vec::with_capacity(pieces.len());
     for open_ends_first in [true, false] {
         for i in 0..pieces.len() {
             let [ja, jb] = pieces[i].1;
-            if done[i] || (open_ends_first && degree(ja) == 2 && degree(jb) == 2) {
+            let (la, lb) = (links.get(&ja), links.get(&jb));
+            if done[i] || (open_ends_first && la.is_some() && lb.is_some()) {
                 continue;
             }
-            if open_ends_first && degree(ja) == 2 {
+            if open_ends_first && la.is_some() {
                 flip(&mut pieces[i]);
             }
             let (mut cur, mut length) = (i, 0.0f32);
@@ -198,8 +199,8 @@ fn link_chains(mut pieces: Vec<(Segment, [u64; 2])>) -> Vec<Segment> {
                 (s.dash_start, s.chain_start) = (length, cur == i);
                 length += s.length();
                 out.push(s);
-                let Some(&next) = (degree(end) == 2).then(|| at[&end].iter().find(|&&n| n as usize != cur)).flatten() else { break };
-                let next = next as usize;
+                let Some(&[p, q]) = links.get(&end) else { break };
+                let next = if p as usize == cur { q } else { p } as usize;
                 if done[next] {
                     break;
                 }
@@ -211,6 +212,21 @@ fn link_chains(mut pieces: Vec<(Segment, [u64; 2])>) -> Vec<Segment> {
         }
     }
     out
+}
+
+/// The joints shared by exactly two segments, each with those two.
+fn joint_links(pieces: &[(Segment, [u64; 2])]) -> FxHashMap<u64, [u32; 2]> {
+    let mut ends: Vec<(u64, u32)> = pieces
+        .iter()
+        .enumerate()
+        .flat_map(|(i, (_, j))| [(j[0], i as u32), (j[1], i as u32)])
+        .filter(|&(j, _)| j != NO_JOINT)
+        .collect();
+    ends.par_sort_unstable();
+    ends.chunk_by(|a, b| a.0 == b.0)
+        .filter(|run| run.len() == 2 && run[0].1 != run[1].1)
+        .map(|run| (run[0].0, [run[0].1, run[1].1]))
+        .collect()
 }
 
 fn flip(piece: &mut (Segment, [u64; 2])) {

@@ -81,13 +81,17 @@ pub struct RgbImage {
 
 /// Renders one frame.
 pub fn render_frame(frame: &Frame) -> (RgbImage, FrameStats) {
-    let (image, _, stats) = render_frame_with_lines(frame);
+    let (image, _, stats) = render(frame, false);
     (image, stats)
 }
 
 /// Renders one frame, and the visible (and hidden) runs of its edges as
 /// polylines in pixels, for vector output.
 pub fn render_frame_with_lines(frame: &Frame) -> (RgbImage, Vec<LinePath>, FrameStats) {
+    render(frame, true)
+}
+
+fn render(frame: &Frame, with_paths: bool) -> (RgbImage, Vec<LinePath>, FrameStats) {
     let start = Instant::now();
     let mut stats = FrameStats { triangles: frame.draws.iter().map(|d| d.mesh.triangles.len()).sum(), ..Default::default() };
     let shaded = frame.lines.style == LineStyle::Shaded;
@@ -101,7 +105,7 @@ pub fn render_frame_with_lines(frame: &Frame) -> (RgbImage, Vec<LinePath>, Frame
     let chunks = if frame.lines.style == LineStyle::Wireframe { Vec::new() } else { assemble_frame(frame, &verts, &pattern, &grid) };
     stats.triangles_setup = chunks.iter().map(|c| c.tris.len()).sum();
     let t_setup = Instant::now();
-    let edges = prepare_edges(frame, &verts, &grid);
+    let edges = prepare_edges(frame, &verts, &grid, with_paths);
     let t_edges = Instant::now();
     let inputs = ShadeInputs { frame, shadows: &shadows, chunks: &chunks, verts: &verts };
     let edges_ref = edges.as_ref();
@@ -116,7 +120,7 @@ pub fn render_frame_with_lines(frame: &Frame) -> (RgbImage, Vec<LinePath>, Frame
         settle_short_runs(e);
     }
     let (pixels, paths) = match &edges {
-        Some(e) => (overlay_tiles(&frame.target, e, &grid, tiles), line_paths(e)),
+        Some(e) => (overlay_tiles(&frame.target, e, &grid, tiles), if with_paths { line_paths(e) } else { Vec::new() }),
         None => (grid.place(tiles.iter().map(|t| t.rgb8.as_slice()), 3), Vec::new()),
     };
     let end = Instant::now();
