@@ -114,6 +114,17 @@ impl Camera {
     }
 }
 
+/// `settings` with `fit` carried out: eye and target moved so every object is
+/// in view (and `fit` off); as given without `fit` or without bounds.
+pub fn fitted(settings: &CameraSettings, aspect: f32, bounds: Option<Bounds>) -> CameraSettings {
+    let mut s = settings.clone();
+    if let (true, Some(b)) = (s.fit, bounds) {
+        fit_to_bounds(&mut s, aspect, b);
+        s.fit = false;
+    }
+    s
+}
+
 /// near/far as given, or the depth range of the bounds seen from the eye.
 fn clip_distances(s: &CameraSettings, view_from_world: Mat4, bounds: Option<Bounds>) -> (f32, f32) {
     let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);

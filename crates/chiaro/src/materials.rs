@@ -8,7 +8,7 @@ use crate::geometry::{AlphaMode, FileMaterial, TextureSource};
 use crate::lighting::ShadeMaterial;
 use crate::pipeline::frame::Layer;
 use crate::pipeline::surface::{AlphaUse, SurfaceMaps};
-use crate::scene::{Material, RenderSettings, TextureMapping, TextureSpec, Transparency};
+use crate::scene::{Material, RenderSettings, TermSet, TextureMapping, TextureSpec, Transparency};
 use crate::texture::{ColorSpace, Sampler, Texture, UvTransform};
 use crate::{Error, Result};
 use glam::{Mat2, Vec2, Vec3};
@@ -84,8 +84,9 @@ pub fn prepare_file_material(m: &FileMaterial, render: &RenderSettings, warnings
 
 /// K as drawn, and the layer: opaque surfaces hide what is behind them;
 /// cut-outs are tested per sample; the others are composited (sorted) or
-/// stippled (screen door).
+/// stippled (screen door). The terms left out by `render.terms` are zeroed.
 fn finish(shade: ShadeMaterial, maps: Option<SurfaceMaps>, render: &RenderSettings) -> Prepared {
+    let shade = only_terms(shade, render.terms);
     let view_opacity = if render.xray { shade.opacity.min(render.xray_opacity) } else { shade.opacity };
     let cutout = maps.as_ref().is_some_and(|m| matches!(m.alpha, AlphaUse::Cutout(_)));
     let blends = view_opacity < 1.0 || maps.as_ref().is_some_and(|m| m.alpha == AlphaUse::Blend && m.has_alpha());
@@ -96,4 +97,18 @@ fn finish(shade: ShadeMaterial, maps: Option<SurfaceMaps>, render: &RenderSettin
         (false, _) => Layer::Opaque,
     };
     Prepared { shade, maps, view_opacity, layer }
+}
+
+/// The material with the coefficients of the terms not in `terms` set to
+/// zero: Ka·C (ambient), Kd·C (diffuse; a texel multiplies it, so it stays
+/// zero with textures) and S (specular, so W·S is zero for any W, Fresnel
+/// too). Every shading algorithm reads these, so the split is exact.
+fn only_terms(shade: ShadeMaterial, terms: TermSet) -> ShadeMaterial {
+    let keep = |on: bool, v: Vec3| if on { v } else { Vec3::ZERO };
+    ShadeMaterial {
+        ambient: keep(terms.ambient, shade.ambient),
+        diffuse: keep(terms.diffuse, shade.diffuse),
+        specular_color: keep(terms.specular, shade.specular_color),
+        ..shade
+    }
 }

@@ -2,7 +2,7 @@
 //! geometry once (in parallel), places it in the world with its materials,
 //! sets up camera and lights, and renders frames of it.
 
-use crate::camera::{Bounds, Camera};
+use crate::camera::{fitted, Bounds, Camera};
 use crate::geometry::solid::is_closed_solid;
 use crate::geometry::{build_shape, object_transform, TriMesh};
 use crate::lighting::LightSet;
@@ -12,7 +12,7 @@ use crate::pipeline::frame::{Draw, Frame, Layer, Target};
 use crate::pipeline::samples::SUPPORTED_SAMPLES;
 use crate::pipeline::{render_frame, FrameStats, RgbImage};
 use crate::scene::limits::{MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE_PX as MAX_IMAGE_EDGE};
-use crate::scene::{Material, Object, Scene, UvProjection};
+use crate::scene::{CameraSettings, Light, Material, Object, Scene, UvProjection};
 use crate::{Error, Result};
 use rayon::prelude::*;
 use std::sync::Arc;
@@ -24,6 +24,8 @@ pub const MAX_SCENE_TRIANGLES: usize = 100_000_000;
 pub struct Renderer {
     frame: Frame,
     bounds: Option<Bounds>,
+    /// The scene's `render.cull_backfaces`.
+    cull_backfaces: bool,
     warnings: Vec<String>,
 }
 
@@ -58,13 +60,44 @@ impl Renderer {
         let camera = Camera::new(&scene.camera, target.width as f32 / target.height as f32, bounds)?;
         let mut draws = draws;
         for (draw, b) in draws.iter_mut().zip(&each) {
-            let opaque = draw.layers.iter().all(|&l| l == Layer::Opaque);
-            draw.cull_backfaces |= opaque && draw.closed && b.is_some_and(|b| seen_from_outside(&b, &camera));
             draw.bounds = *b;
         }
         let lights = LightSet::new(&scene.lights);
         let frame = Frame { target, camera, lights, draws, shadow_settings: scene.shadows, bounds };
-        Ok(Renderer { frame, bounds, warnings })
+        let mut renderer = Renderer { frame, bounds, cull_backfaces: scene.render.cull_backfaces, warnings };
+        renderer.cull_hidden_back_faces();
+        Ok(renderer)
+    }
+
+    /// Moves the camera: the geometry stays as it was built.
+    pub fn set_camera(&mut self, settings: &CameraSettings) -> Result<()> {
+        let t = &self.frame.target;
+        self.frame.camera = Camera::new(settings, t.width as f32 / t.height as f32, self.bounds)?;
+        self.cull_hidden_back_faces();
+        Ok(())
+    }
+
+    /// Replaces the lights (ambient, point, directional) of the scene.
+    pub fn set_lights(&mut self, lights: &[Light]) {
+        self.frame.lights = LightSet::new(lights);
+    }
+
+    /// `settings` as the camera sees them: with `fit`, the eye and target
+    /// moved to frame every object (and `fit` turned off); otherwise as given.
+    pub fn fitted_camera(&self, settings: &CameraSettings) -> CameraSettings {
+        let t = &self.frame.target;
+        fitted(settings, t.width as f32 / t.height as f32, self.bounds)
+    }
+
+    /// Back faces are culled where the scene asks for it, and on opaque closed
+    /// solids that the camera sees from outside (`seen_from_outside`).
+    fn cull_hidden_back_faces(&mut self) {
+        let camera = &self.frame.camera;
+        for draw in &mut self.frame.draws {
+            let opaque = draw.layers.iter().all(|&l| l == Layer::Opaque);
+            let hidden = opaque && draw.closed && draw.bounds.is_some_and(|b| seen_from_outside(&b, camera));
+            draw.cull_backfaces = self.cull_backfaces || hidden;
+        }
     }
 
     /// Renders one frame.
@@ -154,7 +187,6 @@ fn prepare_draw(scene: &Scene, index: usize, object: &Object, warnings: &mut Vec
     let closed = is_closed_solid(&mesh);
     let materials = prepared.iter().map(|p| p.shade).collect();
     let mut draw = Draw::new(Arc::new(mesh), world_from_object, shading, materials);
-    draw.cull_backfaces = r.cull_backfaces;
     draw.closed = closed;
     draw.view_opacity = prepared.iter().map(|p| p.view_opacity).collect();
     draw.layers = prepared.iter().map(|p| p.layer).collect();

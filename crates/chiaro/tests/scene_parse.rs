@@ -81,6 +81,7 @@ fn expected_full_scene(base: &Path) -> Scene {
             transparency: Transparency::ScreenDoor,
             xray: true,
             xray_opacity: 0.5,
+            terms: TermSet { ambient: false, diffuse: true, specular: true },
         },
         shadows: ShadowSettings { method: ShadowMethod::Ray, resolution: 1024, softness: 2.0, samples: 8 },
         lights: vec![

@@ -98,6 +98,8 @@ pub struct RenderSettings {
     /// Show every object translucent, with opacity `xray_opacity`.
     pub xray: bool,
     pub xray_opacity: f32,
+    /// Which terms of eq. 7 are drawn.
+    pub terms: TermSet,
 }
 
 impl RenderSettings {
@@ -108,7 +110,21 @@ impl RenderSettings {
         transparency: Transparency::Sorted,
         xray: false,
         xray_opacity: 0.3,
+        terms: TermSet::ALL,
     };
+}
+
+/// The terms of eq. 7 an image shows: Ia·Ka·C (ambient), Σ IL·Kd·C·max(0, n·l)
+/// (diffuse), Σ IL·W·S·max(0, r·v)^n (specular).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct TermSet {
+    pub ambient: bool,
+    pub diffuse: bool,
+    pub specular: bool,
+}
+
+impl TermSet {
+    pub const ALL: TermSet = TermSet { ambient: true, diffuse: true, specular: true };
 }
 
 /// How transparent surfaces are composited.

@@ -9,8 +9,8 @@
 
 use super::limits::*;
 use super::model::*;
-use super::read::{choice_of, vector, Bounds, Ctx, Section};
-use super::tree::At;
+use super::read::{choice_of, type_error, vector, Bounds, Ctx, Section};
+use super::tree::{At, Value};
 use super::{json, materials, objects, overrides, tree};
 use crate::{Error, Result};
 use glam::Vec3;
@@ -194,7 +194,7 @@ pub(crate) fn show(v: Vec3) -> String {
     format!("[{}, {}, {}]", v.x, v.y, v.z)
 }
 
-const RENDER_KEYS: [&str; 5] = ["shading", "cull_backfaces", "transparency", "xray", "xray_opacity"];
+const RENDER_KEYS: [&str; 6] = ["shading", "cull_backfaces", "transparency", "xray", "xray_opacity", "terms"];
 const TRANSPARENCIES: [(&str, Transparency); 2] =
     [("sorted", Transparency::Sorted), ("screen-door", Transparency::ScreenDoor)];
 pub(crate) const SHADINGS: [(&str, Shading); 3] =
@@ -209,7 +209,44 @@ fn read_render(s: &Section) -> Result<RenderSettings> {
         transparency: s.choice("transparency", &TRANSPARENCIES, d.transparency)?,
         xray: s.boolean("xray", d.xray)?,
         xray_opacity: s.number("xray_opacity", d.xray_opacity, Bounds::UNIT)?,
+        terms: read_terms(s, d.terms)?,
     })
+}
+
+const TERMS: [&str; 3] = ["ambient", "diffuse", "specular"];
+
+/// `terms`: a non-empty list of the names in `TERMS`, each at most once.
+fn read_terms(s: &Section, default: TermSet) -> Result<TermSet> {
+    let Some(node) = s.node("terms") else {
+        return Ok(default);
+    };
+    let key = s.key_path("terms");
+    let expected = format!("a non-empty list of terms, from: {}", TERMS.join(", "));
+    let items = match &node.value {
+        Value::Array(items) if !items.is_empty() => items,
+        _ => return Err(type_error(s.ctx, node, &key, &expected)),
+    };
+    let mut named = TermSet { ambient: false, diffuse: false, specular: false };
+    for item in items {
+        let flag = match &item.value {
+            Value::Str(word) if word == "ambient" => &mut named.ambient,
+            Value::Str(word) if word == "diffuse" => &mut named.diffuse,
+            Value::Str(word) if word == "specular" => &mut named.specular,
+            Value::Str(word) => {
+                let why = format!("`{key}`: unknown term `{word}`, expected: {}", TERMS.join(", "));
+                return Err(s.error(node.at, why));
+            }
+            other => {
+                let why = format!("`{key}`: expected term names ({}), found {}", TERMS.join(", "), other.describe());
+                return Err(s.error(node.at, why));
+            }
+        };
+        if *flag {
+            return Err(s.error(node.at, format!("`{key}` names a term twice")));
+        }
+        *flag = true;
+    }
+    Ok(named)
 }
 
 const SHADOW_KEYS: [&str; 4] = ["method", "resolution", "softness", "samples"];
