@@ -1,13 +1,15 @@
 //! Output: consumes a rendered `RgbImage`; produces a PNG file, written to
-//! a temporary file beside the target and renamed into place, so a failure
-//! never leaves a half-written image.
+//! a temporary file beside the target and renamed into place (`PendingFile`,
+//! also for the command's other files), so a failure never leaves a
+//! half-written image.
 
 use crate::pipeline::RgbImage;
 use crate::{Error, Result};
 use image::codecs::png::{CompressionType, FilterType, PngEncoder};
 use image::{ExtendedColorType, ImageEncoder};
-use std::io::BufWriter;
-use std::path::Path;
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
 
 /// Writes `image` as an 8-bit RGB PNG at `path`, atomically.
 pub fn write_png(image: &RgbImage, path: &Path) -> Result<()> {
@@ -15,44 +17,84 @@ pub fn write_png(image: &RgbImage, path: &Path) -> Result<()> {
     if !is_png {
         return Err(Error::file(path, "cannot write: chiaro writes PNG images, so the name must end in .png"));
     }
-    if path.is_dir() {
-        return Err(Error::file(path, "cannot write: it is a directory"));
+    let file = PendingFile::create(path)?;
+    let mut out = file.writer()?;
+    encode_png(image, &mut out, path)?;
+    out.flush().map_err(|e| Error::file(path, format!("cannot write: {e}")))?;
+    drop(out);
+    file.commit()
+}
+
+/// Encodes `image` as an 8-bit RGB PNG into `out`; errors name `path`.
+pub fn encode_png(image: &RgbImage, out: &mut impl Write, path: &Path) -> Result<()> {
+    PngEncoder::new_with_quality(out, CompressionType::Fast, FilterType::Adaptive)
+        .write_image(&image.pixels, image.width, image.height, ExtendedColorType::Rgb8)
+        .map_err(|e| Error::file(path, format!("cannot encode PNG: {e}")))
+}
+
+/// A file being written: a temporary file beside `path` that `commit`
+/// renames onto it. Dropped without `commit` (an error, an interrupt), the
+/// temporary file is removed and `path` is left as it was. No file handle is
+/// kept open between writes, so many can be pending at once (a PNG sequence).
+pub struct PendingFile {
+    path: PathBuf,
+    tmp: tempfile::TempPath,
+}
+
+impl PendingFile {
+    /// Starts writing `path`, whose folder must exist.
+    pub fn create(path: &Path) -> Result<PendingFile> {
+        if path.is_dir() {
+            return Err(Error::file(path, "cannot write: it is a directory"));
+        }
+        let dir = match path.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d,
+            _ => Path::new("."),
+        };
+        if !dir.is_dir() {
+            return Err(Error::file(path, "cannot write: its folder does not exist"));
+        }
+        let suffix = format!(".{}.tmp", path.extension().and_then(|e| e.to_str()).unwrap_or("out"));
+        let tmp = tempfile::Builder::new()
+            .prefix(".chiaro-")
+            .suffix(&suffix)
+            .tempfile_in(dir)
+            .map_err(|e| Error::file(path, format!("cannot write: {e}")))?;
+        Ok(PendingFile { path: path.to_path_buf(), tmp: tmp.into_temp_path() })
     }
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
-    if !dir.is_dir() {
-        return Err(Error::file(path, "cannot write: its folder does not exist"));
+
+    /// A buffered writer into the temporary file, from its start (flush it
+    /// before `commit`).
+    pub fn writer(&self) -> Result<BufWriter<File>> {
+        let file = File::options().write(true).truncate(true).open(&self.tmp);
+        file.map(BufWriter::new).map_err(|e| Error::file(&self.path, format!("cannot write: {e}")))
     }
-    let tmp = tempfile::Builder::new()
-        .prefix(".chiaro-")
-        .suffix(".png.tmp")
-        .tempfile_in(dir)
-        .map_err(|e| Error::file(path, format!("cannot write: {e}")))?;
-    {
-        let mut writer = BufWriter::new(tmp.as_file());
-        PngEncoder::new_with_quality(&mut writer, CompressionType::Fast, FilterType::Adaptive)
-            .write_image(&image.pixels, image.width, image.height, ExtendedColorType::Rgb8)
-            .map_err(|e| Error::file(path, format!("cannot encode PNG: {e}")))?;
+
+    /// Where the file goes.
+    pub fn path(&self) -> &Path {
+        &self.path
     }
-    set_new_file_permissions(tmp.as_file());
-    tmp.persist(path).map_err(|e| Error::file(path, format!("cannot write: {}", e.error)))?;
-    Ok(())
+
+    /// Gives the file the permissions of a new file and renames it into place.
+    pub fn commit(self) -> Result<()> {
+        set_new_file_permissions(&self.tmp);
+        self.tmp.persist(&self.path).map_err(|e| Error::file(&self.path, format!("cannot write: {}", e.error)))?;
+        Ok(())
+    }
 }
 
 /// The temporary file is private (0600); an image is an ordinary file, so it
 /// gets the usual rw-r--r-- less the process's umask.
 #[cfg(unix)]
-fn set_new_file_permissions(file: &std::fs::File) {
+fn set_new_file_permissions(file: &Path) {
     use std::os::unix::fs::PermissionsExt;
     let umask = current_umask();
     // Best effort: an image that stays private is still a correct image.
-    let _ = file.set_permissions(std::fs::Permissions::from_mode(0o666 & !umask));
+    let _ = std::fs::set_permissions(file, std::fs::Permissions::from_mode(0o666 & !umask));
 }
 
 #[cfg(not(unix))]
-fn set_new_file_permissions(_file: &std::fs::File) {}
+fn set_new_file_permissions(_file: &Path) {}
 
 /// The umask, read from /proc where it is there, else the common 022.
 #[cfg(unix)]
