@@ -1,6 +1,18 @@
 //! The `chiaro` command: render a scene (or the built-in demo) to PNG, print
-//! what a model holds, or benchmark a scene. Every failure is one line on
-//! stderr and a non-zero exit status.
+//! what a model holds, benchmark a scene, render sweeps and turntables, and
+//! compare images. Every failure is one line on stderr and a non-zero exit
+//! status; Ctrl-C stops between frames with status 130.
+
+mod animation;
+mod diff;
+mod label;
+mod output;
+mod progress;
+mod quantise;
+mod sheet;
+mod stop;
+mod sweep;
+mod turntable;
 
 use chiaro::output::write_png;
 use chiaro::pipeline::FrameStats;
@@ -9,6 +21,7 @@ use chiaro::scene::{demo_scene, load_scene, Scene};
 use clap::{Args, Parser, Subcommand};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use stop::Stop;
 
 #[derive(Parser)]
 #[command(name = "chiaro", version, about = "A fast CPU renderer for CAD and geometric models")]
@@ -43,6 +56,64 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Render every combination of scene values and lay them out as a labelled sheet.
+    Sweep {
+        #[command(flatten)]
+        scene: SceneArgs,
+        /// A scene path and its values, e.g. materials.m.shininess=5,20,100. One --vary
+        /// gives a row; two give rows (the first) by columns (the second).
+        #[arg(long = "vary", value_name = "PATH=V1,V2,...", required = true)]
+        varies: Vec<String>,
+        /// The PNG file to write.
+        #[arg(short, long, default_value = "sheet.png")]
+        output: PathBuf,
+    },
+    /// Render the camera (or the lights) orbiting the target: GIF, APNG or PNG frames.
+    Turntable {
+        #[command(flatten)]
+        scene: SceneArgs,
+        /// Frames of the turn.
+        #[arg(long, default_value_t = 72, value_parser = clap::value_parser!(u32).range(1..=3600))]
+        frames: u32,
+        /// The axis of the turn through the target: x, y, z or a vector X,Y,Z.
+        #[arg(long, default_value = "y", value_parser = turntable::parse_axis)]
+        axis: glam::Vec3,
+        /// Degrees turned over all frames; frame k is at k·degrees/frames.
+        #[arg(long, default_value_t = 360.0, allow_negative_numbers = true, value_parser = finite_degrees)]
+        degrees: f32,
+        /// What orbits: the camera, or every light.
+        #[arg(long = "move", value_enum, default_value_t = turntable::Moving::Camera)]
+        moving: turntable::Moving,
+        /// Frames per second.
+        #[arg(long, default_value_t = 25, value_parser = clap::value_parser!(u32).range(1..=100))]
+        fps: u32,
+        /// spin.gif (animated GIF), spin.apng (animated PNG) or frames/spin_%03d.png (PNG frames).
+        #[arg(short, long, default_value = "turntable.gif")]
+        output: PathBuf,
+    },
+    /// Compare two images: print their differences and write a difference image.
+    Diff {
+        /// The first image (PNG or JPEG).
+        a: PathBuf,
+        /// The second image, of the same size.
+        b: PathBuf,
+        /// A PNG to write the difference image to.
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+        /// Exit with status 1 when a channel differs by more than this many 8-bit levels.
+        #[arg(long, value_name = "LEVELS")]
+        fail_above: Option<u8>,
+        /// Print one JSON object instead of text.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+fn finite_degrees(text: &str) -> Result<f32, String> {
+    match text.parse::<f32>() {
+        Ok(d) if d.is_finite() => Ok(d),
+        _ => Err(format!("`{text}` is not a finite number of degrees")),
+    }
 }
 
 #[derive(Args)]
@@ -65,7 +136,13 @@ struct SceneArgs {
 
 impl SceneArgs {
     fn load(&self) -> chiaro::Result<Scene> {
+        self.load_with(&[])
+    }
+
+    /// The scene with `--set`, then `extra`, then --width/--height applied.
+    fn load_with(&self, extra: &[String]) -> chiaro::Result<Scene> {
         let mut overrides = self.overrides.clone();
+        overrides.extend_from_slice(extra);
         overrides.extend(self.width.map(|w| format!("image.width={w}")));
         overrides.extend(self.height.map(|h| format!("image.height={h}")));
         match &self.scene {
@@ -83,9 +160,14 @@ fn main() -> ExitCode {
             return ExitCode::SUCCESS;
         }
         Err(e) => {
-            // clap's message opens with "error: …"; the usage lines after it are left out.
+            // clap's message opens with "error: …" (a line ending in ':' is
+            // continued on the next); the usage lines after it are left out.
             let text = e.render().to_string();
-            let first = text.lines().next().unwrap_or("bad arguments").trim_start_matches("error: ");
+            let mut lines = text.lines().map(str::trim);
+            let mut first = lines.next().unwrap_or("bad arguments").trim_start_matches("error: ").to_string();
+            if first.ends_with(':') {
+                first = format!("{first} {}", lines.next().unwrap_or(""));
+            }
             eprintln!("chiaro: error: {first} (see chiaro --help)");
             return ExitCode::from(2);
         }
@@ -96,16 +178,23 @@ fn main() -> ExitCode {
     });
     match run(command) {
         Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
+        Err(Stop::Failed(e)) => {
             eprintln!("chiaro: error: {e}");
             ExitCode::FAILURE
+        }
+        Err(Stop::Interrupted) => {
+            eprintln!("chiaro: interrupted");
+            ExitCode::from(130)
         }
     }
 }
 
-fn run(command: Command) -> chiaro::Result<()> {
+fn run(command: Command) -> Result<(), Stop> {
     match command {
-        Command::Render { scene, output } => with_threads(scene.threads, || render(&scene, &output)),
+        Command::Render { scene, output } => {
+            stop::catch_ctrl_c();
+            with_threads(scene.threads, || render(&scene, &output))
+        }
         Command::Info { model } => {
             let (mesh, warnings) = chiaro::import::load_mesh_with_warnings(&model)?;
             for w in warnings {
@@ -114,12 +203,24 @@ fn run(command: Command) -> chiaro::Result<()> {
             print!("{}", chiaro::import::mesh_info(&mesh));
             Ok(())
         }
-        Command::Bench { scene, frames, json } => with_threads(scene.threads, || bench(&scene, frames, json)),
+        Command::Bench { scene, frames, json } => with_threads(scene.threads, || Ok(bench(&scene, frames, json)?)),
+        Command::Sweep { scene, varies, output } => {
+            stop::catch_ctrl_c();
+            with_threads(scene.threads, || sweep::sweep(&scene, &varies, &output))
+        }
+        Command::Turntable { scene, frames, axis, degrees, moving, fps, output } => {
+            stop::catch_ctrl_c();
+            let turn = turntable::Turn { axis, degrees, frames, moving, fps };
+            with_threads(scene.threads, || turntable::turntable(&scene, &turn, &output))
+        }
+        Command::Diff { a, b, output, fail_above, json } => {
+            diff::diff(&a, &b, &diff::DiffOptions { output: output.as_deref(), fail_above, json })
+        }
     }
 }
 
 /// Runs `f` on a pool of `threads` workers (or rayon's default pool).
-fn with_threads(threads: Option<usize>, f: impl FnOnce() -> chiaro::Result<()> + Send) -> chiaro::Result<()> {
+fn with_threads(threads: Option<usize>, f: impl FnOnce() -> Result<(), Stop> + Send) -> Result<(), Stop> {
     match threads {
         None => f(),
         Some(n) => rayon::ThreadPoolBuilder::new()
@@ -130,13 +231,14 @@ fn with_threads(threads: Option<usize>, f: impl FnOnce() -> chiaro::Result<()> +
     }
 }
 
-fn render(args: &SceneArgs, output: &Path) -> chiaro::Result<()> {
+fn render(args: &SceneArgs, output: &Path) -> Result<(), Stop> {
     let scene = args.load()?;
     let renderer = Renderer::new(&scene)?;
     for w in renderer.warnings() {
         eprintln!("chiaro: warning: {w}");
     }
     let (image, stats) = renderer.render();
+    stop::check()?;
     write_png(&image, output)?;
     println!(
         "{}: {}x{} px, {} samples, {} triangles, {:.1} ms",
