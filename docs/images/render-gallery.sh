@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Renders the gallery: every examples/*.toml to docs/images/NAME.png, the
-# built-in demo to docs/images/demo.png, and the CAD part without its crease
-# angle (cad-part-rounded.png), all with the release binary.
+# built-in demo to docs/images/demo.png, the CAD part without its crease
+# angle (cad-part-rounded.png), the sweep sheets and the turntable GIFs, all
+# with the release binary.
 #
 #   docs/images/render-gallery.sh        (from anywhere in the repository)
 #
@@ -19,3 +20,9 @@ for scene in examples/*.toml; do
   "$chiaro" render "$scene" -o "$out/$name.png"
 done
 "$chiaro" render examples/cad-part.toml -o "$out/cad-part-rounded.png" --set objects.0.crease_angle=180
+"$chiaro" sweep examples/sweep.toml -o "$out/sweep-shading-shininess.png" \
+  --vary render.shading=flat,gouraud,phong --vary materials.m.shininess=5,20,100
+"$chiaro" sweep examples/sweep.toml -o "$out/sweep-terms.png" \
+  --vary 'render.terms=["ambient"],["diffuse"],["specular"],["ambient","diffuse","specular"]'
+"$chiaro" turntable examples/highlight-turntable.toml --move light --axis z --frames 48 -o "$out/highlight-turntable.gif"
+"$chiaro" turntable examples/cad-part.toml --width 320 --height 240 --frames 48 -o "$out/cad-part-turntable.gif"

@@ -114,7 +114,8 @@ pub fn sweep(args: &SceneArgs, varies: &[String], output: &Path) -> Result<(), S
     check_varies_change_something(&varies, &scenes, cols.values.len())?;
     let (width, height) = one_cell_size(&scenes)?;
     let names = label_names(&varies);
-    let label = |vary: &Vary, name: &str, i: usize| format!("{name} = {}", vary.values[i]);
+    // Labels leave out quotes: `terms = [ambient]`, not `terms = ["ambient"]`.
+    let label = |vary: &Vary, name: &str, i: usize| format!("{name} = {}", vary.values[i].replace('"', ""));
     let col_labels: Vec<String> = (0..cols.values.len()).map(|c| label(cols, names.last().unwrap_or(&cols.path), c)).collect();
     let row_labels: Vec<String> = rows.map_or(Vec::new(), |v| (0..v.values.len()).map(|r| label(v, &names[0], r)).collect());
     let font = Font::dejavu_sans(LABEL_PX)?;
