@@ -9,7 +9,8 @@ use chiaro::scene::{parse_scene, SceneFormat};
 use std::path::Path;
 
 /// A coarse sphere (Fresnel highlights) on a checker-textured floor, a
-/// shadow-casting point light and a directional light, black background.
+/// shadow-casting point light, a directional light and a rim light, black
+/// background.
 /// The brightest pixel stays below 1, so no term is clamped.
 const SCENE: &str = r#"
 [image]
@@ -35,6 +36,11 @@ shadows = true
 type = "directional"
 direction = [1, -1, -0.5]
 intensity = [0.25, 0.3, 0.35]
+# A rim light from behind: Fresnel highlights at grazing angles.
+[[lights]]
+type = "directional"
+direction = [0.5, -0.2, 0.8]
+intensity = [0.3, 0.3, 0.3]
 [materials.shiny]
 color = [0.8, 0.4, 0.2]
 ka = 0.3
