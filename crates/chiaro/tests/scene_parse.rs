@@ -89,6 +89,7 @@ fn expected_full_scene(base: &Path) -> Scene {
                 angle_deg: 25.0,
                 hidden: HiddenEdges::Faint,
             },
+            terms: TermSet { ambient: false, diffuse: true, specular: true },
         },
         shadows: ShadowSettings { method: ShadowMethod::Ray, resolution: 1024, softness: 2.0, samples: 8 },
         lights: vec![

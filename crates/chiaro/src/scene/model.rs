@@ -100,6 +100,8 @@ pub struct RenderSettings {
     pub xray_opacity: f32,
     /// Edges over the image, and the line views.
     pub lines: LineSettings,
+    /// Which terms of eq. 7 are drawn.
+    pub terms: TermSet,
 }
 
 impl RenderSettings {
@@ -111,6 +113,7 @@ impl RenderSettings {
         xray: false,
         xray_opacity: 0.3,
         lines: LineSettings::DEFAULT,
+        terms: TermSet::ALL,
     };
 }
 
@@ -190,6 +193,19 @@ impl LineSettings {
     pub fn any(&self) -> bool {
         !self.edges.is_empty() || self.style != LineStyle::Shaded
     }
+}
+
+/// The terms of eq. 7 an image shows: Ia·Ka·C (ambient), Σ IL·Kd·C·max(0, n·l)
+/// (diffuse), Σ IL·W·S·max(0, r·v)^n (specular).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct TermSet {
+    pub ambient: bool,
+    pub diffuse: bool,
+    pub specular: bool,
+}
+
+impl TermSet {
+    pub const ALL: TermSet = TermSet { ambient: true, diffuse: true, specular: true };
 }
 
 /// How transparent surfaces are composited.
