@@ -100,6 +100,28 @@ fn expected_full_scene(base: &Path) -> Scene {
         ],
         materials: expected_full_materials(base),
         objects: expected_full_objects(base),
+        sections: vec![
+            SectionPlane {
+                point: Vec3::new(0.5, 0.0, 0.0),
+                normal: Vec3::Z,
+                objects: Some(vec![0, 4]),
+                cap: false,
+                cap_color: Some(Vec3::new(0.8, 0.2, 0.2)),
+                hatch: true,
+                hatch_spacing: 0.05,
+                hatch_angle_deg: 30.0,
+            },
+            SectionPlane {
+                point: Vec3::ZERO,
+                normal: Vec3::X,
+                objects: None,
+                cap: true,
+                cap_color: None,
+                hatch: false,
+                hatch_spacing: 0.1,
+                hatch_angle_deg: 45.0,
+            },
+        ],
     }
 }
 
@@ -772,4 +794,44 @@ fn the_examples_of_the_reference_parse() {
     assert_eq!(scene.objects[2].shape, Shape::Mesh { file: PathBuf::from(BASE).join("models/part.stl") });
     let json = parse_json(&block("```json\n")).unwrap();
     assert_eq!((json.image, json.camera.fov_y_deg), (scene.image, scene.camera.fov_y_deg));
+}
+
+// ---------------------------------------------------------------- sections
+
+const TWO_BOXES: &str = "[[objects]]\nshape = \"box\"\n[[objects]]\nshape = \"box\"\n";
+
+fn section(text: &str) -> SectionPlane {
+    parse(&format!("{TWO_BOXES}[[sections]]\n{text}")).sections[0].clone()
+}
+
+#[test]
+fn a_section_takes_its_defaults_and_a_unit_normal() {
+    let s = section("normal = [0, 3, 4]");
+    assert_eq!(s.point, Vec3::ZERO);
+    assert!((s.normal - Vec3::new(0.0, 0.6, 0.8)).length() < 1e-6, "normal {}", s.normal);
+    assert_eq!((&s.objects, s.cap, s.cap_color, s.hatch), (&None, true, None, false));
+    assert_eq!((s.hatch_spacing, s.hatch_angle_deg), (0.1, 45.0));
+    assert!(s.cuts(0) && s.cuts(1));
+    let only = section("normal = [1, 0, 0]\nobjects = [1]");
+    assert!(!only.cuts(0) && only.cuts(1));
+    let overridden = parse_with(&format!("{TWO_BOXES}[[sections]]\nnormal = [1, 0, 0]"), &["sections.0.cap=false"]).unwrap();
+    assert!(!overridden.sections[0].cap);
+}
+
+#[test]
+fn bad_sections_are_one_line_that_says_where_and_why() {
+    let at = |text: &str, parts: &[&str]| error(&format!("{TWO_BOXES}[[sections]]\n{text}"), parts);
+    at("point = [0, 0, 0]", &["line 5", "missing key `normal`", "sections.0"]);
+    at("normal = [0, 0, 0]", &["line 6", "`sections.0.normal` must be a non-zero direction, got [0, 0, 0]"]);
+    at("normal = [nan, 0, 1]", &["line 6", "`sections.0.normal.0` is NaN", "finite"]);
+    at("normal = [1, 0, 0]\npoint = [0, \"a\", 0]", &["line 7", "`sections.0.point.1`", "expected a number"]);
+    at("normal = [1, 0, 0]\nobjects = [0, 2]", &["line 7", "`sections.0.objects.1` = 2", "no object 2", "2 objects, 0..=1"]);
+    at("normal = [1, 0, 0]\nobjects = [-1]", &["line 7", "`sections.0.objects.0` = -1"]);
+    at("normal = [1, 0, 0]\nobjects = [\"box\"]", &["line 7", "`sections.0.objects.0`", "an object index"]);
+    at("normal = [1, 0, 0]\nobjects = 0", &["line 7", "`sections.0.objects`", "an array of object indices"]);
+    at("normal = [1, 0, 0]\nhatch_spacing = 0", &["line 7", "`sections.0.hatch_spacing` must be > 0"]);
+    at("normal = [1, 0, 0]\ncap = \"yes\"", &["line 7", "`sections.0.cap`", "true or false"]);
+    at("normal = [1, 0, 0]\ncap_color = [1, -1, 0]", &["line 7", "`sections.0.cap_color.1` must be >= 0"]);
+    at("normal = [1, 0, 0]\nthickness = 1", &["line 7", "unknown key `thickness`", "sections.0"]);
+    error("[[sections]]\nnormal = [1, 0, 0]\nobjects = [0]", &["line 3", "no object 0", "the scene has no objects"]);
 }

@@ -38,5 +38,7 @@ pub const MAX_SHADOW_SOFTNESS: f32 = 16.0;
 pub const MAX_SHADOW_SAMPLES: u32 = 256;
 /// Angular radius of a directional light, degrees.
 pub const MAX_LIGHT_ANGLE_DEG: f32 = 45.0;
+/// Section planes per scene: each one clips every triangle it applies to.
+pub const MAX_SECTIONS: usize = 64;
 /// Anisotropic filtering probes.
 pub use crate::texture::MAX_ANISOTROPY;

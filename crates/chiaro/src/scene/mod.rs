@@ -1,6 +1,6 @@
 //! Scenes: the typed model (`model`), and reading it from TOML or JSON with
 //! overrides (`parse`, with the document tree in `tree` and `json`, the
-//! `--set` edits in `overrides`, typed reading in `read` and `objects`), the
+//! `--set` edits in `overrides`, typed reading in `read`, `objects` and `sections`), the
 //! limits a scene must respect (`limits`) and the built-in demo (`demo`).
 
 mod demo;
@@ -12,6 +12,7 @@ mod objects;
 mod overrides;
 mod parse;
 mod read;
+mod sections;
 mod tree;
 
 pub use demo::{demo_scene, DEMO_SCENE_TOML};

@@ -6,7 +6,8 @@ use glam::{Vec2, Vec3};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 
-/// A whole scene: image, camera, render settings, lights, materials, objects.
+/// A whole scene: image, camera, render settings, lights, materials, objects,
+/// and the section planes that cut them.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Scene {
     /// Where the scene came from (its file name, or "demo scene"), for messages.
@@ -18,6 +19,7 @@ pub struct Scene {
     pub lights: Vec<Light>,
     pub materials: BTreeMap<String, Material>,
     pub objects: Vec<Object>,
+    pub sections: Vec<SectionPlane>,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -365,4 +367,33 @@ pub struct Pattern {
     pub colors: [Vec3; 2],
     /// Grid: width of a line as a fraction of a cell.
     pub line_width: f32,
+}
+
+/// `[[sections]]`: a world-fixed plane that cuts objects open, and how the
+/// cut through a closed solid is capped.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SectionPlane {
+    /// A point of the plane.
+    pub point: Vec3,
+    /// Unit normal: everything on the side it points to is cut away.
+    pub normal: Vec3,
+    /// Indices into `Scene::objects` of the objects it cuts; None: all.
+    pub objects: Option<Vec<usize>>,
+    /// Fill the cut through a closed solid.
+    pub cap: bool,
+    /// Replaces the colour of the object's material on the cap; None keeps it.
+    pub cap_color: Option<Vec3>,
+    /// Hatch lines on the cap.
+    pub hatch: bool,
+    /// Scene units between hatch lines.
+    pub hatch_spacing: f32,
+    /// Degrees, in the plane, from its u axis to the hatch lines.
+    pub hatch_angle_deg: f32,
+}
+
+impl SectionPlane {
+    /// True when this plane cuts object `index`.
+    pub fn cuts(&self, index: usize) -> bool {
+        self.objects.as_ref().is_none_or(|list| list.contains(&index))
+    }
 }

@@ -5,13 +5,13 @@
 //! The steps: text → document tree with lines (`tree`, `json`) → overrides
 //! applied to the tree (`overrides`) → each section read and checked
 //! (`image`, `camera`, `render`, `lights`, `materials` here, `objects` in
-//! `objects.rs`). Errors are one line: "scene FILE line N: why".
+//! `objects.rs`, `sections` in `sections.rs`). Errors are one line: "scene FILE line N: why".
 
 use super::limits::*;
 use super::model::*;
 use super::read::{choice_of, vector, Bounds, Ctx, Section};
 use super::tree::At;
-use super::{json, materials, objects, overrides, tree};
+use super::{json, materials, objects, overrides, sections, tree};
 use crate::{Error, Result};
 use glam::Vec3;
 use std::path::{Path, PathBuf};
@@ -72,12 +72,13 @@ pub fn parse_scene(
     Ok(Scene { origin: origin.to_string(), ..scene })
 }
 
-const TOP_KEYS: [&str; 7] =
-    ["image", "camera", "render", "shadows", "lights", "materials", "objects"];
+const TOP_KEYS: [&str; 8] =
+    ["image", "camera", "render", "shadows", "lights", "materials", "objects", "sections"];
 
 fn read_scene(top: &Section, base_dir: &Path) -> Result<Scene> {
     top.check_keys(&TOP_KEYS)?;
     let materials = materials::read_materials(&top.section("materials")?, base_dir)?;
+    let objects = objects::read_objects(&top.list("objects")?, &materials, base_dir)?;
     Ok(Scene {
         origin: String::new(),
         image: read_image(&top.section("image")?)?,
@@ -85,7 +86,8 @@ fn read_scene(top: &Section, base_dir: &Path) -> Result<Scene> {
         render: read_render(&top.section("render")?)?,
         shadows: read_shadows(&top.section("shadows")?)?,
         lights: top.list("lights")?.iter().map(read_light).collect::<Result<_>>()?,
-        objects: objects::read_objects(&top.list("objects")?, &materials, base_dir)?,
+        sections: sections::read_sections(&top.list("sections")?, objects.len())?,
+        objects,
         materials,
     })
 }
