@@ -13,6 +13,7 @@ pub mod pipeline;
 pub mod ray;
 pub mod render;
 pub mod scene;
+pub mod section;
 pub mod shadow;
 pub mod texture;
 

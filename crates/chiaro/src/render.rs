@@ -13,6 +13,7 @@ use crate::pipeline::samples::SUPPORTED_SAMPLES;
 use crate::pipeline::{render_frame, FrameStats, RgbImage};
 use crate::scene::limits::{MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE_PX as MAX_IMAGE_EDGE};
 use crate::scene::{Material, Object, Scene, UvProjection};
+use crate::section;
 use crate::{Error, Result};
 use rayon::prelude::*;
 use std::sync::Arc;
@@ -123,7 +124,7 @@ fn prepare_draw(scene: &Scene, index: usize, object: &Object, warnings: &mut Vec
     let mesh: TriMesh = build_shape(&object.shape, object.normals, object.crease_angle_deg)
         .map_err(|e| Error::scene(at(""), e.to_string()))?;
     let r = &scene.render;
-    let (prepared, projection) = match &object.material {
+    let (mut prepared, projection) = match &object.material {
         Some(name) => {
             let m = scene.materials.get(name).ok_or_else(|| Error::scene(at(".material"), format!("no material named `{name}`")))?;
             (vec![prepare_scene_material(m, r, &at(".material"))?], m.mapping.projection)
@@ -150,6 +151,7 @@ fn prepare_draw(scene: &Scene, index: usize, object: &Object, warnings: &mut Vec
         mesh = project_uvs(&mesh, projection);
     }
     let world_from_object = object_transform(object.position, object.rotation_deg, object.scale);
+    let mesh = section::cut_object(scene, index, mesh, &world_from_object, &mut prepared, warnings)?;
     let shading = object.shading.unwrap_or(r.shading);
     let closed = is_closed_solid(&mesh);
     let materials = prepared.iter().map(|p| p.shade).collect();

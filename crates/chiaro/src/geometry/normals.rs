@@ -316,7 +316,7 @@ fn split_vertices(mesh: &TriMesh, corner_normals: &[Vec3]) -> TriMesh {
 }
 
 /// The weld key of a position: its bits, with −0 read as +0.
-fn position_key(p: Vec3) -> [u32; 3] {
+pub(crate) fn position_key(p: Vec3) -> [u32; 3] {
     p.to_array().map(|x| if x == 0.0 { 0 } else { x.to_bits() })
 }
 

@@ -1,5 +1,6 @@
-//! Procedural patterns baked into one period of an image texture, so they
-//! are filtered and mipmapped like images.
+//! Procedural patterns (the scene's, and the hatch lines of section caps)
+//! baked into one period of an image texture, so they are filtered and
+//! mipmapped like images.
 
 use super::mip::{quantize, Level};
 use super::Texture;
@@ -35,6 +36,19 @@ impl Texture {
             PatternKind::Grid => grid(p.line_width, c0, c1),
         };
         Texture::new(base, p.scale, true)
+    }
+}
+
+impl Texture {
+    /// Hatch lines, repeating once per unit of u, constant along v: a line
+    /// `line_width` (a fraction of the period) wide centred on every integer
+    /// u, of colour `line` on white (so it multiplies a colour into a darker
+    /// shade of it). A texel part covered by the line, by c, is white + c·(line − white).
+    pub fn hatch(line_width: f32, line: Vec3) -> Texture {
+        let half = 0.5 * line_width.clamp(0.0, 1.0);
+        let side = grid_side(line_width);
+        let base = bake(side, 1, |i, _| Vec3::ONE.lerp(line, line_coverage(i, side, half)));
+        Texture::new(base, 1.0, true)
     }
 }
 
