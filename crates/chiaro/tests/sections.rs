@@ -143,9 +143,9 @@ fn distance_to_outline(polygon: &[Vec2], p: Vec2) -> f32 {
         .fold(f32::INFINITY, f32::min)
 }
 
-#[test]
-fn a_box_cut_diagonally_shows_the_analytic_polygon() {
-    let (q, n) = (Vec3::new(0.1, 0.05, -0.02), Vec3::new(1.0, 0.6, 0.3).normalize());
+/// Mismatched pixels between the cap and the analytic polygon of the cut
+/// of the unit box by the plane (q, n), and the farthest of them from its outline.
+fn box_cap_mismatch(q: Vec3, n: Vec3) -> (usize, f32, usize) {
     let eye = q + 5.0 * n;
     let toml = format!(
         "{TOP_VIEW}[[objects]]\nshape = \"box\"\nmaterial = \"m\"\n[[sections]]\npoint = [{}, {}, {}]\nnormal = [{}, {}, {}]\ncap_color = [0, 1, 0]\n",
@@ -153,9 +153,9 @@ fn a_box_cut_diagonally_shows_the_analytic_polygon() {
     );
     let camera = [format!("camera.eye=[{}, {}, {}]", eye.x, eye.y, eye.z), format!("camera.target=[{}, {}, {}]", q.x, q.y, q.z)];
     let r = load(&toml, &[camera[0].as_str(), camera[1].as_str(), "camera.view_height=2.0"]);
+    assert!(r.warnings().is_empty(), "warnings: {:?}", r.warnings());
     assert!(r.frame().draws[0].closed, "the capped box is still a closed solid");
     let polygon: Vec<Vec2> = plane_through_cube(q, n).iter().map(|&p| to_pixel(&r, p)).collect();
-    assert!(polygon.len() >= 5, "the plane should cut a pentagon or hexagon, got {} corners", polygon.len());
     let img = r.render().0;
     let (mut mismatched, mut worst, mut area) = (0, 0.0f32, 0);
     for y in 0..img.height {
@@ -169,9 +169,22 @@ fn a_box_cut_diagonally_shows_the_analytic_polygon() {
             }
         }
     }
-    eprintln!("box cap: {mismatched} of {area} pixels differ from the analytic polygon, the farthest {worst:.3} px from its outline");
-    assert!(worst <= 1.0, "a mismatched pixel lies {worst} px from the outline");
-    assert!(area > 20_000, "the polygon covers {area} px");
+    (mismatched, worst, area)
+}
+
+#[test]
+fn a_box_cut_diagonally_shows_the_analytic_polygon() {
+    let cuts = [
+        ("oblique", Vec3::new(0.1, 0.05, -0.02), Vec3::new(1.0, 0.6, 0.3).normalize()),
+        // Through two opposite edges: vertices and face diagonals lie on the plane.
+        ("through edges", Vec3::ZERO, Vec3::new(1.0, -1.0, 0.0).normalize()),
+    ];
+    for (what, q, n) in cuts {
+        let (mismatched, worst, area) = box_cap_mismatch(q, n);
+        eprintln!("box cap, {what}: {mismatched} of {area} pixels differ from the analytic polygon, the farthest {worst:.3} px from its outline");
+        assert!(worst <= 1.0, "{what}: a mismatched pixel lies {worst} px from the outline");
+        assert!(area > 20_000, "{what}: the polygon covers {area} px");
+    }
 }
 
 /// The CAD part (5 × 2.5 × 1.375 in, through-holes along z) cut at half its
