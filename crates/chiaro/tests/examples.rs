@@ -40,7 +40,8 @@ fn render(path: &Path, extra: &[&str]) -> Result<RgbImage, String> {
 /// What is wrong with the example at `path`, if anything.
 fn check(path: &Path) -> Result<(), String> {
     let image = render(path, &[])?;
-    let empty = render(path, &["objects=[]"])?;
+    // Without objects, section planes would name objects that do not exist.
+    let empty = render(path, &["objects=[]", "sections=[]"])?;
     let pixels = image.pixels.chunks(3).zip(empty.pixels.chunks(3));
     let covered = pixels.filter(|(p, q)| p != q).count();
     let fraction = covered as f64 / (image.width * image.height) as f64;
