@@ -84,16 +84,26 @@ cap_color = [0, 1, 0]
 
 #[test]
 fn a_sphere_cut_through_its_centre_shows_a_cap_of_area_pi_r_squared() {
-    let r = load(&format!("{TOP_VIEW}{CUT_SPHERE}"), &[]);
-    assert!(r.warnings().is_empty(), "warnings: {:?}", r.warnings());
-    assert!(r.frame().draws[0].closed, "a capped closed solid is still a closed solid");
-    let img = r.render().0;
-    let cap = mask(&img, is_green).iter().filter(|&&m| m).count() as f64;
-    let radius_px = 400.0 / 2.5;
-    let expected = std::f64::consts::PI * radius_px * radius_px;
-    let error = (cap - expected) / expected;
-    eprintln!("sphere cap: {cap} px, π r² = {expected:.0} px, error {:.3}%", error * 100.0);
-    assert!(error.abs() < 0.01, "cap area {cap} px vs π r² {expected:.0} px: {:.2}%", error * 100.0);
+    // Also mirrored (the cap's winding flips with the surface's) and Gouraud (vertices split by material).
+    for overrides in [&[][..], &["objects.0.scale=[-1, 1, 1]"], &["render.shading=gouraud"]] {
+        let r = load(&format!("{TOP_VIEW}{CUT_SPHERE}"), overrides);
+        assert!(r.warnings().is_empty(), "{overrides:?}: warnings: {:?}", r.warnings());
+        assert!(r.frame().draws[0].closed, "{overrides:?}: a capped closed solid is still a closed solid");
+        let img = r.render().0;
+        let cap = mask(&img, is_green).iter().filter(|&&m| m).count() as f64;
+        let radius_px = 400.0 / 2.5;
+        let expected = std::f64::consts::PI * radius_px * radius_px;
+        let error = (cap - expected) / expected;
+        eprintln!("sphere cap {overrides:?}: {cap} px, π r² = {expected:.0} px, error {:.3}%", error * 100.0);
+        assert!(error.abs() < 0.01, "{overrides:?}: cap area {cap} px vs π r² {expected:.0} px: {:.2}%", error * 100.0);
+    }
+}
+
+#[test]
+fn an_object_cut_away_entirely_draws_nothing() {
+    let r = load(&format!("{TOP_VIEW}{CUT_SPHERE}"), &["sections.0.point=[0, 0, -2]"]);
+    assert!(r.frame().draws[0].mesh.triangles.is_empty() && r.warnings().is_empty());
+    assert!(r.render().0.pixels.iter().all(|&c| c == 0), "only the background shows");
 }
 
 /// The polygon where the plane (point q, normal n) cuts the cube [−½, ½]³,

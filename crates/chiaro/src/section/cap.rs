@@ -123,7 +123,9 @@ pub fn triangulate(loops: &[Vec<Vec3>], normal: DVec3) -> Vec<[u32; 3]> {
     let (mut data, mut ends, mut global, mut out) = (Vec::new(), Vec::new(), Vec::new(), Vec::<u32>::new());
     let mut triangles = Vec::new();
     for group in nest(&flat) {
-        (data.clear(), ends.clear(), global.clear());
+        data.clear();
+        ends.clear();
+        global.clear();
         for &l in &group {
             data.extend(flat[l].iter().map(|p| [p.x, p.y]));
             global.extend((0..loops[l].len() as u32).map(|i| starts[l] + i));
@@ -177,11 +179,11 @@ fn nest(loops: &[Vec<DVec2>]) -> Vec<Vec<usize>> {
     let depth: Vec<usize> = (0..loops.len()).map(|i| (0..loops.len()).filter(|&j| inside(i, j)).count()).collect();
     let mut groups: Vec<Vec<usize>> = Vec::new();
     let mut group_of = vec![usize::MAX; loops.len()];
-    for i in (0..loops.len()).filter(|&i| depth[i] % 2 == 0) {
+    for i in (0..loops.len()).filter(|&i| depth[i].is_multiple_of(2)) {
         group_of[i] = groups.len();
         groups.push(vec![i]);
     }
-    for i in (0..loops.len()).filter(|&i| depth[i] % 2 == 1) {
+    for i in (0..loops.len()).filter(|&i| !depth[i].is_multiple_of(2)) {
         if let Some(j) = (0..loops.len()).find(|&j| depth[j] + 1 == depth[i] && inside(i, j)) {
             groups[group_of[j]].push(i);
         }

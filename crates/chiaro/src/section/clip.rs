@@ -139,10 +139,8 @@ impl Vertices {
         for &i in out.triangles.iter().flatten() {
             new_id[i as usize] = 0;
         }
-        let mut count = 0;
-        for id in new_id.iter_mut().filter(|id| **id == 0) {
-            *id = count;
-            count += 1;
+        for (id, n) in new_id.iter_mut().filter(|id| **id == 0).zip(0..) {
+            *id = n;
         }
         keep_used(&mut out.positions, &new_id);
         keep_used(&mut out.normals, &new_id);
