@@ -20,6 +20,11 @@ for scene in examples/*.toml; do
   "$chiaro" render "$scene" -o "$out/$name.png"
 done
 "$chiaro" render examples/cad-part.toml -o "$out/cad-part-rounded.png" --set objects.0.crease_angle=180
+"$chiaro" render examples/line-views.toml -o "$out/line-views-hidden.png" \
+  --set 'render.style="hidden-line"' --set 'image.background=[1,1,1]' --set 'render.hidden_edges="dashed"'
+"$chiaro" render examples/line-views.toml -o "$out/line-views.svg" --set 'render.style="hidden-line"' --set 'image.background=[1,1,1]'
+"$chiaro" render examples/line-views.toml -o "$out/line-views-wireframe.png" --set 'render.style="wireframe"' --set 'image.background=[1,1,1]' \
+  --set 'render.edges="all"' --set 'render.edge_color=[0.1,0.2,0.5]' --set 'render.edge_width=0.75'
 "$chiaro" sweep examples/sweep.toml -o "$out/sweep-shading-shininess.png" \
   --vary render.shading=flat,gouraud,phong --vary materials.m.shininess=5,20,100
 "$chiaro" sweep examples/sweep.toml -o "$out/sweep-terms.png" \

@@ -610,3 +610,25 @@ fn fit_on_absurd_scales_is_a_clear_error() {
         render_fails(&dir, "scene.toml", &scene, &["camera.fit", "bounds"]);
     }
 }
+
+// ---------------------------------------------------------------- drawings
+
+#[test]
+fn render_writes_a_hidden_line_view_as_svg_and_refuses_a_shaded_one() {
+    let dir = Scratch::new();
+    let scene = "[image]\nwidth = 120\nheight = 90\n\n[camera]\neye = [3.0, 3.0, 3.0]\ntarget = [0.0, 0.0, 0.0]\n\n\
+                 [render]\nstyle = \"hidden-line\"\nhidden_edges = \"dashed\"\n\n[[objects]]\nshape = \"box\"\n";
+    dir.write("cube.toml", scene);
+    succeed(&dir, &["render", "cube.toml", "-o", "cube.svg"]);
+    let svg = std::fs::read_to_string(dir.path("cube.svg")).expect("the drawing is written");
+    assert!(svg.contains("viewBox=\"0 0 120 90\""), "{svg}");
+    assert!(svg.contains("fill=\"#ffffff\""), "a line view is drawn on white: {svg}");
+    let group = |id: &str| {
+        let start = svg.find(&format!("<g id=\"{id}\"")).expect("the group");
+        svg[start..].split("</g>").next().unwrap().matches("<path").count()
+    };
+    assert_eq!((group("visible"), group("hidden")), (9, 3));
+    assert_eq!(dir.listing(), ["cube.svg", "cube.toml"], "no temporary file left");
+    // The same scene shaded has no drawing.
+    fail(&dir, &["render", "cube.toml", "-o", "shaded.svg", "--set", "render.style=\"shaded\""], &["render.style"]);
+}

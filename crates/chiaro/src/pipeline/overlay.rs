@@ -44,28 +44,37 @@ pub fn decide_visibility<const N: usize>(inputs: &ShadeInputs, edges: &ScreenEdg
     }
 }
 
-/// Runs of one step (under a pixel) are below what the test can tell apart
-/// — a hidden edge that reaches the silhouette at a vertex seems to surface
-/// there — so each takes the state of its neighbours: at a segment's ends
-/// the next step's, inside when both neighbours agree.
+/// Runs of at most this many steps are below what the test can tell apart.
+const NOISE_STEPS: u32 = 2;
+
+/// Settles runs of up to `NOISE_STEPS` steps — a hidden edge that reaches the
+/// silhouette at a vertex seems to surface within the depth tolerance of it —
+/// to the state of their neighbours: at a segment's ends that of the longer
+/// run next to them, inside when the runs on both sides agree.
 pub fn settle_short_runs(edges: &ScreenEdges) {
-    edges.segments.par_iter().for_each(|s| {
+    edges.segments.par_iter().for_each_init(Vec::new, |runs: &mut Vec<(u8, u32, u32)>, s| {
         let cell = |k: u32| &edges.visibility[(s.first_step + k) as usize];
-        let state = |k: u32| cell(k).load(Ordering::Relaxed);
-        let n = s.steps;
-        if n < 3 {
-            return;
-        }
-        let known = |k: u32| state(k) != OUTSIDE;
-        for (end, next) in [(0, 1), (n - 1, n - 2)] {
-            if known(end) && known(next) && state(next) == state(next + next - end) {
-                cell(end).store(state(next), Ordering::Relaxed);
+        runs.clear();
+        for k in 0..s.steps {
+            let state = cell(k).load(Ordering::Relaxed);
+            match runs.last_mut() {
+                Some(run) if run.0 == state => run.2 += 1,
+                _ => runs.push((state, k, 1)),
             }
         }
-        for k in 1..n - 1 {
-            let (before, after) = (state(k - 1), state(k + 1));
-            if before == after && before != OUTSIDE && known(k) {
-                cell(k).store(before, Ordering::Relaxed);
+        for i in 0..runs.len() {
+            let (state, start, len) = runs[i];
+            let before = i.checked_sub(1).map(|j| runs[j]);
+            let after = runs.get(i + 1).copied();
+            let settled = match (before, after) {
+                (Some(b), Some(a)) if b.0 == a.0 => Some(b.0),
+                (None, Some(a)) if a.2 > len => Some(a.0),
+                (Some(b), None) if b.2 > len => Some(b.0),
+                _ => None,
+            };
+            if let Some(to) = settled.filter(|&to| len <= NOISE_STEPS && state != OUTSIDE && to != OUTSIDE) {
+                (start..start + len).for_each(|k| cell(k).store(to, Ordering::Relaxed));
+                runs[i].0 = to;
             }
         }
     });
