@@ -79,10 +79,11 @@ pub fn prepare_edges(frame: &Frame, verts: &[DrawVertices], grid: &TileGrid, cha
     let mut pieces: Vec<(Segment, [u64; 2])> = Vec::new();
     for (d, (draw, v)) in frame.draws.iter().zip(verts).enumerate() {
         let Some(graph) = &draw.edges else { continue };
+        let facing = if draw.edge_modes.contains(EdgeModes::SILHOUETTE) { front_faces(draw, v) } else { Vec::new() };
         let chosen: Vec<(Segment, [u64; 2])> = graph
             .edges
             .par_iter()
-            .filter(|e| chosen(e, draw.edge_modes, cos_limit, draw, v))
+            .filter(|e| chosen(e, draw.edge_modes, cos_limit, &facing))
             .filter_map(|e| screen_segment(e, d as u32, v, band, (w, h)))
             .collect();
         pieces.extend(chosen);
@@ -110,25 +111,32 @@ pub fn prepare_edges(frame: &Frame, verts: &[DrawVertices], grid: &TileGrid, cha
     Some(ScreenEdges { segments, bins, visibility, settings, test_visibility })
 }
 
-/// Whether edge `e` of `draw` is one of the kinds `modes` asks for.
-fn chosen(e: &MeshEdge, modes: EdgeModes, cos_limit: f32, draw: &Draw, v: &DrawVertices) -> bool {
+/// Whether edge `e` is one of the kinds `modes` asks for (`facing`: each
+/// face's side, for silhouettes).
+fn chosen(e: &MeshEdge, modes: EdgeModes, cos_limit: f32, facing: &[bool]) -> bool {
     (modes.contains(EdgeModes::ALL))
         || (modes.contains(EdgeModes::BOUNDARY) && e.kind == EdgeKind::Boundary)
         || (modes.contains(EdgeModes::FEATURE) && (e.kind != EdgeKind::Interior || e.cos_angle < cos_limit))
         || (modes.contains(EdgeModes::SILHOUETTE)
             && e.kind == EdgeKind::Interior
-            && front_facing(draw, v, e.faces[0]) != front_facing(draw, v, e.faces[1]))
+            && facing[e.faces[0] as usize] != facing[e.faces[1] as usize])
 }
 
-/// det[c0.xyw; c1.xyw; c2.xyw] > 0: the triangle winds counter-clockwise on
-/// the screen (y up), in front or behind the eye alike; a mirroring
+/// Per triangle, det[c0.xyw; c1.xyw; c2.xyw] > 0: it winds counter-clockwise
+/// on the screen (y up), in front of or behind the eye alike; a mirroring
 /// transform turns the sense.
-fn front_facing(draw: &Draw, v: &DrawVertices, face: u32) -> bool {
-    let [c0, c1, c2] = draw.mesh.triangles[face as usize].map(|i| {
-        let c = v.clip[i as usize];
-        Vec3::new(c.x, c.y, c.w)
-    });
-    (c0.dot(c1.cross(c2)) > 0.0) != draw.flips_winding
+fn front_faces(draw: &Draw, v: &DrawVertices) -> Vec<bool> {
+    draw.mesh
+        .triangles
+        .par_iter()
+        .map(|t| {
+            let [c0, c1, c2] = t.map(|i| {
+                let c = v.clip[i as usize];
+                Vec3::new(c.x, c.y, c.w)
+            });
+            (c0.dot(c1.cross(c2)) > 0.0) != draw.flips_winding
+        })
+        .collect()
 }
 
 /// Edge `e` clipped to the view (near and far planes, the image widened by
