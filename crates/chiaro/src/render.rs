@@ -12,7 +12,7 @@ use crate::texture::{project_uvs, tangent_frames};
 use crate::pipeline::frame::{Draw, Frame, Layer, Target};
 use crate::pipeline::samples::SUPPORTED_SAMPLES;
 use crate::output::LineDrawing;
-use crate::pipeline::overlay::{DASH_GAP, DASH_ON, FAINT_MIX};
+use crate::pipeline::overlay::{dash_lengths, hidden_line_color};
 use crate::pipeline::resolve::{clamp_sample, encode};
 use crate::pipeline::{render_frame, render_frame_with_lines, FrameStats, RgbImage};
 use crate::scene::limits::{MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE_PX as MAX_IMAGE_EDGE};
@@ -124,11 +124,11 @@ impl Renderer {
             encode(&clamp_sample(c).to_array(), target.output, &mut out);
             out
         };
-        let unit = lines.width.max(1.0);
+        let color = bytes(hidden_line_color(lines, target.background));
         let hidden = match lines.hidden {
             HiddenEdges::None => None,
-            HiddenEdges::Dashed => Some((bytes(lines.color), Some((DASH_ON * unit, DASH_GAP * unit)))),
-            HiddenEdges::Faint => Some((bytes(lines.color.lerp(target.background, FAINT_MIX)), None)),
+            HiddenEdges::Dashed => Some((color, Some(dash_lengths(lines)))),
+            HiddenEdges::Faint => Some((color, None)),
         };
         let drawing = LineDrawing {
             width: target.width,

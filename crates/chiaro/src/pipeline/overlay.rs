@@ -9,7 +9,7 @@
 use super::edges::{ScreenEdges, Segment, HIDDEN, OUTSIDE, VISIBLE};
 use super::raster::{TileBuffers, TileRect, NO_TRIANGLE};
 use super::shade::ShadeInputs;
-use crate::scene::HiddenEdges;
+use crate::scene::{HiddenEdges, LineSettings};
 use glam::{Vec2, Vec3};
 use rayon::prelude::*;
 use std::sync::atomic::Ordering;
@@ -132,10 +132,26 @@ impl LineCoverage {
 }
 
 /// Dashes are this many line widths long, with gaps of `DASH_GAP`.
-pub const DASH_ON: f32 = 6.0;
-pub const DASH_GAP: f32 = 4.0;
+const DASH_ON: f32 = 6.0;
+const DASH_GAP: f32 = 4.0;
 /// A faint line's colour: this far from the edge colour towards the background.
-pub const FAINT_MIX: f32 = 0.75;
+const FAINT_MIX: f32 = 0.75;
+
+/// A dash and the gap after it along a hidden line, in pixels (lines under
+/// a pixel wide dash as if a pixel wide).
+pub fn dash_lengths(settings: &LineSettings) -> (f32, f32) {
+    let unit = settings.width.max(1.0);
+    (DASH_ON * unit, DASH_GAP * unit)
+}
+
+/// The colour of hidden lines: the edge colour when dashed, part of the way
+/// to `background` when faint.
+pub fn hidden_line_color(settings: &LineSettings, background: Vec3) -> Vec3 {
+    match settings.hidden {
+        HiddenEdges::Faint => settings.color.lerp(background, FAINT_MIX),
+        _ => settings.color,
+    }
+}
 
 /// Blends the lines into the tile's linear RGB (`rgb`, rect-sized rows):
 /// c ← c·(1 − α) + line·α, hidden lines first, α the coverage.
@@ -147,7 +163,7 @@ pub fn draw_lines(edges: &ScreenEdges, t: usize, rect: &TileRect, background: Ve
     let settings = &edges.settings;
     let dashes = settings.hidden == HiddenEdges::Dashed;
     let draw_hidden = settings.hidden != HiddenEdges::None;
-    let unit = settings.width.max(1.0);
+    let (dash, gap) = dash_lengths(settings);
     for &i in edges.bins.tile(t) {
         let s = &edges.segments[i as usize];
         cover_segment(s, settings.width, rect, |x, y, u, alpha| {
@@ -156,8 +172,8 @@ pub fn draw_lines(edges: &ScreenEdges, t: usize, rect: &TileRect, background: Ve
             match edges.visibility[(s.first_step + k) as usize].load(Ordering::Relaxed) {
                 VISIBLE => cov.visible[p] = cov.visible[p].max(alpha),
                 HIDDEN if draw_hidden => {
-                    let along = (s.dash_start + u * s.length()) / unit;
-                    if !dashes || along.rem_euclid(DASH_ON + DASH_GAP) < DASH_ON {
+                    let along = s.dash_start + u * s.length();
+                    if !dashes || along.rem_euclid(dash + gap) < dash {
                         cov.hidden[p] = cov.hidden[p].max(alpha);
                     }
                 }
@@ -166,7 +182,7 @@ pub fn draw_lines(edges: &ScreenEdges, t: usize, rect: &TileRect, background: Ve
         });
     }
     let color = settings.color;
-    let hidden_color = if dashes { color } else { color.lerp(background, FAINT_MIX) };
+    let hidden_color = hidden_line_color(settings, background);
     for p in 0..pixels {
         let (h, v) = (cov.hidden[p], cov.visible[p]);
         if h == 0.0 && v == 0.0 {

@@ -190,11 +190,6 @@ impl LineSettings {
         angle_deg: 30.0,
         hidden: HiddenEdges::None,
     };
-
-    /// Some edges are drawn (or the view is made of lines).
-    pub fn any(&self) -> bool {
-        !self.edges.is_empty() || self.style != LineStyle::Shaded
-    }
 }
 
 /// The terms of eq. 7 an image shows: Ia·Ka·C (ambient), Σ IL·Kd·C·max(0, n·l)
