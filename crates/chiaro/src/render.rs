@@ -5,6 +5,7 @@
 use crate::camera::{fitted, Bounds, Camera};
 use crate::geometry::edges::EdgeGraph;
 use crate::geometry::solid::is_closed_solid;
+use crate::geometry::topology::Topology;
 use crate::geometry::{build_shape, object_transform, TriMesh};
 use crate::lighting::LightSet;
 use crate::materials::{prepare_file_material, prepare_scene_material};
@@ -222,10 +223,10 @@ fn prepare_draw(scene: &Scene, index: usize, object: &Object, warnings: &mut Vec
     let world_from_object = object_transform(object.position, object.rotation_deg, object.scale);
     let mesh = section::cut_object(scene, index, mesh, &world_from_object, &mut prepared, warnings)?;
     let shading = object.shading.unwrap_or(r.shading);
-    let closed = is_closed_solid(&mesh);
     let materials = prepared.iter().map(|p| p.shade).collect();
     let mut draw = Draw::new(Arc::new(mesh), world_from_object, shading, materials);
-    draw.closed = closed;
+    let topology = Topology::new(&draw.mesh);
+    draw.closed = is_closed_solid(&draw.mesh, &topology);
     draw.view_opacity = prepared.iter().map(|p| p.view_opacity).collect();
     draw.layers = prepared.iter().map(|p| p.layer).collect();
     if prepared.iter().any(|p| p.maps.as_ref().is_some_and(|m| m.perturbs_normal())) {
@@ -236,7 +237,7 @@ fn prepare_draw(scene: &Scene, index: usize, object: &Object, warnings: &mut Vec
     draw.receives_shadows = object.receives_shadows;
     draw.edge_modes = object.edges.unwrap_or(r.lines.edges);
     if !draw.edge_modes.is_empty() {
-        draw.edges = Some(Arc::new(EdgeGraph::build(&draw.mesh, &draw.world_from_object)));
+        draw.edges = Some(Arc::new(EdgeGraph::build(&draw.mesh, &topology, &draw.world_from_object)));
     }
     Ok(draw)
 }

@@ -169,8 +169,9 @@ fn multisampling_smooths_edges() {
 /// change what is seen: from inside a closed box its walls are still drawn.
 #[test]
 fn closed_solids_are_detected_and_still_seen_from_inside() {
-    use chiaro::geometry::{build_shape, solid::is_closed_solid};
+    use chiaro::geometry::{build_shape, solid, topology::Topology, TriMesh};
     use chiaro::scene::{NormalMode, Shape};
+    let is_closed_solid = |m: &TriMesh| solid::is_closed_solid(m, &Topology::new(m));
     let build = |s: Shape| build_shape(&s, NormalMode::Average, None).expect("shape builds");
     assert!(is_closed_solid(&build(Shape::Sphere { radius: 1.0, segments: 24 })));
     assert!(is_closed_solid(&build(Shape::Box { size: glam::Vec3::ONE })));

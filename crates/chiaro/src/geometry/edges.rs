@@ -4,7 +4,7 @@
 //! silhouette edges are chosen from these (`pipeline::edges`).
 
 use super::mesh::TriMesh;
-use super::normals::weld_positions;
+use super::topology::{Side, Topology};
 use glam::{Affine3A, Vec3};
 use rayon::prelude::*;
 
@@ -43,9 +43,9 @@ pub struct EdgeGraph {
 }
 
 impl EdgeGraph {
-    /// The edges of `mesh`, its face angles measured once it is placed by `world_from_object`.
-    pub fn build(mesh: &TriMesh, world_from_object: &Affine3A) -> EdgeGraph {
-        let (welded, _) = weld_positions(&mesh.positions);
+    /// The edges of `mesh` (whose topology is `topology`), its face angles
+    /// measured once it is placed by `world_from_object`.
+    pub fn build(mesh: &TriMesh, topology: &Topology, world_from_object: &Affine3A) -> EdgeGraph {
         let normals: Vec<Vec3> = mesh
             .triangles
             .par_iter()
@@ -54,49 +54,35 @@ impl EdgeGraph {
                 (b - a).cross(c - a).normalize_or_zero()
             })
             .collect();
-        // Each triangle side as (welded min, welded max, triangle, a, b).
-        let mut sides: Vec<(u32, u32, u32, u32, u32)> = mesh
-            .triangles
-            .iter()
-            .enumerate()
-            .flat_map(|(f, t)| [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])].map(|(a, b)| (f as u32, a, b)))
-            .filter_map(|(f, a, b)| {
-                let (wa, wb) = (welded[a as usize], welded[b as usize]);
-                (wa != wb).then_some((wa.min(wb), wa.max(wb), f, a, b))
-            })
-            .collect();
-        sides.par_sort_unstable();
-        let edges = sides
-            .chunk_by(|x, y| (x.0, x.1) == (y.0, y.1))
-            .map(|run| edge_of(run, &welded, &normals))
-            .collect();
+        let edges = topology.edges().map(|run| edge_of(run, topology, &normals)).collect();
         EdgeGraph { edges }
     }
 }
 
-/// The edge shared by the triangle sides of `run` (all on one welded pair).
-fn edge_of(run: &[(u32, u32, u32, u32, u32)], welded: &[u32], normals: &[Vec3]) -> MeshEdge {
-    let (_, _, f0, a, b) = run[0];
+/// The edge shared by the triangle sides of `run` (all on one welded edge).
+fn edge_of(run: &[Side], topology: &Topology, normals: &[Vec3]) -> MeshEdge {
+    let first = run[0];
     let kind = match run.len() {
         1 => EdgeKind::Boundary,
         2 => EdgeKind::Interior,
         _ => EdgeKind::NonManifold,
     };
-    let f1 = run.get(1).map_or(NO_FACE, |s| s.2);
+    let f1 = run.get(1).map_or(NO_FACE, |s| s.face);
     let cos_angle = if f1 == NO_FACE {
         1.0
     } else {
-        let (n0, mut n1) = (normals[f0 as usize], normals[f1 as usize]);
+        let (n0, mut n1) = (normals[first.face as usize], normals[f1 as usize]);
         // Sides running the same way belong to faces wound oppositely: one is turned over.
-        if welded[run[1].3 as usize] == welded[a as usize] {
+        if topology.runs_up(&run[1]) == topology.runs_up(&first) {
             n1 = -n1;
         }
         if n0 == Vec3::ZERO || n1 == Vec3::ZERO { 1.0 } else { n0.dot(n1) }
     };
+    let welded = |v: u32| topology.welded[v as usize];
     MeshEdge {
-        ends: [a, b],
-        welded: [welded[a as usize], welded[b as usize]],
-        faces: [f0, f1],
+        ends: [first.a, first.b],
+        welded: [welded(first.a), welded(first.b)],
+        faces: [first.face, f1],
         kind,
         cos_angle,
     }

@@ -8,6 +8,7 @@ pub mod solid;
 pub mod normals;
 pub mod primitives;
 pub mod teapot;
+pub mod topology;
 
 pub use bezier::{read_patches, BezierPatch};
 pub use build::{build_shape, flips_winding, normal_matrix, object_transform};

@@ -5,33 +5,18 @@
 //! front faces, so the renderer may skip its back faces.
 
 use super::mesh::TriMesh;
-use super::normals::weld_positions;
+use super::topology::Topology;
 use rayon::prelude::*;
 
-/// True when `mesh` is a closed, consistently oriented, outward-facing surface.
-pub fn is_closed_solid(mesh: &TriMesh) -> bool {
-    if mesh.triangles.is_empty() {
+/// True when `mesh`, whose topology is `topology`, is a closed, consistently
+/// oriented, outward-facing surface: a closed, oriented surface has every
+/// welded edge run exactly twice, once each way.
+pub fn is_closed_solid(mesh: &TriMesh, topology: &Topology) -> bool {
+    if mesh.triangles.is_empty() || topology.has_degenerate_side {
         return false;
     }
-    let (welded, _) = weld_positions(&mesh.positions);
-    // Each directed edge a → b as (min, max, a < b); a closed, oriented
-    // surface has every undirected edge exactly twice, once each way.
-    let mut edges: Vec<(u32, u32, bool)> = mesh
-        .triangles
-        .iter()
-        .flat_map(|t| {
-            let w = t.map(|i| welded[i as usize]);
-            [(w[0], w[1]), (w[1], w[2]), (w[2], w[0])]
-        })
-        .map(|(a, b)| (a.min(b), a.max(b), a < b))
-        .collect();
-    edges.par_sort_unstable();
-    let paired = edges.chunks(2).all(|pair| {
-        pair.len() == 2 && pair[0].0 != pair[0].1 && (pair[0].0, pair[0].1) == (pair[1].0, pair[1].1) && pair[0].2 != pair[1].2
-    });
-    // The chunks must also not split a run of three or more equal edges.
-    let no_triples = edges.windows(3).all(|w| (w[0].0, w[0].1) != (w[2].0, w[2].1));
-    paired && no_triples && signed_volume(mesh) > 0.0
+    let paired = topology.edges().all(|run| run.len() == 2 && topology.runs_up(&run[0]) != topology.runs_up(&run[1]));
+    paired && signed_volume(mesh) > 0.0
 }
 
 /// V = Σ p0 · (p1 × p2) / 6 over the triangles (divergence theorem).
