@@ -3,6 +3,7 @@
 
 pub mod camera;
 pub mod error;
+mod files;
 pub mod geometry;
 pub mod import;
 pub mod lanes;

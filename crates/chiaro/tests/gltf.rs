@@ -571,7 +571,7 @@ fn broken_files_fail_with_one_line_naming_the_file() {
         "BoxTextured.gltf",
         std::fs::read(model("BoxTextured/glTF/BoxTextured.gltf")).unwrap(),
     );
-    assert_mentions(&load_err(&lonely), &["BoxTextured0.bin not found"]);
+    assert_mentions(&load_err(&lonely), &["BoxTextured0.bin: file not found"]);
 }
 
 /// A small deterministic random generator (no dependency needed).

@@ -6,6 +6,7 @@ pub mod edges;
 pub mod mesh;
 pub mod solid;
 pub mod normals;
+pub mod polygon;
 pub mod primitives;
 pub mod teapot;
 pub mod topology;

@@ -22,6 +22,7 @@ mod stl;
 
 pub use info::{mesh_info, weld_positions, Defects, MeshInfo, WELD_TOLERANCE};
 
+use crate::files::{read_limited, Limit};
 use crate::geometry::TriMesh;
 use crate::{Error, Result};
 use glam::Vec3;
@@ -50,7 +51,6 @@ pub fn load_mesh(path: &Path) -> Result<TriMesh> {
 /// Reads the model at `path` and also returns what was tolerated on the way.
 pub fn load_mesh_with_warnings(path: &Path) -> Result<(TriMesh, Vec<Warning>)> {
     let format = Format::from_path(path)?;
-    check_file(path)?;
     let mut warnings = Vec::new();
     let mesh = match format {
         Format::Obj => obj::read_obj(path, &mut warnings)?,
@@ -92,37 +92,12 @@ impl Format {
     }
 }
 
-/// Checks, before parsing, that `path` is a non-empty regular file within the
-/// size limit; returns its size in bytes.
-pub(crate) fn check_file(path: &Path) -> Result<u64> {
-    let meta = std::fs::metadata(path).map_err(|e| match e.kind() {
-        std::io::ErrorKind::NotFound => Error::file(path, "file not found"),
-        _ => Error::file(path, format!("cannot read file: {e}")),
-    })?;
-    if meta.is_dir() {
-        return Err(Error::file(path, "is a directory, not a model file"));
-    }
-    if !meta.is_file() {
-        return Err(Error::file(path, "is not a regular file"));
-    }
-    let len = meta.len();
-    if len == 0 {
-        return Err(Error::file(path, "file is empty"));
-    }
-    if len > MAX_FILE_BYTES {
-        return Err(Error::file(
-            path,
-            format!(
-                "file is {len} bytes, over the limit of {MAX_FILE_BYTES} bytes (MAX_FILE_BYTES)"
-            ),
-        ));
-    }
-    Ok(len)
-}
+/// The limit of a model file's size, as `files` takes it.
+pub(crate) const MODEL_FILE_LIMIT: Limit = Limit { bytes: MAX_FILE_BYTES, name: "MAX_FILE_BYTES" };
 
-/// Reads the whole file at `path` (already checked by `check_file`).
+/// Reads the whole model file at `path`, within `MAX_FILE_BYTES`.
 pub(crate) fn read_bytes(path: &Path) -> Result<Vec<u8>> {
-    std::fs::read(path).map_err(|e| Error::file(path, format!("cannot read file: {e}")))
+    read_limited(path, MODEL_FILE_LIMIT).map_err(|why| Error::file(path, why))
 }
 
 /// The error for a model with more than `MAX_TRIANGLES` triangles.

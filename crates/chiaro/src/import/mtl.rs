@@ -89,17 +89,8 @@ fn portable(name: &str) -> String {
 
 /// The text of a library, or why it cannot be read.
 fn read_text(path: &Path) -> Result<String, String> {
-    let meta = std::fs::metadata(path).map_err(|e| match e.kind() {
-        std::io::ErrorKind::NotFound => "file not found".to_string(),
-        _ => e.to_string(),
-    })?;
-    if !meta.is_file() {
-        return Err("not a regular file".into());
-    }
-    if meta.len() > MAX_MTL_BYTES {
-        return Err(format!("{} bytes, over the limit of {MAX_MTL_BYTES} bytes", meta.len()));
-    }
-    let bytes = std::fs::read(path).map_err(|e| e.to_string())?;
+    let limit = crate::files::Limit { bytes: MAX_MTL_BYTES, name: "MAX_MTL_BYTES" };
+    let bytes = crate::files::read_limited(path, limit)?;
     Ok(String::from_utf8_lossy(&bytes).into_owned())
 }
 

@@ -2,7 +2,7 @@
 //!
 //! Consumes an .obj text file (and, through `mtl`, the material libraries it
 //! names); produces a `TriMesh` with one vertex per distinct (v, vt, vn)
-//! corner, polygons fan-triangulated, and one material id per triangle.
+//! corner, polygons triangulated (fanned when convex, cut into ears when not), and one material id per triangle.
 //!
 //! - Indices may be positive (1-based) or negative (relative to the vertices
 //!   read so far); a corner may omit vt or vn (`v`, `v/vt`, `v//vn`).
@@ -22,6 +22,7 @@
 use super::mtl::{load_libraries, MtlLib};
 use super::Warning;
 use super::{read_bytes, too_many_triangles, too_many_vertices, MAX_TRIANGLES, MAX_VERTICES};
+use crate::geometry::polygon::triangulate_polygon;
 use crate::geometry::{FileMaterial, TriMesh};
 use crate::{Error, Result};
 use glam::{Vec2, Vec3};
@@ -282,7 +283,8 @@ fn check_ranges(path: &Path, data: &ObjData) -> Result<()> {
     Ok(())
 }
 
-/// Builds the indexed mesh: one vertex per distinct corner, fan triangles.
+/// Builds the indexed mesh: one vertex per distinct corner, polygons
+/// triangulated (`geometry::polygon`).
 fn build_mesh(
     path: &Path,
     data: &ObjData,
@@ -313,15 +315,18 @@ fn build_mesh(
     };
     let (materials, material_of_slot) = resolve_materials(path, data, library, warnings);
     mesh.triangles.reserve(data.triangles);
+    let (mut ids, mut corners) = (Vec::new(), Vec::new());
     for (f, face) in data.faces.iter().enumerate() {
         let end = data.faces.get(f + 1).map_or(data.corners.len(), |next| next.start);
-        let ids: Vec<u32> =
-            data.corners[face.start..end].iter().map(|&c| vertex(c, &mut mesh)).collect();
-        for i in 1..ids.len() - 1 {
-            mesh.triangles.push([ids[0], ids[i], ids[i + 1]]);
-            if !materials.is_empty() {
-                mesh.triangle_materials.push(material_of_slot(face.usemtl));
-            }
+        ids.clear();
+        ids.extend(data.corners[face.start..end].iter().map(|&c| vertex(c, &mut mesh)));
+        corners.clear();
+        corners.extend(ids.iter().map(|&i| mesh.positions[i as usize]));
+        let before = mesh.triangles.len();
+        triangulate_polygon(&corners, &ids, &mut mesh.triangles);
+        if !materials.is_empty() {
+            let m = material_of_slot(face.usemtl);
+            mesh.triangle_materials.extend(std::iter::repeat_n(m, mesh.triangles.len() - before));
         }
     }
     mesh.materials = materials;

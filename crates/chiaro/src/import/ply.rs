@@ -5,13 +5,14 @@
 //! (x, y, z as any numeric type; optional nx, ny, nz; optional UVs named
 //! u/v, s/t, texture_u/texture_v or texture_s/texture_t) and its `face`
 //! element (`vertex_indices` or `vertex_index`, a list of any integer type),
-//! polygons fan-triangulated. Other elements and properties are ignored.
+//! polygons triangulated (fanned when convex, cut into ears when not). Other elements and properties are ignored.
 //!
 //! Before any payload is read the header is checked against the limits and
 //! against the file size, so a header that declares billions of elements
 //! fails at once instead of looping or allocating.
 
 use super::{too_many_triangles, too_many_vertices, Warning, MAX_TRIANGLES, MAX_VERTICES};
+use crate::geometry::polygon::triangulate_polygon;
 use crate::geometry::TriMesh;
 use crate::{Error, Result};
 use glam::{Vec2, Vec3};
@@ -31,9 +32,8 @@ const UV_NAMES: [(&str, &str); 4] =
 
 /// Reads the PLY file at `path`.
 pub(super) fn read_ply(path: &Path, warnings: &mut Vec<Warning>) -> Result<TriMesh> {
-    let file = std::fs::File::open(path)
-        .map_err(|e| Error::file(path, format!("cannot read file: {e}")))?;
-    let file_len = file.metadata().map(|m| m.len()).unwrap_or(u64::MAX);
+    let (file, file_len) =
+        crate::files::open_regular(path, super::MODEL_FILE_LIMIT).map_err(|why| Error::file(path, why))?;
     let mut reader = Reader::new(BufReader::new(file));
     check_magic(path, &mut reader)?;
     let header = Parser::<Skip>::new().read_header(&mut reader).map_err(|e| ply_error(path, e))?;
@@ -127,7 +127,8 @@ fn read_vertices(
     })
 }
 
-/// Appends the face element's polygons, fan-triangulated, to `mesh`.
+/// Appends the face element's polygons, triangulated (`geometry::polygon`),
+/// to `mesh` (whose vertices are read already).
 fn read_faces(
     input: &Input,
     reader: &mut BufReader<std::fs::File>,
@@ -135,12 +136,13 @@ fn read_faces(
     mesh: &mut TriMesh,
 ) -> Result<()> {
     let path = input.path;
+    let mut corners = Vec::new();
     for_each_entry(input, reader, |f, face: PlyFace| {
         let ids = face_indices(&face, layout.vertex_count)
             .map_err(|why| Error::file(path, format!("face {f} (counting from 0): {why}")))?;
-        for i in 1..ids.len() - 1 {
-            mesh.triangles.push([ids[0], ids[i], ids[i + 1]]);
-        }
+        corners.clear();
+        corners.extend(ids.iter().map(|&i| mesh.positions.get(i as usize).copied().unwrap_or_default()));
+        triangulate_polygon(&corners, &ids, &mut mesh.triangles);
         if mesh.triangles.len() > MAX_TRIANGLES {
             return Err(too_many_triangles(path, format!("more than {MAX_TRIANGLES}")));
         }

@@ -45,3 +45,7 @@ pub const MAX_LIGHT_ANGLE_DEG: f32 = 45.0;
 pub const MAX_SECTIONS: usize = 64;
 /// Anisotropic filtering probes.
 pub use crate::texture::MAX_ANISOTROPY;
+
+/// The largest scene file read, in bytes (16 MiB): far more than a written
+/// scene needs, and loading one takes a bounded amount of memory.
+pub const MAX_SCENE_FILE_BYTES: u64 = 16 << 20;

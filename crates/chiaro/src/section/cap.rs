@@ -15,6 +15,7 @@ use super::clip::{crossing, kept};
 use super::Plane;
 use crate::geometry::normals::position_key;
 use crate::geometry::TriMesh;
+use crate::geometry::polygon::plane_axes;
 use glam::{DVec2, DVec3, Vec3};
 use rustc_hash::{FxHashMap, FxHashSet};
 
@@ -142,15 +143,6 @@ pub fn triangulate(loops: &[Vec<Vec3>], normal: DVec3) -> Vec<[u32; 3]> {
         restore_dropped(&mut triangles, first, group_loops);
     }
     triangles
-}
-
-/// Unit axes u, v of the plane with u × v = normal: u is the axis (x, y, z,
-/// the first on a tie) least aligned with the normal, projected into the plane.
-pub fn plane_axes(normal: DVec3) -> (DVec3, DVec3) {
-    let a = normal.abs();
-    let axis = if a.x <= a.y && a.x <= a.z { DVec3::X } else if a.y <= a.z { DVec3::Y } else { DVec3::Z };
-    let u = (axis - normal * axis.dot(normal)).normalize();
-    (u, normal.cross(u))
 }
 
 // A = ½ Σ (b − a) × (c − a) over the triangles (2A returned): A < 0 means

@@ -6,7 +6,7 @@
 //! of it, filtered and mipmapped like any texture (so anti-aliased) — laid on
 //! by UVs from the plane's coordinates (`hatch_uv`).
 
-use super::cap::plane_axes;
+use crate::geometry::polygon::plane_axes;
 use crate::geometry::FileMaterial;
 use crate::materials::{prepare_file_material, prepare_scene_material, Prepared};
 use crate::pipeline::surface::{AlphaUse, SurfaceMaps};

@@ -5,10 +5,17 @@
 use super::mip::{quantize, Level};
 use super::{ColorSpace, Texture, MAX_TEXTURE_SIDE, MAX_TEXTURE_TEXELS};
 use crate::error::{Error, Result};
+use crate::files::{read_limited, Limit};
 use crate::geometry::mesh::TextureSource;
+use crate::import::one_line;
 use image::{DynamicImage, ImageReader};
-use std::io::{BufRead, BufReader, Cursor, Seek, SeekFrom};
+use std::io::Cursor;
 use std::path::Path;
+
+/// The largest texture file read, in bytes (256 MiB: far more than the
+/// largest image within the texel limits takes compressed).
+pub const MAX_TEXTURE_FILE_BYTES: u64 = 256 << 20;
+const TEXTURE_FILE_LIMIT: Limit = Limit { bytes: MAX_TEXTURE_FILE_BYTES, name: "MAX_TEXTURE_FILE_BYTES" };
 
 impl Texture {
     /// Reads a PNG or JPEG image; `space` says how its colour channels are
@@ -17,14 +24,11 @@ impl Texture {
     /// corrupt, empty or over the size limits.
     pub fn load(source: &TextureSource, space: ColorSpace) -> Result<Texture> {
         let base = match source {
-            TextureSource::File(path) => decode(
-                path,
-                || std::fs::File::open(path).map(BufReader::new),
-                space,
-            )?,
-            TextureSource::Embedded { name, bytes } => {
-                decode(Path::new(name), || Ok(Cursor::new(&bytes[..])), space)?
+            TextureSource::File(path) => {
+                let bytes = read_limited(path, TEXTURE_FILE_LIMIT).map_err(|why| Error::file(path, why))?;
+                decode(path, &bytes, space)?
             }
+            TextureSource::Embedded { name, bytes } => decode(Path::new(name), bytes, space)?,
         };
         Ok(Texture::new(base, 1.0, false))
     }
@@ -51,27 +55,14 @@ impl Texture {
     }
 }
 
-/// Decodes the image `open` reads, after checking the size its header gives.
-fn decode<R: BufRead + Seek>(
-    path: &Path,
-    open: impl Fn() -> std::io::Result<R>,
-    space: ColorSpace,
-) -> Result<Level> {
+/// Decodes the encoded image `bytes`, after checking the size its header gives.
+fn decode(path: &Path, bytes: &[u8], space: ColorSpace) -> Result<Level> {
+    if bytes.is_empty() {
+        return Err(Error::file(path, "the texture file is empty"));
+    }
     let cannot = |e: std::io::Error| Error::file(path, format!("cannot read the texture: {e}"));
-    let reader = || -> Result<ImageReader<R>> {
-        let mut file = open().map_err(cannot)?;
-        if file.seek(SeekFrom::End(0)).map_err(cannot)? == 0 {
-            return Err(Error::file(path, "the texture file is empty"));
-        }
-        file.rewind().map_err(cannot)?;
-        ImageReader::new(file).with_guessed_format().map_err(cannot)
-    };
-    let bad = |e: image::ImageError| {
-        Error::file(
-            path,
-            one_line(format!("not a readable PNG or JPEG texture: {e}")),
-        )
-    };
+    let reader = || ImageReader::new(Cursor::new(bytes)).with_guessed_format().map_err(cannot);
+    let bad = |e: image::ImageError| Error::file(path, one_line(&format!("not a readable PNG or JPEG texture: {e}")));
     let (width, height) = reader()?.into_dimensions().map_err(bad)?;
     check_size(width, height).map_err(|why| Error::file(path, why))?;
     let mut full = reader()?;
@@ -97,11 +88,6 @@ fn check_size(width: u32, height: u32) -> std::result::Result<(), String> {
         ));
     }
     Ok(())
-}
-
-/// Decoder messages can hold line breaks; errors are one line.
-fn one_line(why: String) -> String {
-    why.split_whitespace().collect::<Vec<_>>().join(" ")
 }
 
 /// Level-0 texels of a decoded image (palette images arrive as RGB or RGBA).

@@ -7,7 +7,9 @@ use crate::import::MAX_FILE_BYTES;
 use ::gltf::json;
 use base64::engine::{general_purpose::GeneralPurposeConfig, DecodePaddingMode, GeneralPurpose};
 use base64::Engine;
+use crate::files::{inside_folder, open_regular, Limit};
 use std::borrow::Cow;
+use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -62,8 +64,9 @@ pub(super) fn split_glb(bytes: &[u8]) -> Result<(&[u8], Option<&[u8]>), String> 
 }
 
 /// The bytes of every buffer, each at least its `byteLength`: the GLB BIN
-/// chunk for a buffer without uri, else its data URI or file. All buffers
-/// together are at most `MAX_FILE_BYTES`.
+/// chunk for a buffer without uri, else its data URI or the first
+/// `byteLength` bytes of its file. All buffers together are at most
+/// `MAX_FILE_BYTES`.
 pub(super) fn load_buffers<'a>(
     path: &Path,
     root: &json::Root,
@@ -72,16 +75,17 @@ pub(super) fn load_buffers<'a>(
     let mut total: u64 = 0;
     let mut out = Vec::with_capacity(root.buffers.len());
     for (i, buffer) in root.buffers.iter().enumerate() {
+        let wanted = buffer.byte_length.0;
+        if wanted > MAX_FILE_BYTES.saturating_sub(total) {
+            return Err(format!("buffer {i}'s byteLength {wanted} takes the buffers over {MAX_FILE_BYTES} bytes (MAX_FILE_BYTES)"));
+        }
         let bytes: Cow<[u8]> = match (&buffer.uri, bin) {
-            (Some(uri), _) => {
-                Cow::Owned(uri_bytes(path, uri, MAX_FILE_BYTES.saturating_sub(total))?)
-            }
+            (Some(uri), _) => Cow::Owned(uri_bytes(path, uri, wanted)?),
             (None, Some(bin)) => Cow::Borrowed(bin),
             (None, None) => {
                 return Err(format!("buffer {i} has no uri and there is no GLB BIN chunk"))
             }
         };
-        let wanted = buffer.byte_length.0;
         if (bytes.len() as u64) < wanted {
             return Err(format!(
                 "buffer {i} has {} bytes, fewer than its byteLength {wanted}",
@@ -94,23 +98,18 @@ pub(super) fn load_buffers<'a>(
     Ok(out)
 }
 
-/// The bytes a buffer URI names: a data URI, or a file of at most `budget` bytes.
-fn uri_bytes(path: &Path, uri: &str, budget: u64) -> Result<Vec<u8>, String> {
+/// The bytes a buffer URI names: a data URI, or the first `wanted` bytes of
+/// a regular file inside the model's folder (fewer if the file is shorter).
+fn uri_bytes(path: &Path, uri: &str, wanted: u64) -> Result<Vec<u8>, String> {
     if let Some(data) = data_uri(uri) {
         return data;
     }
     let file = uri_path(path, uri)?;
-    let meta = std::fs::metadata(&file).map_err(|e| match e.kind() {
-        std::io::ErrorKind::NotFound => format!("buffer file {} not found", file.display()),
-        _ => format!("buffer file {}: {e}", file.display()),
-    })?;
-    if meta.len() > budget {
-        let file = file.display();
-        return Err(format!(
-            "buffer file {file} takes the buffers over {MAX_FILE_BYTES} bytes (MAX_FILE_BYTES)"
-        ));
-    }
-    std::fs::read(&file).map_err(|e| format!("buffer file {}: {e}", file.display()))
+    let limit = Limit { bytes: MAX_FILE_BYTES, name: "MAX_FILE_BYTES" };
+    let (handle, len) = open_regular(&file, limit).map_err(|why| format!("buffer file {}: {why}", file.display()))?;
+    let mut bytes = Vec::with_capacity(len.min(wanted) as usize);
+    handle.take(wanted).read_to_end(&mut bytes).map_err(|e| format!("buffer file {}: {e}", file.display()))?;
+    Ok(bytes)
 }
 
 /// The bytes of a `data:[<media type>][;base64],<data>` URI; None for other URIs.
@@ -126,7 +125,8 @@ fn data_uri(uri: &str) -> Option<Result<Vec<u8>, String>> {
     })
 }
 
-/// The file a relative URI names, percent-decoded, next to the .gltf file.
+/// The file a relative URI names, percent-decoded, inside the folder of the
+/// .gltf file (`files::inside_folder`: no absolute paths, no `..`).
 fn uri_path(path: &Path, uri: &str) -> Result<PathBuf, String> {
     if uri.contains("://") {
         return Err(format!(
@@ -135,7 +135,7 @@ fn uri_path(path: &Path, uri: &str) -> Result<PathBuf, String> {
         ));
     }
     let name = percent_encoding::percent_decode_str(uri).decode_utf8_lossy();
-    Ok(path.parent().unwrap_or(Path::new("")).join(name.as_ref()))
+    inside_folder(path.parent().unwrap_or(Path::new("")), &name).map_err(|why| format!("URI {why}"))
 }
 
 /// The bytes of buffer view `index`, checked against its buffer.

@@ -1,0 +1,101 @@
+//! Reading files: every file chiaro reads — scenes, models and their MTL
+//! files, patch files, textures, glTF buffers — is opened here. Only regular
+//! files are read (a FIFO, a device such as /dev/zero or a folder is refused
+//! before it is opened), and never more than a limit of bytes, whatever the
+//! file's size turns out to be while it is read; every failure is one line.
+
+use std::fs::File;
+use std::io::Read;
+use std::path::{Path, PathBuf};
+
+/// Why a file cannot be read: one line, without the path (the caller names it).
+pub type Why = String;
+
+/// The most bytes a kind of file may have, and the constant that sets it
+/// (named in the message when a file is larger).
+#[derive(Clone, Copy, Debug)]
+pub struct Limit {
+    pub bytes: u64,
+    pub name: &'static str,
+}
+
+/// Opens `path` for reading after checking that it is a non-empty regular
+/// file within `limit`; returns the file and its size.
+pub fn open_regular(path: &Path, limit: Limit) -> Result<(File, u64), Why> {
+    // Checked before opening: opening a FIFO would wait for a writer.
+    let meta = std::fs::metadata(path).map_err(|e| match e.kind() {
+        std::io::ErrorKind::NotFound => "file not found".to_string(),
+        _ => format!("cannot read file: {e}"),
+    })?;
+    if meta.is_dir() {
+        return Err("is a directory, not a file".into());
+    }
+    if !meta.is_file() {
+        return Err("is not a regular file".into());
+    }
+    let file = File::open(path).map_err(|e| format!("cannot read file: {e}"))?;
+    let len = file.metadata().map_err(|e| format!("cannot read file: {e}"))?.len();
+    if len == 0 {
+        return Err("file is empty".into());
+    }
+    if len > limit.bytes {
+        return Err(format!("file is {len} bytes, over the limit of {} bytes ({})", limit.bytes, limit.name));
+    }
+    Ok((file, len))
+}
+
+/// The bytes of the regular file at `path`, within `limit` (a file that
+/// grows past the limit while it is read is refused too).
+pub fn read_limited(path: &Path, limit: Limit) -> Result<Vec<u8>, Why> {
+    let (file, len) = open_regular(path, limit)?;
+    let mut bytes = Vec::with_capacity(len as usize);
+    file.take(limit.bytes.saturating_add(1)).read_to_end(&mut bytes).map_err(|e| format!("cannot read file: {e}"))?;
+    if bytes.len() as u64 > limit.bytes {
+        return Err(format!("file grew past the limit of {} bytes ({}) while it was read", limit.bytes, limit.name));
+    }
+    Ok(bytes)
+}
+
+/// `name` (a relative path a model file gives, already decoded) resolved
+/// against `folder`, refused unless it stays inside `folder`: a model may
+/// name files beside it or below it, not elsewhere on the machine.
+pub fn inside_folder(folder: &Path, name: &str) -> Result<PathBuf, Why> {
+    let relative = Path::new(name);
+    let escapes = relative.is_absolute()
+        || relative.components().any(|c| matches!(c, std::path::Component::ParentDir | std::path::Component::Prefix(_)));
+    if escapes {
+        return Err(format!("{:?} is not a relative path inside the model's folder; only such files are read", crate::import::one_line(name)));
+    }
+    Ok(folder.join(relative))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const TEN: Limit = Limit { bytes: 10, name: "TEN" };
+    const NINE: Limit = Limit { bytes: 9, name: "NINE" };
+
+    #[test]
+    fn special_files_folders_and_oversized_files_are_refused() {
+        assert_eq!(read_limited(Path::new("/dev/zero"), TEN).unwrap_err(), "is not a regular file");
+        let dir = tempfile::tempdir().unwrap();
+        assert!(read_limited(dir.path(), TEN).unwrap_err().contains("directory"));
+        let file = dir.path().join("f.txt");
+        std::fs::write(&file, b"0123456789").unwrap();
+        assert_eq!(read_limited(&file, TEN).unwrap(), b"0123456789");
+        assert_eq!(read_limited(&file, NINE).unwrap_err(), "file is 10 bytes, over the limit of 9 bytes (NINE)");
+        std::fs::write(&file, b"").unwrap();
+        assert_eq!(read_limited(&file, NINE).unwrap_err(), "file is empty");
+        assert_eq!(read_limited(&dir.path().join("none"), NINE).unwrap_err(), "file not found");
+    }
+
+    #[test]
+    fn only_relative_names_inside_the_folder_are_resolved() {
+        let folder = Path::new("models");
+        assert_eq!(inside_folder(folder, "a/b.bin").unwrap(), Path::new("models/a/b.bin"));
+        for bad in ["/etc/passwd", "../secret.bin", "a/../../b.bin"] {
+            assert!(inside_folder(folder, bad).is_err(), "{bad} must be refused");
+        }
+    }
+}

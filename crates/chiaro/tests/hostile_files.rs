@@ -1,0 +1,160 @@
+//! Files that try to make chiaro read forever or outside a model's folder are
+//! refused with one line, before anything is read: special files (devices,
+//! FIFOs) named as scenes, patch files, models, glTF buffers or textures;
+//! glTF URIs that climb out of the model's folder; buffers longer than their
+//! byteLength. And polygon faces cover exactly their own area, concave or not.
+
+use chiaro::geometry::TriMesh;
+use chiaro::import::load_mesh;
+use chiaro::scene::load_scene;
+use std::path::{Path, PathBuf};
+
+fn scratch() -> tempfile::TempDir {
+    tempfile::tempdir().expect("a scratch folder")
+}
+
+fn write(dir: &Path, name: &str, bytes: impl AsRef<[u8]>) -> PathBuf {
+    let path = dir.join(name);
+    std::fs::write(&path, bytes).expect("scratch file written");
+    path
+}
+
+/// A named pipe at `path`: opening it for reading would wait for a writer.
+fn fifo(path: &Path) {
+    let status = std::process::Command::new("mkfifo").arg(path).status().expect("mkfifo runs");
+    assert!(status.success(), "mkfifo {}", path.display());
+}
+
+fn one_line_error<T>(result: chiaro::Result<T>, parts: &[&str]) -> String {
+    let msg = match result {
+        Ok(_) => panic!("should fail, mentioning {parts:?}"),
+        Err(e) => e.to_string(),
+    };
+    assert!(!msg.contains('\n'), "{msg:?} is more than one line");
+    for part in parts {
+        assert!(msg.contains(part), "{msg:?} should mention {part:?}");
+    }
+    msg
+}
+
+#[test]
+fn special_files_are_refused_as_scenes_patches_and_models() {
+    let dir = scratch();
+    one_line_error(load_scene(Path::new("/dev/zero.toml"), &[]), &["not found"]);
+    let scene_fifo = dir.path().join("pipe.toml");
+    fifo(&scene_fifo);
+    one_line_error(load_scene(&scene_fifo, &[]), &["pipe.toml", "not a regular file"]);
+    let model_fifo = dir.path().join("pipe.stl");
+    fifo(&model_fifo);
+    one_line_error(load_mesh(&model_fifo), &["pipe.stl", "not a regular file"]);
+    let patch_fifo = dir.path().join("pipe.bpt");
+    fifo(&patch_fifo);
+    let scene = write(dir.path(), "patches.toml", "[[objects]]\nshape = \"bezier\"\nfile = \"pipe.bpt\"\n");
+    let loaded = load_scene(&scene, &[]).expect("the scene itself is fine");
+    one_line_error(chiaro::render::Renderer::new(&loaded), &["pipe.bpt", "not a regular file"]);
+    let texture_fifo = dir.path().join("pipe.png");
+    fifo(&texture_fifo);
+    let scene = write(
+        dir.path(),
+        "texture.toml",
+        "[materials.m]\ntexture = \"pipe.png\"\n[[objects]]\nshape = \"sphere\"\nmaterial = \"m\"\n",
+    );
+    let loaded = load_scene(&scene, &[]).expect("the scene itself is fine");
+    one_line_error(chiaro::render::Renderer::new(&loaded), &["pipe.png", "not a regular file"]);
+}
+
+#[test]
+fn a_scene_file_over_its_size_limit_is_refused_before_it_is_read() {
+    let dir = scratch();
+    let big = dir.path().join("big.toml");
+    let file = std::fs::File::create(&big).unwrap();
+    file.set_len(chiaro::scene::limits::MAX_SCENE_FILE_BYTES + 1).unwrap();
+    one_line_error(load_scene(&big, &[]), &["big.toml", "over the limit", "MAX_SCENE_FILE_BYTES"]);
+}
+
+/// A glTF document with one triangle whose only buffer has `uri`, of
+/// `length` bytes: 3 positions (36 bytes) and 3 u16 indices (6, padded to 8).
+fn gltf_with_buffer(uri: &str, length: usize) -> String {
+    format!(
+        r#"{{"asset": {{"version": "2.0"}},
+  "buffers": [{{"uri": "{uri}", "byteLength": {length}}}],
+  "bufferViews": [{{"buffer": 0, "byteOffset": 0, "byteLength": 36}}, {{"buffer": 0, "byteOffset": 36, "byteLength": 6}}],
+  "accessors": [
+    {{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]}},
+    {{"bufferView": 1, "componentType": 5123, "count": 3, "type": "SCALAR"}}],
+  "meshes": [{{"primitives": [{{"attributes": {{"POSITION": 0}}, "indices": 1}}]}}],
+  "nodes": [{{"mesh": 0}}], "scenes": [{{"nodes": [0]}}], "scene": 0}}"#
+    )
+}
+
+/// The bytes of that buffer: the triangle (0,0,0), (1,0,0), (0,1,0).
+fn triangle_buffer() -> Vec<u8> {
+    let mut bytes: Vec<u8> = [0.0f32, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0].iter().flat_map(|f| f.to_le_bytes()).collect();
+    bytes.extend([0u16, 1, 2, 0].iter().flat_map(|i| i.to_le_bytes()));
+    bytes
+}
+
+#[test]
+fn gltf_buffers_are_read_only_from_regular_files_inside_the_models_folder() {
+    let dir = scratch();
+    let sub = dir.path().join("model");
+    std::fs::create_dir(&sub).unwrap();
+    write(dir.path(), "outside.bin", triangle_buffer());
+    write(&sub, "tri.bin", triangle_buffer());
+    let ok = write(&sub, "ok.gltf", gltf_with_buffer("tri.bin", 44));
+    let mesh: TriMesh = load_mesh(&ok).expect("a buffer beside the model loads");
+    assert_eq!(mesh.triangles.len(), 1);
+    for (name, uri, why) in [
+        ("zero.gltf", "/dev/zero", "not a relative path inside the model's folder"),
+        ("up.gltf", "../outside.bin", "not a relative path inside the model's folder"),
+        ("up2.gltf", "a/%2E%2E/%2E%2E/outside.bin", "not a relative path inside the model's folder"),
+    ] {
+        let path = write(&sub, name, gltf_with_buffer(uri, 44));
+        one_line_error(load_mesh(&path), &[name, why]);
+    }
+    fifo(&sub.join("pipe.bin"));
+    let path = write(&sub, "pipe.gltf", gltf_with_buffer("pipe.bin", 44));
+    one_line_error(load_mesh(&path), &["pipe.bin", "not a regular file"]);
+}
+
+#[test]
+fn a_gltf_buffer_file_is_read_only_up_to_its_byte_length() {
+    let dir = scratch();
+    let mut long = triangle_buffer();
+    long.resize(1 << 20, 0xAB);
+    write(dir.path(), "long.bin", long);
+    let path = write(dir.path(), "long.gltf", gltf_with_buffer("long.bin", 44));
+    let mesh = load_mesh(&path).expect("a longer buffer file is fine");
+    assert_eq!(mesh.positions.len(), 3);
+    let path = write(dir.path(), "short.gltf", gltf_with_buffer("long.bin", 4 << 20));
+    one_line_error(load_mesh(&path), &["fewer than its byteLength"]);
+}
+
+/// Σ signed areas (seen from +z) of the triangles, and the smallest one.
+fn areas(mesh: &TriMesh) -> (f64, f64) {
+    let each: Vec<f64> = mesh
+        .triangles
+        .iter()
+        .map(|t| {
+            let [a, b, c] = t.map(|i| mesh.positions[i as usize].as_dvec3());
+            (b - a).cross(c - a).z / 2.0
+        })
+        .collect();
+    (each.iter().sum(), each.iter().copied().fold(f64::INFINITY, f64::min))
+}
+
+#[test]
+fn concave_polygon_faces_of_obj_and_ply_cover_exactly_their_area() {
+    let dir = scratch();
+    // An arrowhead of area 2, listed from a tip: a fan from there covers 4.
+    let obj = "v 1 -1 0\nv 0 2 0\nv -1 -1 0\nv 0 0 0\nf 1 2 3 4\n";
+    let ply = "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n\
+               element face 1\nproperty list uchar int vertex_indices\nend_header\n\
+               1 -1 0\n0 2 0\n-1 -1 0\n0 0 0\n4 0 1 2 3\n";
+    for path in [write(dir.path(), "arrow.obj", obj), write(dir.path(), "arrow.ply", ply)] {
+        let mesh = load_mesh(&path).expect("the arrowhead loads");
+        let (sum, smallest) = areas(&mesh);
+        assert_eq!(mesh.triangles.len(), 2, "{}", path.display());
+        assert!((sum - 2.0).abs() < 1e-6 && smallest > 0.0, "{}: area {sum}, smallest triangle {smallest}", path.display());
+    }
+}
