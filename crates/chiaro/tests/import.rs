@@ -887,3 +887,14 @@ fn mutated_files_never_panic() {
         }
     }
 }
+
+#[test]
+fn a_mesh_of_only_degenerate_triangles_is_not_watertight() {
+    let collapsed = mesh(&QUAD, &[[0, 0, 0], [1, 1, 1]]);
+    let flat = mesh(&[[0., 0., 0.], [1., 0., 0.], [2., 0., 0.]], &[[0, 1, 2], [0, 2, 1]]);
+    for (what, m) in [("collapsed", collapsed), ("zero-area", flat)] {
+        let info = mesh_info(&m);
+        assert_eq!(info.defects.degenerate_triangles, 2, "{what}: {info}");
+        assert!(!info.is_watertight(), "{what}: {info}");
+    }
+}

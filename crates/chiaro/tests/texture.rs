@@ -498,6 +498,13 @@ fn bad_files_fail_with_one_line_naming_the_file() {
     std::fs::write(&truncated, &spot[..spot.len() / 2]).unwrap();
     load_err(&TextureSource::File(truncated), "truncated.png");
 
+    let jpeg = std::fs::read(data("Piney.jpg")).unwrap();
+    assert!(Texture::load(&TextureSource::File(data("Piney.jpg")), ColorSpace::Srgb).is_ok(), "the whole JPEG loads");
+    let cut_jpeg = dir.path().join("cut.jpg");
+    std::fs::write(&cut_jpeg, &jpeg[..jpeg.len() / 3]).unwrap();
+    let why = load_err(&TextureSource::File(cut_jpeg), "cut.jpg");
+    assert!(why.contains("truncated JPEG"), "{why}");
+
     let header_only = dir.path().join("header_only.png");
     std::fs::write(&header_only, &spot[..40]).unwrap();
     load_err(&TextureSource::File(header_only), "header_only.png");

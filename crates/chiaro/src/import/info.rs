@@ -63,9 +63,10 @@ pub struct Defects {
 }
 
 impl MeshInfo {
-    /// Closed and manifold: every edge is shared by exactly two triangles.
+    /// Closed and manifold: some triangle has an area, and every edge is
+    /// shared by exactly two triangles.
     pub fn is_watertight(&self) -> bool {
-        self.triangles > 0
+        self.triangles > self.defects.degenerate_triangles
             && self.defects.boundary_edges == 0
             && self.defects.non_manifold_edges == 0
     }

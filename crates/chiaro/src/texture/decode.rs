@@ -60,6 +60,9 @@ fn decode(path: &Path, bytes: &[u8], space: ColorSpace) -> Result<Level> {
     if bytes.is_empty() {
         return Err(Error::file(path, "the texture file is empty"));
     }
+    if is_truncated_jpeg(bytes) {
+        return Err(Error::file(path, "a truncated JPEG texture: its last scan has no end-of-image marker"));
+    }
     let cannot = |e: std::io::Error| Error::file(path, format!("cannot read the texture: {e}"));
     let reader = || ImageReader::new(Cursor::new(bytes)).with_guessed_format().map_err(cannot);
     let bad = |e: image::ImageError| Error::file(path, one_line(&format!("not a readable PNG or JPEG texture: {e}")));
@@ -73,6 +76,18 @@ fn decode(path: &Path, bytes: &[u8], space: ColorSpace) -> Result<Level> {
     limits.max_alloc = Some(MAX_TEXTURE_TEXELS * 8 + (64 << 20));
     full.limits(limits);
     Ok(level_of(full.decode().map_err(bad)?, space))
+}
+
+/// A JPEG (it starts with the SOI marker FF D8) whose last scan (after the
+/// last SOS marker FF DA) has no EOI marker FF D9 after it: the file was cut
+/// short. Inside a scan a literal FF is stuffed as FF 00, so neither marker
+/// can appear there by chance; JPEG decoders fill the missing rows in grey.
+fn is_truncated_jpeg(bytes: &[u8]) -> bool {
+    let marker = |m: u8| move |w: &[u8]| w == [0xFF, m];
+    let Some(last_scan) = bytes.windows(2).rposition(marker(0xDA)) else {
+        return false;
+    };
+    bytes.starts_with(&[0xFF, 0xD8]) && !bytes[last_scan..].windows(2).any(marker(0xD9))
 }
 
 /// Empty images and images over the limits, as the reason they are refused.
