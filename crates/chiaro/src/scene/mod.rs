@@ -1,7 +1,8 @@
 //! Scenes: the typed model (`model`), and reading it from TOML or JSON with
 //! overrides (`parse`, with the document tree in `tree` and `json`, the
 //! `--set` edits in `overrides`, typed reading in `read`, `objects` and `sections`), the
-//! limits a scene must respect (`limits`) and the built-in demo (`demo`).
+//! limits a scene must respect (`limits`), the built-in demo (`demo`) and the
+//! studio scene of a model alone (`studio`).
 
 mod demo;
 mod json;
@@ -13,6 +14,7 @@ mod overrides;
 mod parse;
 mod read;
 mod sections;
+pub mod studio;
 mod tree;
 
 pub use demo::{demo_scene, DEMO_SCENE_TOML};
