@@ -6,6 +6,7 @@
 mod animation;
 mod diff;
 mod label;
+mod model;
 mod output;
 mod progress;
 mod quantise;
@@ -17,7 +18,7 @@ mod turntable;
 use chiaro::output::{write_png, write_svg};
 use chiaro::pipeline::FrameStats;
 use chiaro::render::Renderer;
-use chiaro::scene::{demo_scene, load_scene, Scene};
+use chiaro::scene::{demo_scene, load_scene, parse_scene, Scene, SceneFormat};
 use clap::{Args, Parser, Subcommand};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -109,6 +110,19 @@ enum Command {
     },
 }
 
+impl Command {
+    /// The scene arguments of the commands that render one.
+    fn scene_args(&mut self) -> Option<&mut SceneArgs> {
+        match self {
+            Command::Render { scene, .. }
+            | Command::Bench { scene, .. }
+            | Command::Sweep { scene, .. }
+            | Command::Turntable { scene, .. } => Some(scene),
+            Command::Info { .. } | Command::Diff { .. } => None,
+        }
+    }
+}
+
 fn finite_degrees(text: &str) -> Result<f32, String> {
     match text.parse::<f32>() {
         Ok(d) if d.is_finite() => Ok(d),
@@ -116,9 +130,9 @@ fn finite_degrees(text: &str) -> Result<f32, String> {
     }
 }
 
-#[derive(Args)]
+#[derive(Args, Clone, Default)]
 struct SceneArgs {
-    /// A scene file (.toml or .json).
+    /// A scene file (.toml or .json), or a model file (.obj, .stl, .ply, .gltf, .glb) to see in a studio.
     scene: Option<PathBuf>,
     /// Image width in pixels (same as --set image.width=W).
     #[arg(long)]
@@ -132,22 +146,59 @@ struct SceneArgs {
     /// Worker threads (default: one per core).
     #[arg(long)]
     threads: Option<usize>,
+    #[command(flatten)]
+    studio: model::StudioArgs,
+    #[arg(skip)]
+    source: model::Source,
 }
 
 impl SceneArgs {
+    /// Reads what SCENE names (a model: its studio scene) once; with
+    /// --print-scene prints the studio scene and returns false.
+    fn prepare(&mut self) -> chiaro::Result<bool> {
+        self.source = model::Source::of(self.scene.as_deref(), &self.studio, self.width, self.height)?;
+        if !self.studio.print_scene() {
+            return Ok(true);
+        }
+        if !self.overrides.is_empty() {
+            return Err(chiaro::Error::invalid("--print-scene prints the studio scene without --set overrides: leave them out"));
+        }
+        if let model::Source::Model { toml, .. } = &self.source {
+            print!("{toml}");
+        }
+        Ok(false)
+    }
+
     fn load(&self) -> chiaro::Result<Scene> {
         self.load_with(&[])
     }
 
-    /// The scene with `--set`, then `extra`, then --width/--height applied.
+    /// The scene with the studio flags, then `--set`, then `extra`, then
+    /// --width/--height applied.
     fn load_with(&self, extra: &[String]) -> chiaro::Result<Scene> {
         let mut overrides = self.overrides.clone();
         overrides.extend_from_slice(extra);
         overrides.extend(self.width.map(|w| format!("image.width={w}")));
         overrides.extend(self.height.map(|h| format!("image.height={h}")));
-        match &self.scene {
-            Some(path) => load_scene(path, &overrides),
-            None => demo_scene(&overrides),
+        let flags_then = |flags: Vec<String>| [flags, overrides.clone()].concat();
+        match &self.source {
+            model::Source::Unread => {
+                let mut read = self.clone();
+                read.prepare()?;
+                read.load_with(extra)
+            }
+            model::Source::Demo => {
+                let flags = model::flag_overrides(&self.studio, || demo_scene(&[]).map(|s| s.camera))?;
+                demo_scene(&flags_then(flags))
+            }
+            model::Source::Scene(path) => {
+                let flags = model::flag_overrides(&self.studio, || load_scene(path, &[]).map(|s| s.camera))?;
+                load_scene(path, &flags_then(flags))
+            }
+            model::Source::Model { path, toml } => {
+                let origin = format!("{} (studio scene)", path.display());
+                parse_scene(toml, SceneFormat::Toml, Path::new(""), &origin, &overrides)
+            }
         }
     }
 }
@@ -173,7 +224,7 @@ fn main() -> ExitCode {
         }
     };
     let command = cli.command.unwrap_or(Command::Render {
-        scene: SceneArgs { scene: None, width: None, height: None, overrides: Vec::new(), threads: None },
+        scene: SceneArgs::default(),
         output: PathBuf::from("out.png"),
     });
     match run(command) {
@@ -189,7 +240,12 @@ fn main() -> ExitCode {
     }
 }
 
-fn run(command: Command) -> Result<(), Stop> {
+fn run(mut command: Command) -> Result<(), Stop> {
+    if let Some(scene) = command.scene_args() {
+        if !scene.prepare()? {
+            return Ok(());
+        }
+    }
     match command {
         Command::Render { scene, output } => {
             stop::catch_ctrl_c();
