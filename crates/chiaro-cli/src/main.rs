@@ -156,7 +156,7 @@ impl SceneArgs {
     /// Reads what SCENE names (a model: its studio scene) once; with
     /// --print-scene prints the studio scene and returns false.
     fn prepare(&mut self) -> chiaro::Result<bool> {
-        self.source = model::Source::of(self.scene.as_deref(), &self.studio, self.width, self.height)?;
+        self.source = self.read_source()?;
         if !self.studio.print_scene() {
             return Ok(true);
         }
@@ -167,6 +167,10 @@ impl SceneArgs {
             print!("{toml}");
         }
         Ok(false)
+    }
+
+    fn read_source(&self) -> chiaro::Result<model::Source> {
+        model::Source::of(self.scene.as_deref(), &self.studio, self.width, self.height)
     }
 
     fn load(&self) -> chiaro::Result<Scene> {
@@ -182,11 +186,7 @@ impl SceneArgs {
         overrides.extend(self.height.map(|h| format!("image.height={h}")));
         let flags_then = |flags: Vec<String>| [flags, overrides.clone()].concat();
         match &self.source {
-            model::Source::Unread => {
-                let mut read = self.clone();
-                read.prepare()?;
-                read.load_with(extra)
-            }
+            model::Source::Unread => SceneArgs { source: self.read_source()?, ..self.clone() }.load_with(extra),
             model::Source::Demo => {
                 let flags = model::flag_overrides(&self.studio, || demo_scene(&[]).map(|s| s.camera))?;
                 demo_scene(&flags_then(flags))

@@ -53,7 +53,8 @@ fn choice<T: Copy + Send + Sync + 'static>(table: &'static [(&'static str, T)]) 
 }
 
 fn samples(text: &str) -> Result<u32, String> {
-    text.parse().ok().filter(|n| SAMPLE_COUNTS.contains(n)).ok_or_else(|| format!("expected one of: {SAMPLE_COUNTS:?}"))
+    let names: Vec<String> = SAMPLE_COUNTS.iter().map(u32::to_string).collect();
+    text.parse().ok().filter(|n| SAMPLE_COUNTS.contains(n)).ok_or_else(|| format!("expected one of: {}", names.join(", ")))
 }
 
 impl StudioArgs {

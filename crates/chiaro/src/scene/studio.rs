@@ -224,14 +224,16 @@ pub fn studio_scene_toml(model: &Path, options: &StudioOptions, facts: &ModelFac
     let k = &options.knobs;
     let _ = writeln!(t, "# chiaro studio scene for {file}: edit it and render it with `chiaro render`.");
     let _ = writeln!(t, "\n[image]\nwidth = {}\nheight = {}", options.width, options.height);
-    let _ = writeln!(t, "samples = {}                      # 1, 4, 8 or 16", k.samples.unwrap_or(SAMPLES));
-    let _ = writeln!(t, "output = \"srgb\"                 # encoded for display");
+    commented(&mut t, &format!("samples = {}", k.samples.unwrap_or(SAMPLES)), "1, 4, 8 or 16");
+    commented(&mut t, "output = \"srgb\"", "encoded for display");
     write_camera(&mut t, options, bounds);
     let _ = writeln!(t, "\n[render]");
-    let _ = writeln!(t, "shading = \"{}\"                # flat | gouraud | phong", name_of(&SHADING_NAMES, k.shading.unwrap_or(Shading::Phong)));
-    let _ = writeln!(t, "style = \"{}\"                 # shaded | wireframe | hidden-line", name_of(&STYLE_NAMES, k.style.unwrap_or(LineStyle::Shaded)));
+    let shading = name_of(&SHADING_NAMES, k.shading.unwrap_or(Shading::Phong));
+    commented(&mut t, &format!("shading = \"{shading}\""), "flat | gouraud | phong");
+    let style = name_of(&STYLE_NAMES, k.style.unwrap_or(LineStyle::Shaded));
+    commented(&mut t, &format!("style = \"{style}\""), "shaded | wireframe | hidden-line");
     if let Some(edges) = k.edges {
-        let _ = writeln!(t, "edges = {}", edge_list(edges));
+        commented(&mut t, &format!("edges = {}", edge_list(edges)), "none, all, feature, silhouette, boundary");
     }
     write_lights(&mut t, options);
     write_materials(&mut t, options.ground, facts.has_materials);
@@ -239,10 +241,10 @@ pub fn studio_scene_toml(model: &Path, options: &StudioOptions, facts: &ModelFac
     if !facts.has_materials {
         let _ = writeln!(t, "material = \"studio\"");
     }
-    let _ = writeln!(t, "normals = \"file\"                # the file's normals where it has them,");
-    let _ = writeln!(t, "crease_angle = {CREASE_ANGLE_DEG:.1}              # else smooth, with edges sharper than this kept sharp");
+    commented(&mut t, "normals = \"file\"", "the file's normals where it has them,");
+    commented(&mut t, &format!("crease_angle = {CREASE_ANGLE_DEG:.1}"), "else smooth, keeping edges sharper than this sharp");
     if options.up == UpAxis::Z {
-        let _ = writeln!(t, "rotation = {}      # z up in the file, y up here", vector(rotation));
+        commented(&mut t, &format!("rotation = {}", vector(rotation)), "z up in the file, y up here");
     }
     if options.ground {
         write_floor(&mut t, bounds);
@@ -277,9 +279,11 @@ fn write_camera(t: &mut String, options: &StudioOptions, bounds: Bounds) {
     if options.ground {
         let aspect = options.width as f32 / options.height.max(1) as f32;
         let s = fitted(&settings, aspect, Some(bounds));
-        let _ = writeln!(t, "eye = {}\ntarget = {}    # fitted to the model, for this image size", vector(s.eye), vector(s.target));
+        let _ = writeln!(t, "eye = {}", vector(s.eye));
+        commented(t, &format!("target = {}", vector(s.target)), "fitted to the model alone, for this image size");
     } else {
-        let _ = writeln!(t, "eye = {}\ntarget = {}\nfit = true                       # framed along target → eye", vector(settings.eye), vector(settings.target));
+        let _ = writeln!(t, "eye = {}\ntarget = {}", vector(settings.eye), vector(settings.target));
+        commented(t, "fit = true", "framed from the target → eye direction");
     }
     let _ = writeln!(t, "up = {}\nfov = {FOV_DEG:.1}", vector(up));
 }
@@ -320,6 +324,11 @@ fn write_floor(t: &mut String, bounds: Bounds) {
     let position = Vec3::new(center.x, bounds.min.y - gap, center.z);
     let _ = writeln!(t, "\n# The floor, just below the model.\n[[objects]]\nshape = \"plane\"");
     let _ = writeln!(t, "size = [{}, {}]\nposition = {}\nmaterial = \"floor\"\nedges = \"none\"", number(side), number(side), vector(position));
+}
+
+/// A line `text` with `# comment` after it, the comments of a section aligned.
+fn commented(t: &mut String, text: &str, comment: &str) {
+    let _ = writeln!(t, "{text:<32} # {comment}");
 }
 
 /// `[x, y, z]` in TOML.
