@@ -38,6 +38,7 @@ pub struct Renderer {
 impl Renderer {
     /// Builds the geometry of every object and prepares the frame.
     pub fn new(scene: &Scene) -> Result<Renderer> {
+        scene.validate()?;
         let target = target_of(scene)?;
         let mut warnings = Vec::new();
         let draws: Vec<Draw> = scene

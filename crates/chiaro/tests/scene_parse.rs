@@ -794,7 +794,8 @@ fn file_errors_name_the_file() {
 #[test]
 fn the_examples_of_the_reference_parse() {
     let doc_path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/scene-format.md");
-    let doc = std::fs::read_to_string(doc_path).unwrap();
+    let whole = std::fs::read_to_string(doc_path).unwrap();
+    let doc = &whole[whole.find("## A complete example").unwrap()..];
     let block = |fence: &str| {
         let start = doc.find(fence).unwrap_or_else(|| panic!("no {fence} block")) + fence.len();
         doc[start..].split("\n```").next().unwrap().to_string()

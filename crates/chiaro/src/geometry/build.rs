@@ -100,6 +100,15 @@ fn tessellate_shape(shape: &Shape) -> Result<Surface> {
             check_mesh(file, &mesh)?;
             Surface::Whole(mesh)
         }
+        // Checked when made (`MeshArrays::new`); normals as a file's.
+        Shape::Arrays(arrays) => Surface::Whole(TriMesh {
+            positions: arrays.positions().to_vec(),
+            normals: arrays.normals().to_vec(),
+            uvs: arrays.uvs().to_vec(),
+            colors: arrays.colors().to_vec(),
+            triangles: arrays.triangles().to_vec(),
+            ..TriMesh::default()
+        }),
     })
 }
 
@@ -160,7 +169,7 @@ fn check_shape(shape: &Shape) -> Result<()> {
         Shape::Revolution { profile, segments } => check_revolution(profile.len(), *segments),
         Shape::Teapot { segments } => check_patch_segments("teapot", *segments),
         Shape::Bezier { segments, .. } => check_patch_segments("bezier", *segments),
-        Shape::Mesh { .. } => Ok(()),
+        Shape::Mesh { .. } | Shape::Arrays(_) => Ok(()),
     }
 }
 
@@ -215,7 +224,7 @@ fn check_patch_segments(shape: &str, segments: u32) -> Result<()> {
 }
 
 /// Checks what the normal code relies on in a mesh read from `path`:
-/// indices in range, finite positions, normals and UVs absent or one per vertex.
+/// indices in range, finite positions, normals, UVs and colours absent or one per vertex.
 pub fn check_mesh(path: &Path, mesh: &TriMesh) -> Result<()> {
     let n = mesh.positions.len();
     if let Some(v) = mesh.positions.iter().position(|p| !p.is_finite()) {
@@ -235,7 +244,8 @@ pub fn check_mesh(path: &Path, mesh: &TriMesh) -> Result<()> {
             format!("triangle {t} refers to vertex {tri:?}, but there are {n} vertices"),
         ));
     }
-    for (what, len) in [("normals", mesh.normals.len()), ("uvs", mesh.uvs.len())] {
+    let lens = [("normals", mesh.normals.len()), ("uvs", mesh.uvs.len()), ("colors", mesh.colors.len())];
+    for (what, len) in lens {
         if len != 0 && len != n {
             return Err(Error::file(path, format!("{len} {what} for {n} vertices")));
         }

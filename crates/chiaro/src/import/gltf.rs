@@ -202,7 +202,7 @@ fn append_placed(path: &Path, out: &mut TriMesh, piece: &TriMesh, world: &Affine
             .map(|&[a, b, c]| if flip { [a, c, b] } else { [a, b, c] })
             .collect(),
         triangle_materials: piece.triangle_materials.clone(),
-        materials: Vec::new(),
+        ..TriMesh::default()
     };
     out.append(&placed);
     Ok(())

@@ -3,10 +3,10 @@
 //! surface, alpha cut-out, bump and normal maps). Texture paths are joined to
 //! the scene's folder; whether the files exist is the texture loader's business.
 
-use super::limits::MAX_ANISOTROPY;
 use super::model::*;
-use super::read::{type_error, Bounds, Section};
+use super::read::{type_error, Section};
 use super::tree::Value;
+use super::validate::{check_material, ANISOTROPY};
 use crate::Result;
 use glam::Vec3;
 use std::collections::BTreeMap;
@@ -35,25 +35,25 @@ const MATERIAL_KEYS: [&str; 21] = [
     "bump_strength",
     "normal_map",
 ];
-const SPECULAR_MODELS: [(&str, SpecularModel); 2] =
+pub(crate) const SPECULAR_MODELS: [(&str, SpecularModel); 2] =
     [("phong", SpecularModel::Phong), ("blinn", SpecularModel::Blinn)];
-const SPECULAR_WEIGHTS: [(&str, SpecularWeight); 2] =
+pub(crate) const SPECULAR_WEIGHTS: [(&str, SpecularWeight); 2] =
     [("constant", SpecularWeight::Constant), ("fresnel", SpecularWeight::Fresnel)];
-const PROJECTIONS: [(&str, UvProjection); 5] = [
+pub(crate) const UV_PROJECTIONS: [(&str, UvProjection); 5] = [
     ("mesh", UvProjection::Mesh),
     ("planar", UvProjection::Planar),
     ("box", UvProjection::Box),
     ("cylindrical", UvProjection::Cylindrical),
     ("spherical", UvProjection::Spherical),
 ];
-const WRAPS: [(&str, TextureWrap); 3] =
+pub(crate) const WRAPS: [(&str, TextureWrap); 3] =
     [("repeat", TextureWrap::Repeat), ("clamp", TextureWrap::Clamp), ("mirror", TextureWrap::Mirror)];
-const FILTERS: [(&str, TextureFilter); 3] = [
+pub(crate) const FILTERS: [(&str, TextureFilter); 3] = [
     ("nearest", TextureFilter::Nearest),
     ("bilinear", TextureFilter::Bilinear),
     ("trilinear", TextureFilter::Trilinear),
 ];
-const PATTERNS: [(&str, PatternKind); 3] =
+pub(crate) const PATTERNS: [(&str, PatternKind); 3] =
     [("checker", PatternKind::Checker), ("grid", PatternKind::Grid), ("stripes", PatternKind::Stripes)];
 const PATTERN_KEYS: [&str; 4] = ["pattern", "scale", "colors", "line_width"];
 
@@ -70,35 +70,37 @@ fn read_material(s: &Section, base_dir: &Path) -> Result<Material> {
     s.check_keys(&MATERIAL_KEYS)?;
     let d = Material::DEFAULT;
     let path = |key: &str| -> Result<Option<PathBuf>> { Ok(s.opt_string(key)?.map(|f| base_dir.join(f))) };
-    Ok(Material {
-        color: s.vec3("color", d.color, Bounds::NonNegative)?,
-        ka: s.number("ka", d.ka, Bounds::UNIT)?,
-        kd: s.number("kd", d.kd, Bounds::UNIT)?,
-        ks: s.number("ks", d.ks, Bounds::UNIT)?,
-        shininess: s.number("shininess", d.shininess, Bounds::NonNegative)?,
-        specular_color: s.vec3("specular_color", d.specular_color, Bounds::NonNegative)?,
+    let material = Material {
+        color: s.vec3("color", d.color)?,
+        ka: s.number("ka", d.ka)?,
+        kd: s.number("kd", d.kd)?,
+        ks: s.number("ks", d.ks)?,
+        shininess: s.number("shininess", d.shininess)?,
+        specular_color: s.vec3("specular_color", d.specular_color)?,
         specular: s.choice("specular", &SPECULAR_MODELS, d.specular)?,
         specular_weight: s.choice("specular_weight", &SPECULAR_WEIGHTS, d.specular_weight)?,
-        opacity: s.number("opacity", d.opacity, Bounds::UNIT)?,
+        opacity: s.number("opacity", d.opacity)?,
         texture: read_texture(s, base_dir)?,
         mapping: read_mapping(s)?,
-        alpha_cutoff: s.opt_number("alpha_cutoff", Bounds::UNIT)?,
+        alpha_cutoff: s.opt_number("alpha_cutoff")?,
         bump: path("bump")?,
-        bump_strength: s.number("bump_strength", d.bump_strength, Bounds::Any)?,
+        bump_strength: s.number("bump_strength", d.bump_strength)?,
         normal_map: path("normal_map")?,
-    })
+    };
+    s.check(check_material(&material, &s.path))?;
+    Ok(material)
 }
 
 fn read_mapping(s: &Section) -> Result<TextureMapping> {
     let d = TextureMapping::DEFAULT;
     Ok(TextureMapping {
-        projection: s.choice("uv", &PROJECTIONS, d.projection)?,
-        scale: s.vec2("uv_scale", d.scale, Bounds::NonZero)?,
-        offset: s.vec2("uv_offset", d.offset, Bounds::Any)?,
-        rotation_deg: s.number("uv_rotation", d.rotation_deg, Bounds::Any)?,
+        projection: s.choice("uv", &UV_PROJECTIONS, d.projection)?,
+        scale: s.vec2("uv_scale", d.scale)?,
+        offset: s.vec2("uv_offset", d.offset)?,
+        rotation_deg: s.number("uv_rotation", d.rotation_deg)?,
         wrap: s.choice("wrap", &WRAPS, d.wrap)?,
         filter: s.choice("filter", &FILTERS, d.filter)?,
-        anisotropy: s.integer("anisotropy", d.anisotropy, 1, MAX_ANISOTROPY)?,
+        anisotropy: s.integer("anisotropy", d.anisotropy, ANISOTROPY)?,
     })
 }
 
@@ -114,21 +116,20 @@ fn read_texture(s: &Section, base_dir: &Path) -> Result<Option<TextureSpec>> {
             t.check_keys(&PATTERN_KEYS)?;
             let kind_node = t.required("pattern", "a texture table needs a pattern: checker, grid or stripes")?;
             let kind = super::read::choice_of(s.ctx, kind_node, &t.key_path("pattern"), &PATTERNS)?;
-            let colors = read_colors(&t)?;
+            let d = Pattern::new(kind);
             Ok(Some(TextureSpec::Pattern(Pattern {
                 kind,
-                scale: t.number("scale", 1.0, Bounds::Positive)?,
-                colors,
-                line_width: t.number("line_width", 0.05, Bounds::Open(0.0, 1.0))?,
+                colors: read_colors(&t, d.colors)?,
+                scale: t.number("scale", d.scale)?,
+                line_width: t.number("line_width", d.line_width)?,
             })))
         }
         _ => Err(type_error(s.ctx, node, &s.key_path("texture"), "an image file name or a pattern table")),
     }
 }
 
-/// `colors = [[r, g, b], [r, g, b]]`, white and dark grey by default.
-fn read_colors(t: &Section) -> Result<[Vec3; 2]> {
-    let default = [Vec3::splat(0.9), Vec3::splat(0.1)];
+/// `colors = [[r, g, b], [r, g, b]]`.
+fn read_colors(t: &Section, default: [Vec3; 2]) -> Result<[Vec3; 2]> {
     let Some(node) = t.node("colors") else {
         return Ok(default);
     };
@@ -140,7 +141,7 @@ fn read_colors(t: &Section) -> Result<[Vec3; 2]> {
         return Err(type_error(t.ctx, node, &key, "two colours [[r, g, b], [r, g, b]]"));
     }
     let color = |i: usize| -> Result<Vec3> {
-        super::read::vector::<3>(t.ctx, &items[i], &format!("{key}.{i}"), Bounds::NonNegative).map(Vec3::from)
+        super::read::vector::<3>(t.ctx, &items[i], &format!("{key}.{i}")).map(Vec3::from)
     };
     Ok([color(0)?, color(1)?])
 }

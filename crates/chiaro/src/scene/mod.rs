@@ -1,8 +1,11 @@
 //! Scenes: the typed model (`model`), and reading it from TOML or JSON with
 //! overrides (`parse`, with the document tree in `tree` and `json`, the
 //! `--set` edits in `overrides`, typed reading in `read`, `objects` and `sections`), the
-//! limits a scene must respect (`limits`) and the built-in demo (`demo`).
+//! limits a scene must respect (`limits`) and the rules every scene is checked
+//! by, parsed or built in code (`validate`), meshes given as arrays
+//! (`arrays`), writing a scene back as TOML (`write`) and the built-in demo (`demo`).
 
+mod arrays;
 mod demo;
 mod json;
 pub mod limits;
@@ -14,9 +17,9 @@ mod parse;
 mod read;
 mod sections;
 mod tree;
+mod validate;
+mod write;
 
 pub use demo::{demo_scene, DEMO_SCENE_TOML};
 pub use model::*;
-pub use parse::{
-    load_scene, parse_scene, SceneFormat, DEFAULT_AMBIENT_INTENSITY, DEFAULT_LIGHT_INTENSITY,
-};
+pub use parse::{load_scene, parse_scene, SceneFormat};

@@ -5,6 +5,9 @@
 use glam::{Vec2, Vec3};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
+use std::sync::Arc;
+
+pub use super::arrays::MeshArrays;
 
 /// A whole scene: image, camera, render settings, lights, materials, objects,
 /// and the section planes that cut them.
@@ -20,6 +23,30 @@ pub struct Scene {
     pub materials: BTreeMap<String, Material>,
     pub objects: Vec<Object>,
     pub sections: Vec<SectionPlane>,
+}
+
+impl Scene {
+    /// A scene with every documented default and nothing in it: no lights,
+    /// materials, objects or sections; `origin` is empty ("built in code").
+    pub fn new() -> Scene {
+        Scene {
+            origin: String::new(),
+            image: ImageSettings::DEFAULT,
+            camera: CameraSettings::DEFAULT,
+            render: RenderSettings::DEFAULT,
+            shadows: ShadowSettings::DEFAULT,
+            lights: Vec::new(),
+            materials: BTreeMap::new(),
+            objects: Vec::new(),
+            sections: Vec::new(),
+        }
+    }
+}
+
+impl Default for Scene {
+    fn default() -> Scene {
+        Scene::new()
+    }
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -257,6 +284,36 @@ pub enum Light {
     Directional { direction: Vec3, intensity: Vec3, shadows: bool, angle_deg: f32 },
 }
 
+/// Ia when an ambient light gives no intensity.
+pub const DEFAULT_AMBIENT_INTENSITY: Vec3 = Vec3::splat(0.2);
+/// IL when a point or directional light gives no intensity.
+pub const DEFAULT_LIGHT_INTENSITY: Vec3 = Vec3::ONE;
+
+impl Light {
+    /// An ambient light Ia.
+    pub fn ambient(intensity: Vec3) -> Light {
+        Light::Ambient { intensity }
+    }
+
+    /// A point light IL at `position`, casting no shadows, of radius 0.
+    pub fn point(position: Vec3, intensity: Vec3) -> Light {
+        Light::Point { position, intensity, shadows: false, radius: 0.0 }
+    }
+
+    /// A directional light IL travelling along `direction`, casting no shadows.
+    pub fn directional(direction: Vec3, intensity: Vec3) -> Light {
+        Light::Directional { direction, intensity, shadows: false, angle_deg: 0.0 }
+    }
+
+    /// The same light casting shadows (`shadows = true`); an ambient light is unchanged.
+    pub fn with_shadows(mut self) -> Light {
+        if let Light::Point { shadows, .. } | Light::Directional { shadows, .. } = &mut self {
+            *shadows = true;
+        }
+        self
+    }
+}
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct Material {
     /// C, linear RGB.
@@ -377,6 +434,27 @@ pub struct Object {
     pub edges: Option<EdgeModes>,
 }
 
+impl Object {
+    /// `shape` with the documented defaults: at the origin, unrotated, scale
+    /// 1, no material (the default or the file's), the scene's shading and
+    /// edges, `average` normals without a crease angle, casting and receiving shadows.
+    pub fn new(shape: Shape) -> Object {
+        Object {
+            shape,
+            material: None,
+            shading: None,
+            position: Vec3::ZERO,
+            rotation_deg: Vec3::ZERO,
+            scale: Vec3::ONE,
+            normals: NormalMode::Average,
+            crease_angle_deg: None,
+            casts_shadows: true,
+            receives_shadows: true,
+            edges: None,
+        }
+    }
+}
+
 /// A shape and its parameters, with every default applied.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Shape {
@@ -390,6 +468,42 @@ pub enum Shape {
     Bezier { file: PathBuf, segments: u32 },
     Revolution { profile: Vec<Vec2>, segments: u32 },
     Mesh { file: PathBuf },
+    /// A mesh given as arrays (built in code, or inline in the scene file).
+    Arrays(Arc<MeshArrays>),
+}
+
+impl Shape {
+    /// Shape defaults (DESIGN.md §2): sphere, cylinder, cone and torus radius.
+    pub const DEFAULT_RADIUS: f32 = 1.0;
+    /// Cylinder and cone height.
+    pub const DEFAULT_HEIGHT: f32 = 2.0;
+    pub const DEFAULT_TUBE: f32 = 0.25;
+    /// Segments around the axis of the curved primitives and revolutions.
+    pub const DEFAULT_SEGMENTS: u32 = 48;
+    /// Segments per side of a Bézier patch (teapot, bezier).
+    pub const DEFAULT_PATCH_SEGMENTS: u32 = 12;
+    pub const DEFAULT_BOX_SIZE: Vec3 = Vec3::ONE;
+    pub const DEFAULT_PLANE_SIZE: Vec2 = Vec2::ONE;
+
+    /// A sphere of `radius` with the default segments.
+    pub fn sphere(radius: f32) -> Shape {
+        Shape::Sphere { radius, segments: Shape::DEFAULT_SEGMENTS }
+    }
+
+    /// A box of `size`, centred on the origin.
+    pub fn cuboid(size: Vec3) -> Shape {
+        Shape::Box { size }
+    }
+
+    /// A plane of `size` in the xz-plane, facing +y.
+    pub fn plane(size: Vec2) -> Shape {
+        Shape::Plane { size }
+    }
+
+    /// A mesh given as arrays (see `MeshArrays::new`).
+    pub fn arrays(mesh: MeshArrays) -> Shape {
+        Shape::Arrays(Arc::new(mesh))
+    }
 }
 
 /// How vertex normals are made.
@@ -452,6 +566,23 @@ pub enum PatternKind {
     Stripes,
 }
 
+impl Pattern {
+    /// Pattern defaults: one repeat per unit, light and dark grey, lines 5% of a cell.
+    pub const DEFAULT_SCALE: f32 = 1.0;
+    pub const DEFAULT_COLORS: [Vec3; 2] = [Vec3::splat(0.9), Vec3::splat(0.1)];
+    pub const DEFAULT_LINE_WIDTH: f32 = 0.05;
+
+    /// A pattern of `kind` with the defaults.
+    pub fn new(kind: PatternKind) -> Pattern {
+        Pattern {
+            kind,
+            scale: Pattern::DEFAULT_SCALE,
+            colors: Pattern::DEFAULT_COLORS,
+            line_width: Pattern::DEFAULT_LINE_WIDTH,
+        }
+    }
+}
+
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Pattern {
     pub kind: PatternKind,
@@ -469,7 +600,8 @@ pub struct Pattern {
 pub struct SectionPlane {
     /// A point of the plane.
     pub point: Vec3,
-    /// Unit normal: everything on the side it points to is cut away.
+    /// Everything on the side it points to is cut away; any non-zero length
+    /// (the parser makes it unit).
     pub normal: Vec3,
     /// Indices into `Scene::objects` of the objects it cuts; None: all.
     pub objects: Option<Vec<usize>>,
@@ -486,6 +618,26 @@ pub struct SectionPlane {
 }
 
 impl SectionPlane {
+    /// Scene units between hatch lines when `hatch_spacing` is absent.
+    pub const DEFAULT_HATCH_SPACING: f32 = 0.1;
+    /// Degrees from the plane's u axis when `hatch_angle` is absent.
+    pub const DEFAULT_HATCH_ANGLE_DEG: f32 = 45.0;
+
+    /// A plane through `point` cutting away the side `normal` points to, for
+    /// every object, capped in the object's colour, without hatching.
+    pub fn new(point: Vec3, normal: Vec3) -> SectionPlane {
+        SectionPlane {
+            point,
+            normal,
+            objects: None,
+            cap: true,
+            cap_color: None,
+            hatch: false,
+            hatch_spacing: SectionPlane::DEFAULT_HATCH_SPACING,
+            hatch_angle_deg: SectionPlane::DEFAULT_HATCH_ANGLE_DEG,
+        }
+    }
+
     /// True when this plane cuts object `index`.
     pub fn cuts(&self, index: usize) -> bool {
         self.objects.as_ref().is_none_or(|list| list.contains(&index))

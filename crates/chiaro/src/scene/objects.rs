@@ -1,17 +1,19 @@
 //! `[[objects]]` → `Vec<Object>`: the shape and its parameters (the keys that
-//! apply to that shape only, with their defaults and limits), the common
-//! placement keys, the material (which must be defined in `[materials]`) and
-//! the normal settings. File paths are joined to the scene's folder.
+//! apply to that shape only, with their defaults), the common placement keys,
+//! the material (which must be defined in `[materials]`) and the normal
+//! settings; then the checks of `validate`. File paths are joined to the
+//! scene's folder; a mesh is a `file` or inline arrays (`positions` ...).
 
-use super::limits::*;
+use super::arrays::{self, MeshArrays, KEY_COLORS, KEY_NORMALS, KEY_POSITIONS, KEY_TRIANGLES, KEY_UVS};
 use super::model::*;
 use super::parse::{read_edge_modes, SHADINGS};
-use super::read::{choice_of, number_in, type_error, vector, Bounds, Section};
+use super::read::{choice_of, number_in, type_error, vector, Section};
 use super::tree::{At, Node, Value};
+use super::validate::{self as check, Bounds, PATCH_SEGMENTS, SEGMENTS};
 use crate::Result;
 use glam::{Vec2, Vec3};
 use std::collections::BTreeMap;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// Keys every object takes, whatever its shape.
 const COMMON_KEYS: [&str; 11] = [
@@ -39,10 +41,10 @@ const SHAPE_KEYS: [(&str, &[&str]); 10] = [
     ("teapot", &["segments"]),
     ("bezier", &["file", "segments"]),
     ("revolution", &["profile", "segments"]),
-    ("mesh", &["file"]),
+    ("mesh", &["file", KEY_POSITIONS, KEY_TRIANGLES, KEY_NORMALS, KEY_UVS, KEY_COLORS]),
 ];
 
-const NORMAL_MODES: [(&str, NormalMode); 6] = [
+pub(crate) const NORMAL_MODES: [(&str, NormalMode); 6] = [
     ("average", NormalMode::Average),
     ("area", NormalMode::Area),
     ("angle", NormalMode::Angle),
@@ -50,15 +52,6 @@ const NORMAL_MODES: [(&str, NormalMode); 6] = [
     ("exact", NormalMode::Exact),
     ("flat", NormalMode::Flat),
 ];
-
-/// Shape defaults (DESIGN.md §2).
-const DEFAULT_RADIUS: f32 = 1.0;
-const DEFAULT_HEIGHT: f32 = 2.0;
-const DEFAULT_TUBE: f32 = 0.25;
-const DEFAULT_SEGMENTS: u32 = 48;
-const DEFAULT_PATCH_SEGMENTS: u32 = 12;
-const DEFAULT_BOX_SIZE: Vec3 = Vec3::ONE;
-const DEFAULT_PLANE_SIZE: Vec2 = Vec2::ONE;
 
 /// Reads every object; `materials` are the defined ones, `base_dir` the
 /// absolute folder that relative `file` paths start from.
@@ -77,20 +70,22 @@ fn read_object(
 ) -> Result<Object> {
     let shape_name = read_shape_name(s)?;
     check_object_keys(s, shape_name)?;
-    Ok(Object {
-        shape: read_shape(s, shape_name, base_dir)?,
-        material: read_material_name(s, materials)?,
+    let d = Object::new(read_shape(s, shape_name, base_dir)?);
+    let object = Object {
+        material: s.opt_string("material")?.map(str::to_string),
         shading: s.opt_choice("shading", &SHADINGS)?,
-        position: s.vec3("position", Vec3::ZERO, Bounds::Any)?,
-        rotation_deg: s.vec3("rotation", Vec3::ZERO, Bounds::Any)?,
-        scale: read_scale(s)?,
-        normals: s.choice("normals", &NORMAL_MODES, NormalMode::Average)?,
-        crease_angle_deg: s
-            .opt_number("crease_angle", Bounds::Closed(0.0, MAX_CREASE_ANGLE_DEG))?,
-        casts_shadows: s.boolean("casts_shadows", true)?,
-        receives_shadows: s.boolean("receives_shadows", true)?,
+        position: s.vec3("position", d.position)?,
+        rotation_deg: s.vec3("rotation", d.rotation_deg)?,
+        scale: read_scale(s, d.scale)?,
+        normals: s.choice("normals", &NORMAL_MODES, d.normals)?,
+        crease_angle_deg: s.opt_number("crease_angle")?,
+        casts_shadows: s.boolean("casts_shadows", d.casts_shadows)?,
+        receives_shadows: s.boolean("receives_shadows", d.receives_shadows)?,
         edges: read_edge_modes(s, "edges")?,
-    })
+        ..d
+    };
+    s.check(check::check_object(&object, &s.path, materials))?;
+    Ok(object)
 }
 
 fn shape_names() -> Vec<&'static str> {
@@ -115,11 +110,10 @@ fn check_object_keys(s: &Section, shape: &str) -> Result<()> {
 }
 
 fn read_shape(s: &Section, shape: &str, base_dir: &Path) -> Result<Shape> {
-    let radius = || s.number("radius", DEFAULT_RADIUS, Bounds::Positive);
-    let height = || s.number("height", DEFAULT_HEIGHT, Bounds::Positive);
-    let segments = || s.integer("segments", DEFAULT_SEGMENTS, MIN_SEGMENTS, MAX_SEGMENTS);
-    let patch_segments =
-        || s.integer("segments", DEFAULT_PATCH_SEGMENTS, MIN_PATCH_SEGMENTS, MAX_PATCH_SEGMENTS);
+    let radius = || s.number("radius", Shape::DEFAULT_RADIUS);
+    let height = || s.number("height", Shape::DEFAULT_HEIGHT);
+    let segments = || s.integer("segments", Shape::DEFAULT_SEGMENTS, SEGMENTS);
+    let patch_segments = || s.integer("segments", Shape::DEFAULT_PATCH_SEGMENTS, PATCH_SEGMENTS);
     let shape = match shape {
         "sphere" => Shape::Sphere { radius: radius()?, segments: segments()? },
         "cylinder" => Shape::Cylinder {
@@ -136,55 +130,113 @@ fn read_shape(s: &Section, shape: &str, base_dir: &Path) -> Result<Shape> {
         },
         "torus" => Shape::Torus {
             radius: radius()?,
-            tube: s.number("tube", DEFAULT_TUBE, Bounds::Positive)?,
+            tube: s.number("tube", Shape::DEFAULT_TUBE)?,
             segments: segments()?,
         },
-        "box" => Shape::Box { size: s.vec3("size", DEFAULT_BOX_SIZE, Bounds::Positive)? },
-        "plane" => Shape::Plane { size: s.vec2("size", DEFAULT_PLANE_SIZE, Bounds::Positive)? },
+        "box" => Shape::Box { size: s.vec3("size", Shape::DEFAULT_BOX_SIZE)? },
+        "plane" => Shape::Plane { size: s.vec2("size", Shape::DEFAULT_PLANE_SIZE)? },
         "teapot" => Shape::Teapot { segments: patch_segments()? },
-        "bezier" => Shape::Bezier { file: read_file(s, base_dir)?, segments: patch_segments()? },
+        "bezier" => {
+            let file = read_file(s, base_dir, "this shape is read from a file: give its path")?;
+            Shape::Bezier { file, segments: patch_segments()? }
+        }
         "revolution" => Shape::Revolution { profile: read_profile(s)?, segments: segments()? },
-        "mesh" => Shape::Mesh { file: read_file(s, base_dir)? },
+        "mesh" => read_mesh(s, base_dir)?,
         other => unreachable!("shape `{other}` passed read_shape_name"),
     };
     Ok(shape)
 }
 
-/// `file`, required, joined to the scene's folder (existence is the importer's business).
-fn read_file(s: &Section, base_dir: &Path) -> Result<std::path::PathBuf> {
-    let file = s.required_string("file", "this shape is read from a file: give its path")?;
-    if file.is_empty() {
-        return Err(s.error(s.at_of("file"), format!("`{}` is empty", s.key_path("file"))));
+/// The keys of a mesh given as arrays.
+const ARRAY_KEYS: [&str; 5] = [KEY_POSITIONS, KEY_TRIANGLES, KEY_NORMALS, KEY_UVS, KEY_COLORS];
+
+/// A mesh: a `file`, or arrays (`positions`, `triangles` ...), not both.
+fn read_mesh(s: &Section, base_dir: &Path) -> Result<Shape> {
+    let array_key = ARRAY_KEYS.into_iter().find(|key| s.node(key).is_some());
+    match (s.node("file"), array_key) {
+        (Some(_), Some(key)) => {
+            let why = format!("{}: a mesh is a `file` or arrays (`{key}` ...), not both", s.path);
+            Err(s.error(s.at_of(key), why))
+        }
+        (None, Some(_)) => read_arrays(s),
+        _ => {
+            let why = "a mesh is read from a file, or given as arrays `positions` and `triangles`";
+            Ok(Shape::Mesh { file: read_file(s, base_dir, why)? })
+        }
     }
-    Ok(base_dir.join(file))
 }
 
-/// `profile = [[r, y], ...]`: at least two points, radii >= 0.
+/// `file`, required, joined to the scene's folder (existence is the
+/// importer's business); an empty one stays empty, for `validate` to report.
+fn read_file(s: &Section, base_dir: &Path, why: &str) -> Result<PathBuf> {
+    let file = s.required_string("file", why)?;
+    Ok(if file.is_empty() { PathBuf::new() } else { base_dir.join(file) })
+}
+
+/// `profile = [[r, y], ...]`.
 fn read_profile(s: &Section) -> Result<Vec<Vec2>> {
     let node = s.required("profile", "a revolution needs a profile [[r, y], ...] to turn")?;
-    let key = s.key_path("profile");
-    let Value::Array(points) = &node.value else {
-        return Err(type_error(s.ctx, node, &key, "an array of points [[r, y], ...]"));
+    points::<2>(s, "profile", node, "an array of points [[r, y], ...]")
+        .map(|points| points.into_iter().map(Vec2::from).collect())
+}
+
+/// An inline mesh: `positions` and `triangles`, optional `vertex_normals`, `uvs`, `vertex_colors`.
+fn read_arrays(s: &Section) -> Result<Shape> {
+    let vec3s = |key: &str| -> Result<Vec<Vec3>> {
+        let Some(node) = s.node(key) else { return Ok(Vec::new()) };
+        Ok(points::<3>(s, key, node, "an array of [x, y, z]")?.into_iter().map(Vec3::from).collect())
     };
-    if points.len() < MIN_PROFILE_POINTS {
-        let why = format!(
-            "`{key}` needs at least {MIN_PROFILE_POINTS} points [r, y], found {}",
-            points.len()
-        );
-        return Err(s.error(node.at, why));
-    }
-    let mut profile = Vec::with_capacity(points.len());
-    for (i, point) in points.iter().enumerate() {
-        let point_key = format!("{key}.{i}");
-        let point = located(point, node);
-        let [r, y] = vector::<2>(s.ctx, &point, &point_key, Bounds::Any)?;
-        if r < 0.0 {
-            let why = format!("`{point_key}` has r = {r}: a profile radius must be >= 0");
-            return Err(s.error(point.at, why));
+    s.required(KEY_POSITIONS, "a mesh given as arrays needs `positions` [[x, y, z], ...]")?;
+    let positions = vec3s(KEY_POSITIONS)?;
+    let uvs = match s.node(KEY_UVS) {
+        Some(node) => points::<2>(s, KEY_UVS, node, "an array of [u, v]")?.into_iter().map(Vec2::from).collect(),
+        None => Vec::new(),
+    };
+    let triangles = read_triangles(s, positions.len())?;
+    let parts = [positions, vec3s(KEY_NORMALS)?, vec3s(KEY_COLORS)?];
+    let mesh = MeshArrays::checked_at(&s.path, parts, triangles, uvs);
+    Ok(Shape::arrays(mesh.map_err(|p| s.error(s.at_key(&p.key), p.why))?))
+}
+
+/// `key = [[a, b, ...], ...]`: an array of N-number points.
+fn points<const N: usize>(s: &Section, key: &str, node: &Node, expected: &str) -> Result<Vec<[f32; N]>> {
+    let path = s.key_path(key);
+    let Value::Array(items) = &node.value else {
+        return Err(type_error(s.ctx, node, &path, expected));
+    };
+    let point = |(i, item): (usize, &Node)| vector::<N>(s.ctx, &located(item, node), &format!("{path}.{i}"));
+    items.iter().enumerate().map(point).collect()
+}
+
+/// `triangles = [[0, 1, 2], ...]`: vertex indices, whole numbers from 0.
+fn read_triangles(s: &Section, vertex_count: usize) -> Result<Vec<[u32; 3]>> {
+    let node = s.required(KEY_TRIANGLES, "a mesh given as arrays needs `triangles` [[i, j, k], ...]")?;
+    let path = s.key_path(KEY_TRIANGLES);
+    let expected = "an array of triangles [[i, j, k], ...]";
+    let Value::Array(items) = &node.value else {
+        return Err(type_error(s.ctx, node, &path, expected));
+    };
+    let mut triangles = Vec::with_capacity(items.len());
+    for (t, item) in items.iter().enumerate() {
+        let item = located(item, node);
+        let tri_path = format!("{path}.{t}");
+        let corners = match &item.value {
+            Value::Array(corners) if corners.len() == 3 => corners,
+            _ => return Err(type_error(s.ctx, &item, &tri_path, "three vertex indices [i, j, k]")),
+        };
+        let mut tri = [0u32; 3];
+        for (k, corner) in corners.iter().enumerate() {
+            let key = format!("{tri_path}.{k}");
+            let Value::Int(index) = corner.value else {
+                return Err(type_error(s.ctx, &located(corner, &item), &key, "a vertex index (a whole number)"));
+            };
+            tri[k] = u32::try_from(index).map_err(|_| {
+                s.error(item.at, arrays::no_vertex(&key, index, vertex_count).why)
+            })?;
         }
-        profile.push(Vec2::new(r, y));
+        triangles.push(tri);
     }
-    Ok(profile)
+    Ok(triangles)
 }
 
 /// `item` placed at `parent`'s place when it has none of its own.
@@ -195,37 +247,18 @@ fn located(item: &Node, parent: &Node) -> Node {
     }
 }
 
-/// `material`, which must name a material of `[materials]`.
-fn read_material_name(
-    s: &Section,
-    materials: &BTreeMap<String, Material>,
-) -> Result<Option<String>> {
-    let Some(name) = s.opt_string("material")? else {
-        return Ok(None);
-    };
-    if materials.contains_key(name) {
-        return Ok(Some(name.to_string()));
-    }
-    let defined = if materials.is_empty() {
-        "no materials are defined".to_string()
-    } else {
-        let names: Vec<&str> = materials.keys().map(String::as_str).collect();
-        format!("defined: {}", names.join(", "))
-    };
-    let why = format!("{}: material `{name}` is not defined in [materials] ({defined})", s.path);
-    Err(s.error(s.at_of("material"), why))
-}
-
-/// `scale`: one number for all axes or [sx, sy, sz]; never zero.
-fn read_scale(s: &Section) -> Result<Vec3> {
+/// `scale`: one number for all axes (checked as one) or [sx, sy, sz].
+fn read_scale(s: &Section, default: Vec3) -> Result<Vec3> {
     let Some(node) = s.node("scale") else {
-        return Ok(Vec3::ONE);
+        return Ok(default);
     };
     let key = s.key_path("scale");
     match node.value {
         Value::Int(_) | Value::Float(_) => {
-            number_in(s.ctx, node, &key, Bounds::NonZero).map(Vec3::splat)
+            let x = number_in(s.ctx, node, &key)?;
+            s.check(check::number(&key, x, Bounds::SCALE))?;
+            Ok(Vec3::splat(x))
         }
-        _ => vector::<3>(s.ctx, node, &key, Bounds::NonZero).map(Vec3::from),
+        _ => vector::<3>(s.ctx, node, &key).map(Vec3::from),
     }
 }

@@ -7,10 +7,10 @@
 //! (`image`, `camera`, `render`, `lights`, `materials` here, `objects` in
 //! `objects.rs`, `sections` in `sections.rs`). Errors are one line: "scene FILE line N: why".
 
-use super::limits::*;
 use super::model::*;
-use super::read::{choice_of, type_error, vector, Bounds, Ctx, Section};
+use super::read::{choice_of, type_error, vector, Ctx, Section};
 use super::tree::{At, Value};
+use super::validate::{self as check, IMAGE_SIDE, SAMPLES, SHADOW_MAP, SHADOW_SAMPLES};
 use super::{json, materials, objects, overrides, sections, tree};
 use crate::{Error, Result};
 use glam::Vec3;
@@ -99,107 +99,49 @@ fn read_scene(top: &Section, base_dir: &Path) -> Result<Scene> {
 }
 
 /// `dir` made absolute (the current folder when empty), without touching files.
-fn absolute_dir(dir: &Path) -> PathBuf {
+pub(crate) fn absolute_dir(dir: &Path) -> PathBuf {
     let dir = if dir.as_os_str().is_empty() { Path::new(".") } else { dir };
     std::path::absolute(dir).unwrap_or_else(|_| dir.to_path_buf())
 }
 
 const IMAGE_KEYS: [&str; 5] = ["width", "height", "background", "samples", "output"];
-const OUTPUTS: [(&str, OutputEncoding); 2] =
+pub(crate) const OUTPUTS: [(&str, OutputEncoding); 2] =
     [("linear", OutputEncoding::Linear), ("srgb", OutputEncoding::Srgb)];
 
 fn read_image(s: &Section) -> Result<ImageSettings> {
     s.check_keys(&IMAGE_KEYS)?;
     let d = ImageSettings::DEFAULT;
-    let width = s.integer("width", d.width, 1, MAX_IMAGE_SIDE_PX)?;
-    let height = s.integer("height", d.height, 1, MAX_IMAGE_SIDE_PX)?;
-    let pixels = u64::from(width) * u64::from(height);
-    if pixels > MAX_IMAGE_PIXELS {
-        let at = if s.node("width").is_some() { s.at_of("width") } else { s.at_of("height") };
-        let mpx = MAX_IMAGE_PIXELS >> 20;
-        let why = format!(
-            "image {width} × {height} has {pixels} pixels, more than the limit of \
-             {MAX_IMAGE_PIXELS} ({mpx} Mpx)"
-        );
-        return Err(s.error(at, why));
-    }
-    let one_of = format!("one of {SAMPLE_COUNTS:?}");
-    let samples = s.integer_where("samples", d.samples, |n| SAMPLE_COUNTS.contains(&n), &one_of)?;
-    Ok(ImageSettings {
-        width,
-        height,
-        background: s.vec3("background", d.background, Bounds::NonNegative)?,
-        samples,
+    let image = ImageSettings {
+        width: s.integer("width", d.width, IMAGE_SIDE)?,
+        height: s.integer("height", d.height, IMAGE_SIDE)?,
+        background: s.vec3("background", d.background)?,
+        samples: s.integer("samples", d.samples, SAMPLES)?,
         output: s.choice("output", &OUTPUTS, d.output)?,
-    })
+    };
+    s.check(check::check_image(&image, &|key| s.node(key).is_some()))?;
+    Ok(image)
 }
 
 const CAMERA_KEYS: [&str; 9] =
     ["eye", "target", "up", "projection", "fov", "view_height", "near", "far", "fit"];
-const PROJECTIONS: [(&str, Projection); 2] =
+pub(crate) const PROJECTIONS: [(&str, Projection); 2] =
     [("perspective", Projection::Perspective), ("orthographic", Projection::Orthographic)];
-/// `up` counts as parallel to the view direction when the sine of the angle
-/// between them is below this.
-const PARALLEL_SIN_TOLERANCE: f32 = 1e-4;
-
 fn read_camera(s: &Section) -> Result<CameraSettings> {
     s.check_keys(&CAMERA_KEYS)?;
     let d = CameraSettings::DEFAULT;
     let camera = CameraSettings {
-        eye: s.vec3("eye", d.eye, Bounds::Any)?,
-        target: s.vec3("target", d.target, Bounds::Any)?,
-        up: s.vec3("up", d.up, Bounds::Any)?,
+        eye: s.vec3("eye", d.eye)?,
+        target: s.vec3("target", d.target)?,
+        up: s.vec3("up", d.up)?,
         projection: s.choice("projection", &PROJECTIONS, d.projection)?,
-        fov_y_deg: s.number("fov", d.fov_y_deg, Bounds::Open(0.0, MAX_FOV_Y_DEG))?,
-        view_height: s.number("view_height", d.view_height, Bounds::Positive)?,
-        near: s.opt_number("near", Bounds::Positive)?,
-        far: s.opt_number("far", Bounds::Positive)?,
+        fov_y_deg: s.number("fov", d.fov_y_deg)?,
+        view_height: s.number("view_height", d.view_height)?,
+        near: s.opt_number("near")?,
+        far: s.opt_number("far")?,
         fit: s.boolean("fit", d.fit)?,
     };
-    if let (Some(near), Some(far)) = (camera.near, camera.far) {
-        if far <= near {
-            let why = format!("`camera.far` ({far}) must be greater than `camera.near` ({near})");
-            return Err(s.error(s.at_of("far"), why));
-        }
-    }
-    check_view(s, &camera)?;
+    s.check(check::check_camera(&camera, &|key| s.node(key).is_some()))?;
     Ok(camera)
-}
-
-/// The camera must look somewhere, with an `up` that is not along the view.
-fn check_view(s: &Section, camera: &CameraSettings) -> Result<()> {
-    let view = camera.target - camera.eye;
-    let Some(view_dir) = view.try_normalize() else {
-        let why = if view == Vec3::ZERO {
-            format!("`camera.eye` and `camera.target` are the same point {}", show(camera.eye))
-        } else {
-            format!("`camera.target` − `camera.eye` = {} is too large", show(view))
-        };
-        return Err(s.error(s.at_of("target"), format!("{why}: the camera has no view direction")));
-    };
-    let up_dir = camera.up.try_normalize();
-    if up_dir.is_some_and(|up| up.cross(view_dir).length() > PARALLEL_SIN_TOLERANCE) {
-        return Ok(());
-    }
-    // Point at `up` when given, else at what made the default one wrong.
-    let (at, default) = match s.node("up") {
-        Some(node) => (node.at, ""),
-        None => {
-            (s.at_of(if s.node("target").is_some() { "target" } else { "eye" }), " (the default)")
-        }
-    };
-    let why = format!(
-        "`camera.up` {}{default} is zero or parallel to the view direction target − eye = {}; \
-         set another `camera.up`",
-        show(camera.up),
-        show(view)
-    );
-    Err(s.error(at, why))
-}
-
-/// "[1, 0, 0]".
-pub(crate) fn show(v: Vec3) -> String {
-    format!("[{}, {}, {}]", v.x, v.y, v.z)
 }
 
 const RENDER_KEYS: [&str; 12] = [
@@ -216,7 +158,7 @@ const RENDER_KEYS: [&str; 12] = [
     "hidden_edges",
     "terms",
 ];
-const TRANSPARENCIES: [(&str, Transparency); 2] =
+pub(crate) const TRANSPARENCIES: [(&str, Transparency); 2] =
     [("sorted", Transparency::Sorted), ("screen-door", Transparency::ScreenDoor)];
 pub(crate) const SHADINGS: [(&str, Shading); 3] =
     [("flat", Shading::Flat), ("gouraud", Shading::Gouraud), ("phong", Shading::Phong)];
@@ -224,22 +166,24 @@ pub(crate) const SHADINGS: [(&str, Shading); 3] =
 fn read_render(s: &Section) -> Result<RenderSettings> {
     s.check_keys(&RENDER_KEYS)?;
     let d = RenderSettings::DEFAULT;
-    Ok(RenderSettings {
+    let render = RenderSettings {
         shading: s.choice("shading", &SHADINGS, d.shading)?,
         cull_backfaces: s.boolean("cull_backfaces", d.cull_backfaces)?,
         transparency: s.choice("transparency", &TRANSPARENCIES, d.transparency)?,
         xray: s.boolean("xray", d.xray)?,
-        xray_opacity: s.number("xray_opacity", d.xray_opacity, Bounds::UNIT)?,
+        xray_opacity: s.number("xray_opacity", d.xray_opacity)?,
         lines: read_lines(s)?,
         terms: read_terms(s, d.terms)?,
-    })
+    };
+    s.check(check::check_render(&render))?;
+    Ok(render)
 }
 
-const STYLES: [(&str, LineStyle); 3] =
+pub(crate) const STYLES: [(&str, LineStyle); 3] =
     [("shaded", LineStyle::Shaded), ("wireframe", LineStyle::Wireframe), ("hidden-line", LineStyle::HiddenLine)];
-const HIDDEN_EDGES: [(&str, HiddenEdges); 3] =
+pub(crate) const HIDDEN_EDGES: [(&str, HiddenEdges); 3] =
     [("none", HiddenEdges::None), ("dashed", HiddenEdges::Dashed), ("faint", HiddenEdges::Faint)];
-const EDGE_MODES: [(&str, EdgeModes); 5] = [
+pub(crate) const EDGE_MODES: [(&str, EdgeModes); 5] = [
     ("none", EdgeModes::NONE),
     ("all", EdgeModes::ALL),
     ("feature", EdgeModes::FEATURE),
@@ -260,9 +204,9 @@ fn read_lines(s: &Section) -> Result<LineSettings> {
     Ok(LineSettings {
         style,
         edges: read_edge_modes(s, "edges")?.unwrap_or(implied),
-        color: s.vec3("edge_color", d.color, Bounds::NonNegative)?,
-        width: s.number("edge_width", d.width, Bounds::Closed(MIN_EDGE_WIDTH_PX, MAX_EDGE_WIDTH_PX))?,
-        angle_deg: s.number("edge_angle", d.angle_deg, Bounds::Closed(0.0, 180.0))?,
+        color: s.vec3("edge_color", d.color)?,
+        width: s.number("edge_width", d.width)?,
+        angle_deg: s.number("edge_angle", d.angle_deg)?,
         hidden: s.choice("hidden_edges", &HIDDEN_EDGES, d.hidden)?,
     })
 }
@@ -282,7 +226,7 @@ pub(crate) fn read_edge_modes(s: &Section, key: &str) -> Result<Option<EdgeModes
     }
 }
 
-const TERMS: [&str; 3] = ["ambient", "diffuse", "specular"];
+pub(crate) const TERMS: [&str; 3] = ["ambient", "diffuse", "specular"];
 
 /// `terms`: a non-empty list of the names in `TERMS`, each at most once.
 fn read_terms(s: &Section, default: TermSet) -> Result<TermSet> {
@@ -319,17 +263,19 @@ fn read_terms(s: &Section, default: TermSet) -> Result<TermSet> {
 }
 
 const SHADOW_KEYS: [&str; 4] = ["method", "resolution", "softness", "samples"];
-const SHADOW_METHODS: [(&str, ShadowMethod); 2] = [("map", ShadowMethod::Map), ("ray", ShadowMethod::Ray)];
+pub(crate) const SHADOW_METHODS: [(&str, ShadowMethod); 2] = [("map", ShadowMethod::Map), ("ray", ShadowMethod::Ray)];
 
 fn read_shadows(s: &Section) -> Result<ShadowSettings> {
     s.check_keys(&SHADOW_KEYS)?;
     let d = ShadowSettings::DEFAULT;
-    Ok(ShadowSettings {
+    let shadows = ShadowSettings {
         method: s.choice("method", &SHADOW_METHODS, d.method)?,
-        resolution: s.integer("resolution", d.resolution, MIN_SHADOW_MAP_PX, MAX_SHADOW_MAP_PX)?,
-        softness: s.number("softness", d.softness, Bounds::Closed(0.0, MAX_SHADOW_SOFTNESS))?,
-        samples: s.integer("samples", d.samples, 1, MAX_SHADOW_SAMPLES)?,
-    })
+        resolution: s.integer("resolution", d.resolution, SHADOW_MAP)?,
+        softness: s.number("softness", d.softness)?,
+        samples: s.integer("samples", d.samples, SHADOW_SAMPLES)?,
+    };
+    s.check(check::check_shadows(&shadows))?;
+    Ok(shadows)
 }
 
 #[derive(Clone, Copy)]
@@ -348,52 +294,42 @@ const AMBIENT_KEYS: [&str; 2] = ["type", "intensity"];
 const POINT_KEYS: [&str; 5] = ["type", "intensity", "position", "shadows", "radius"];
 const DIRECTIONAL_KEYS: [&str; 5] = ["type", "intensity", "direction", "shadows", "angle"];
 const LIGHT_KEYS: [&str; 7] = ["type", "intensity", "position", "direction", "shadows", "radius", "angle"];
-/// Ia when an ambient light gives no intensity.
-pub const DEFAULT_AMBIENT_INTENSITY: Vec3 = Vec3::splat(0.2);
-/// IL when a point or directional light gives no intensity.
-pub const DEFAULT_LIGHT_INTENSITY: Vec3 = Vec3::ONE;
 
 fn read_light(s: &Section) -> Result<Light> {
     let type_node =
         s.required("type", "every light needs a type: ambient, point or directional")?;
     let light_type = choice_of(s.ctx, type_node, &s.key_path("type"), &LIGHT_TYPES)?;
     let vec3_at = |key: &str, why: &str| -> Result<Vec3> {
-        vector::<3>(s.ctx, s.required(key, why)?, &s.key_path(key), Bounds::Any).map(Vec3::from)
+        vector::<3>(s.ctx, s.required(key, why)?, &s.key_path(key)).map(Vec3::from)
     };
     let light = match light_type {
         LightType::Ambient => {
             s.check_keys_for(&AMBIENT_KEYS, &LIGHT_KEYS, "an ambient light")?;
-            let intensity = s.vec3("intensity", DEFAULT_AMBIENT_INTENSITY, Bounds::NonNegative)?;
-            Light::Ambient { intensity }
+            Light::ambient(s.vec3("intensity", DEFAULT_AMBIENT_INTENSITY)?)
         }
         LightType::Point => {
             s.check_keys_for(&POINT_KEYS, &LIGHT_KEYS, "a point light")?;
-            Light::Point {
-                position: vec3_at("position", "a point light needs a position [x, y, z]")?,
-                intensity: s.vec3("intensity", DEFAULT_LIGHT_INTENSITY, Bounds::NonNegative)?,
-                shadows: s.boolean("shadows", false)?,
-                radius: s.number("radius", 0.0, Bounds::NonNegative)?,
+            let position = vec3_at("position", "a point light needs a position [x, y, z]")?;
+            let mut light = Light::point(position, s.vec3("intensity", DEFAULT_LIGHT_INTENSITY)?);
+            if let Light::Point { shadows, radius, .. } = &mut light {
+                *shadows = s.boolean("shadows", *shadows)?;
+                *radius = s.number("radius", *radius)?;
             }
+            light
         }
         LightType::Directional => {
             s.check_keys_for(&DIRECTIONAL_KEYS, &LIGHT_KEYS, "a directional light")?;
             let direction =
                 vec3_at("direction", "a directional light needs the direction it travels")?;
-            if direction.try_normalize().is_none() {
-                let why = format!(
-                    "`{}` must be a non-zero direction, got {}",
-                    s.key_path("direction"),
-                    show(direction)
-                );
-                return Err(s.error(s.at_of("direction"), why));
+            let intensity = s.vec3("intensity", DEFAULT_LIGHT_INTENSITY)?;
+            let mut light = Light::directional(direction, intensity);
+            if let Light::Directional { shadows, angle_deg, .. } = &mut light {
+                *shadows = s.boolean("shadows", *shadows)?;
+                *angle_deg = s.number("angle", *angle_deg)?;
             }
-            Light::Directional {
-                direction,
-                intensity: s.vec3("intensity", DEFAULT_LIGHT_INTENSITY, Bounds::NonNegative)?,
-                shadows: s.boolean("shadows", false)?,
-                angle_deg: s.number("angle", 0.0, Bounds::Closed(0.0, MAX_LIGHT_ANGLE_DEG))?,
-            }
+            light
         }
     };
+    s.check(check::check_light(&light, &s.path))?;
     Ok(light)
 }

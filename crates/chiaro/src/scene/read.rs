@@ -1,10 +1,12 @@
 //! Typed reading of the document tree: a `Section` is one table of the scene
 //! (`[camera]`, `lights.1`, `objects.0` ...) from which the section readers
-//! take numbers, vectors, words and flags with their defaults and limits.
-//! Every failure becomes one `Error::scene` line: the file and line (or the
-//! override), the dotted key, and why.
+//! take numbers, vectors, words and flags with their defaults; the checks of
+//! `validate` then run on what was read (`Section::check`). Every failure
+//! becomes one `Error::scene` line: the file and line (or the override), the
+//! dotted key, and why.
 
 use super::tree::{At, Node, SyntaxError, Value};
+use super::validate::{not_finite, Checked, Whole};
 use crate::{Error, Result};
 use glam::{Vec2, Vec3};
 
@@ -31,49 +33,6 @@ impl Ctx<'_> {
 
     pub fn syntax_error(&self, e: SyntaxError) -> Error {
         self.error(e.line.map_or(At::Unknown, At::Line), e.message)
-    }
-}
-
-/// The range a number must lie in.
-#[derive(Clone, Copy, Debug)]
-pub(crate) enum Bounds {
-    Any,
-    /// x > 0.
-    Positive,
-    /// x >= 0.
-    NonNegative,
-    /// x != 0.
-    NonZero,
-    /// min <= x <= max.
-    Closed(f32, f32),
-    /// min < x < max.
-    Open(f32, f32),
-}
-
-impl Bounds {
-    /// Ka, Kd, Ks.
-    pub const UNIT: Bounds = Bounds::Closed(0.0, 1.0);
-
-    fn admits(self, x: f32) -> bool {
-        match self {
-            Bounds::Any => true,
-            Bounds::Positive => x > 0.0,
-            Bounds::NonNegative => x >= 0.0,
-            Bounds::NonZero => x != 0.0,
-            Bounds::Closed(min, max) => (min..=max).contains(&x),
-            Bounds::Open(min, max) => x > min && x < max,
-        }
-    }
-
-    fn describe(self) -> String {
-        match self {
-            Bounds::Any => "finite".to_string(),
-            Bounds::Positive => "> 0".to_string(),
-            Bounds::NonNegative => ">= 0".to_string(),
-            Bounds::NonZero => "non-zero".to_string(),
-            Bounds::Closed(min, max) => format!("in {min}..={max}"),
-            Bounds::Open(min, max) => format!("strictly between {min} and {max}"),
-        }
     }
 }
 
@@ -209,40 +168,27 @@ impl<'a> Section<'a> {
         })
     }
 
-    pub fn number(&self, key: &str, default: f32, bounds: Bounds) -> Result<f32> {
-        Ok(self.opt_number(key, bounds)?.unwrap_or(default))
+    pub fn number(&self, key: &str, default: f32) -> Result<f32> {
+        Ok(self.opt_number(key)?.unwrap_or(default))
     }
 
-    pub fn opt_number(&self, key: &str, bounds: Bounds) -> Result<Option<f32>> {
+    pub fn opt_number(&self, key: &str) -> Result<Option<f32>> {
         let Some(node) = self.node(key) else {
             return Ok(None);
         };
-        number_in(self.ctx, node, &self.key_path(key), bounds).map(Some)
+        number_in(self.ctx, node, &self.key_path(key)).map(Some)
     }
 
-    /// A whole number in `min..=max`.
-    pub fn integer(&self, key: &str, default: u32, min: u32, max: u32) -> Result<u32> {
-        let range = format!("in {min}..={max}");
-        self.integer_where(key, default, |n| (min..=max).contains(&n), &range)
-    }
-
-    /// A whole number that `admits`; `rule` says which ("in 1..=9", "one of ...").
-    pub fn integer_where(
-        &self,
-        key: &str,
-        default: u32,
-        admits: impl Fn(u32) -> bool,
-        rule: &str,
-    ) -> Result<u32> {
+    /// A whole number; `rule` (also checked by `validate`) reports one that
+    /// does not fit a u32.
+    pub fn integer(&self, key: &str, default: u32, rule: Whole) -> Result<u32> {
         let Some(node) = self.node(key) else {
             return Ok(default);
         };
         let key = self.key_path(key);
         let value = whole_number(self.ctx, node, &key)?;
-        match u32::try_from(value) {
-            Ok(n) if admits(n) => Ok(n),
-            _ => Err(self.ctx.error(node.at, format!("`{key}` must be {rule}, got {value}"))),
-        }
+        rule.check(&key, value).map_err(|p| self.error(node.at, p.why))?;
+        Ok(u32::try_from(value).expect("the rule admits only u32 values"))
     }
 
     /// The string at `key`, which must be present.
@@ -269,18 +215,51 @@ impl<'a> Section<'a> {
         }
     }
 
-    pub fn vec3(&self, key: &str, default: Vec3, bounds: Bounds) -> Result<Vec3> {
+    pub fn vec3(&self, key: &str, default: Vec3) -> Result<Vec3> {
         match self.node(key) {
             None => Ok(default),
-            Some(node) => vector::<3>(self.ctx, node, &self.key_path(key), bounds).map(Vec3::from),
+            Some(node) => vector::<3>(self.ctx, node, &self.key_path(key)).map(Vec3::from),
         }
     }
 
-    pub fn vec2(&self, key: &str, default: Vec2, bounds: Bounds) -> Result<Vec2> {
+    pub fn vec2(&self, key: &str, default: Vec2) -> Result<Vec2> {
         match self.node(key) {
             None => Ok(default),
-            Some(node) => vector::<2>(self.ctx, node, &self.key_path(key), bounds).map(Vec2::from),
+            Some(node) => vector::<2>(self.ctx, node, &self.key_path(key)).map(Vec2::from),
         }
+    }
+
+    /// A check of `validate` on what this section gave, its problem placed at
+    /// the line of the key it names.
+    pub fn check(&self, checked: Checked) -> Result<()> {
+        checked.map_err(|p| self.error(self.at_key(&p.key), p.why))
+    }
+
+    /// Where the dotted `key_path` (`objects.2.size.1`) is, as far down as the
+    /// document has it; the table's place when it has none of it.
+    pub fn at_key(&self, key_path: &str) -> At {
+        let rest = match self.path.as_str() {
+            "" => Some(key_path),
+            path => key_path.strip_prefix(path).and_then(|r| r.strip_prefix('.')),
+        };
+        let mut parts = rest.unwrap_or_default().split('.');
+        let Some(mut node) = parts.next().and_then(|first| self.node(first)) else {
+            return self.first_line();
+        };
+        let mut at = if node.at == At::Unknown { self.first_line() } else { node.at };
+        for part in parts {
+            let child = match &node.value {
+                Value::Array(items) => part.parse::<usize>().ok().and_then(|i| items.get(i)),
+                Value::Table(entries) => entries.iter().find(|(k, _)| k == part).map(|(_, n)| n),
+                _ => None,
+            };
+            let Some(child) = child else { break };
+            node = child;
+            if node.at != At::Unknown {
+                at = node.at;
+            }
+        }
+        at
     }
 
     /// A word from `options`, or `default` when absent.
@@ -321,22 +300,19 @@ pub(crate) fn type_error(ctx: &Ctx, node: &Node, key: &str, expected: &str) -> E
     ctx.error(node.at, format!("`{key}`: expected {expected}, found {}", node.value.describe()))
 }
 
-/// A finite number (integers accepted) within `bounds`.
-pub(crate) fn number_in(ctx: &Ctx, node: &Node, key: &str, bounds: Bounds) -> Result<f32> {
+/// A finite number (integers accepted) that an f32 holds.
+pub(crate) fn number_in(ctx: &Ctx, node: &Node, key: &str) -> Result<f32> {
     let x = match node.value {
         Value::Int(i) => i as f64,
         Value::Float(f) => f,
         _ => return Err(type_error(ctx, node, key, "a number")),
     };
     if !x.is_finite() {
-        return Err(ctx.error(node.at, format!("`{key}` is {x}: numbers must be finite")));
+        return Err(ctx.error(node.at, not_finite(key, x).why));
     }
     let x32 = x as f32;
     if !x32.is_finite() {
         return Err(ctx.error(node.at, format!("`{key}` = {x} is too large for a 32-bit float")));
-    }
-    if !bounds.admits(x32) {
-        return Err(ctx.error(node.at, format!("`{key}` must be {}, got {x}", bounds.describe())));
     }
     Ok(x32)
 }
@@ -350,13 +326,8 @@ fn whole_number(ctx: &Ctx, node: &Node, key: &str) -> Result<i64> {
     }
 }
 
-/// An array of exactly N numbers, each within `bounds`.
-pub(crate) fn vector<const N: usize>(
-    ctx: &Ctx,
-    node: &Node,
-    key: &str,
-    bounds: Bounds,
-) -> Result<[f32; N]> {
+/// An array of exactly N numbers.
+pub(crate) fn vector<const N: usize>(ctx: &Ctx, node: &Node, key: &str) -> Result<[f32; N]> {
     let shape = if N == 2 { "[x, y]" } else { "[x, y, z]" };
     let expected = format!("an array of {N} numbers {shape}");
     let Value::Array(items) = &node.value else {
@@ -370,8 +341,8 @@ pub(crate) fn vector<const N: usize>(
         let key = format!("{key}.{i}");
         out[i] = match item.at {
             // An item with no place of its own is reported at the array's.
-            At::Unknown => number_in(ctx, &Node::new(item.value.clone(), node.at), &key, bounds)?,
-            _ => number_in(ctx, item, &key, bounds)?,
+            At::Unknown => number_in(ctx, &Node::new(item.value.clone(), node.at), &key)?,
+            _ => number_in(ctx, item, &key)?,
         };
     }
     Ok(out)

@@ -4,53 +4,55 @@
 
 use super::limits::MAX_SECTIONS;
 use super::model::SectionPlane;
-use super::parse::show;
-use super::read::{type_error, Bounds, Section};
+use super::read::{type_error, Section};
 use super::tree::{At, Value};
+use super::validate::{check_section, check_section_count, no_object};
 use crate::Result;
 use glam::Vec3;
 
 const SECTION_KEYS: [&str; 8] =
     ["point", "normal", "objects", "cap", "cap_color", "hatch", "hatch_spacing", "hatch_angle"];
-/// Scene units between hatch lines when `hatch_spacing` is absent.
-pub const DEFAULT_HATCH_SPACING: f32 = 0.1;
-/// Degrees from the plane's u axis when `hatch_angle` is absent.
-pub const DEFAULT_HATCH_ANGLE_DEG: f32 = 45.0;
 
 /// Reads every section plane of a scene with `object_count` objects.
 pub(crate) fn read_sections(sections: &[Section], object_count: usize) -> Result<Vec<SectionPlane>> {
     if let Some(extra) = sections.get(MAX_SECTIONS) {
-        let why = format!("{} section planes, more than the limit of {MAX_SECTIONS}", sections.len());
-        return Err(extra.error(extra.first_line(), why));
+        extra.check(check_section_count(sections.len()))?;
     }
     sections.iter().map(|s| read_section(s, object_count)).collect()
 }
 
 fn read_section(s: &Section, object_count: usize) -> Result<SectionPlane> {
     s.check_keys(&SECTION_KEYS)?;
-    let point = s.vec3("point", Vec3::ZERO, Bounds::Any)?;
-    let normal = s.vec3("normal", Vec3::ZERO, Bounds::Any)?;
-    let Some(unit) = normal.try_normalize() else {
-        let why = if s.node("normal").is_some() {
-            format!("`{}` must be a non-zero direction, got {}", s.key_path("normal"), show(normal))
-        } else {
-            format!("missing key `normal` in {}: a section plane needs the direction it cuts away", s.label())
-        };
-        return Err(s.error(s.at_of("normal"), why));
-    };
-    Ok(SectionPlane {
-        point,
-        normal: unit,
+    let normal = s.required("normal", "a section plane needs the direction it cuts away")?;
+    let normal = super::read::vector::<3>(s.ctx, normal, &s.key_path("normal")).map(Vec3::from)?;
+    let d = SectionPlane::new(s.vec3("point", Vec3::ZERO)?, normal);
+    let plane = SectionPlane {
         objects: read_object_list(s, object_count)?,
-        cap: s.boolean("cap", true)?,
-        cap_color: s.node("cap_color").map(|_| s.vec3("cap_color", Vec3::ZERO, Bounds::NonNegative)).transpose()?,
-        hatch: s.boolean("hatch", false)?,
-        hatch_spacing: s.number("hatch_spacing", DEFAULT_HATCH_SPACING, Bounds::Positive)?,
-        hatch_angle_deg: s.number("hatch_angle", DEFAULT_HATCH_ANGLE_DEG, Bounds::Any)?,
-    })
+        cap: s.boolean("cap", d.cap)?,
+        cap_color: s.node("cap_color").map(|_| s.vec3("cap_color", Vec3::ZERO)).transpose()?,
+        hatch: s.boolean("hatch", d.hatch)?,
+        hatch_spacing: s.number("hatch_spacing", d.hatch_spacing)?,
+        hatch_angle_deg: s.number("hatch_angle", d.hatch_angle_deg)?,
+        ..d
+    };
+    s.check(check_section(&plane, &s.path, object_count))?;
+    Ok(SectionPlane { normal: unit(plane.normal), ..plane })
 }
 
-/// `objects = [0, 2]`: indices into `[[objects]]`, each of an object that exists.
+/// |v|² within this of 1 counts as unit length already.
+const UNIT_TOLERANCE: f32 = 4.0 * f32::EPSILON;
+
+/// `v` scaled to unit length unless it is already unit (to rounding), so that
+/// the normal of a written scene reads back bit for bit.
+fn unit(v: Vec3) -> Vec3 {
+    if (v.length_squared() - 1.0).abs() <= UNIT_TOLERANCE {
+        v
+    } else {
+        v.normalize()
+    }
+}
+
+/// `objects = [0, 2]`: indices into `[[objects]]` (whether they exist is `check_section`'s).
 fn read_object_list(s: &Section, object_count: usize) -> Result<Option<Vec<usize>>> {
     let Some(node) = s.node("objects") else {
         return Ok(None);
@@ -67,16 +69,9 @@ fn read_object_list(s: &Section, object_count: usize) -> Result<Option<Vec<usize
             Value::Int(n) => n,
             _ => return Err(type_error(s.ctx, item, &item_key, "an object index (a whole number)")),
         };
-        match usize::try_from(index) {
-            Ok(n) if n < object_count => list.push(n),
-            _ => {
-                let have = match object_count {
-                    0 => "the scene has no objects".to_string(),
-                    n => format!("the scene has {n} objects, 0..={}", n - 1),
-                };
-                return Err(s.error(at, format!("`{item_key}` = {index}: there is no object {index} ({have})")));
-            }
-        }
+        // A negative index is reported as any index past the end would be.
+        let index = usize::try_from(index).map_err(|_| s.error(at, no_object(&item_key, index, object_count).why))?;
+        list.push(index);
     }
     Ok(Some(list))
 }
