@@ -134,6 +134,9 @@ fn the_object_tables_list_exactly_the_keys_each_shape_takes() {
     let common = table_keys("Keys of every object");
     let text = read("docs/scene-format.md");
     let shapes = text.split("\n#").find(|s| s.trim_start_matches('#').trim_start().starts_with("Shapes")).expect("a Shapes section");
+    // The table of the keys of a mesh given inline follows the Shapes table.
+    let (shapes, inline) = shapes.split_once("A mesh given inline").expect("the inline mesh table");
+    let inline: Vec<&str> = inline.lines().filter_map(|l| l.strip_prefix("| `")?.split('`').next()).collect();
     let rows: Vec<(&str, &str)> = shapes
         .lines()
         .filter_map(|l| l.strip_prefix("| `"))
@@ -143,6 +146,7 @@ fn the_object_tables_list_exactly_the_keys_each_shape_takes() {
     for (shape, rest) in rows {
         // The shape's own keys: the backticked names in its row.
         let own = rest.split('`').skip(1).step_by(2).filter(|w| !w.is_empty() && w.chars().all(|c| c.is_ascii_lowercase() || c == '_'));
+        let own = own.chain(inline.iter().copied().filter(|_| shape == "mesh"));
         let listed: BTreeSet<String> = common.iter().cloned().chain(own.map(String::from)).collect();
         let accepted = accepted_keys(&format!("[[objects]]\nshape = \"{shape}\"\nzzz = 1\n"), "expected one of:");
         assert_eq!(listed, accepted, "the docs and the parser disagree on the keys of shape `{shape}`");

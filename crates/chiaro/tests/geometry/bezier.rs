@@ -244,7 +244,7 @@ fn good_patch_text_parses_in_both_formats() {
 fn bad_patch_cases() -> Vec<(String, &'static str)> {
     let pts = bpt_points();
     vec![
-        (String::new(), "line 1: unexpected end"),
+        (String::new(), "file is empty"),
         ("   \n".into(), "line 2: unexpected end"),
         ("abc\n".into(), "line 1: expected the patch count"),
         ("0\n".into(), "line 1: patch count 0"),
