@@ -244,7 +244,7 @@ fn render(args: &SceneArgs, output: &Path) -> Result<(), Stop> {
         write_svg(&drawing, output)?;
         stats
     } else {
-        let (image, stats) = renderer.render();
+        let (image, stats) = renderer.render()?;
         stop::check()?;
         write_png(&image, output)?;
         stats
@@ -269,9 +269,9 @@ fn bench(args: &SceneArgs, frames: u32, json: bool) -> chiaro::Result<()> {
         eprintln!("chiaro: warning: {w}");
     }
     for _ in 0..WARMUP_FRAMES {
-        renderer.render();
+        renderer.render()?;
     }
-    let stats: Vec<FrameStats> = (0..frames).map(|_| renderer.render().1).collect();
+    let stats: Vec<FrameStats> = (0..frames).map(|_| renderer.render().map(|(_, s)| s)).collect::<chiaro::Result<_>>()?;
     let pick = |f: fn(&FrameStats) -> f64| median(stats.iter().map(f).collect());
     let totals: Vec<f64> = stats.iter().map(|s| s.total_ms).collect();
     let (min, max) = totals.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), &t| (lo.min(t), hi.max(t)));

@@ -159,7 +159,7 @@ fn render_cells(scenes: &[Scene]) -> Result<Vec<chiaro::pipeline::RgbImage>, Sto
                 warned.push(w.clone());
             }
         }
-        cells.push(renderer.render().0);
+        cells.push(renderer.render()?.0);
         progress.advance();
     }
     check()?;

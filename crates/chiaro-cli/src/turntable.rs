@@ -83,7 +83,7 @@ pub fn turntable(args: &SceneArgs, turn: &Turn, output: &Path) -> Result<(), Sto
             Moving::Camera => renderer.set_camera(&cameras[k as usize])?,
             Moving::Light => renderer.set_lights(&orbit_lights(&scene.lights, centre, turn.rotation(k))),
         }
-        frames.add(&renderer.render().0)?;
+        frames.add(&renderer.render()?.0)?;
         progress.advance();
     }
     check()?;

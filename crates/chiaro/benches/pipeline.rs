@@ -18,7 +18,7 @@
 //!   cargo bench -p chiaro --bench pipeline -- frame/sphere-100k  (one group)
 
 use chiaro::pipeline::vertex::run_vertex_stage;
-use chiaro::pipeline::{render_frame, FrameStats};
+use chiaro::pipeline::FrameStats;
 use chiaro::render::Renderer;
 use chiaro::scene::{demo_scene, parse_scene, Scene, SceneFormat};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
@@ -152,7 +152,7 @@ fn bench_vertex(c: &mut Criterion) {
 
 /// The median of each stage over `REPORT_FRAMES` frames, on one line.
 fn report_stages(name: &str, renderer: &Renderer) {
-    let stats: Vec<FrameStats> = (0..REPORT_FRAMES).map(|_| render_frame(renderer.frame()).1).collect();
+    let stats: Vec<FrameStats> = (0..REPORT_FRAMES).map(|_| renderer.render().expect("renders").1).collect();
     let median = |f: fn(&FrameStats) -> f64| {
         let mut v: Vec<f64> = stats.iter().map(f).collect();
         v.sort_by(f64::total_cmp);
@@ -174,7 +174,7 @@ fn report_stages(name: &str, renderer: &Renderer) {
 fn bench_frame_demo(c: &mut Criterion) {
     let renderer = Renderer::new(&demo_scene(&[]).expect("demo parses")).expect("demo loads");
     report_stages("frame/demo", &renderer);
-    c.bench_function("frame/demo", |b| b.iter(|| render_frame(renderer.frame())));
+    c.bench_function("frame/demo", |b| b.iter(|| renderer.render().expect("renders")));
 }
 
 fn bench_frame_sphere_100k(c: &mut Criterion) {
@@ -185,7 +185,7 @@ fn bench_frame_sphere_100k(c: &mut Criterion) {
             let renderer = Renderer::new(&scene).expect("scene loads");
             let id = format!("{shading}/{samples}spp");
             report_stages(&format!("frame/sphere-100k/{id}"), &renderer);
-            group.bench_function(id, |b| b.iter(|| render_frame(renderer.frame())));
+            group.bench_function(id, |b| b.iter(|| renderer.render().expect("renders")));
         }
     }
     group.finish();
@@ -199,7 +199,7 @@ fn bench_frame_sphere_1m(c: &mut Criterion) {
         let renderer = Renderer::new(&scene).expect("scene loads");
         let id = format!("{shading}/1spp");
         report_stages(&format!("frame/sphere-1m/{id}"), &renderer);
-        group.bench_function(id, |b| b.iter(|| render_frame(renderer.frame())));
+        group.bench_function(id, |b| b.iter(|| renderer.render().expect("renders")));
     }
     group.finish();
 }

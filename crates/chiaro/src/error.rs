@@ -15,6 +15,9 @@ pub enum Error {
     /// A request that breaks a resource limit or a precondition.
     #[error("{0}")]
     Invalid(String),
+    /// The frame was stopped early through its `CancelToken`.
+    #[error("rendering was cancelled")]
+    Cancelled,
 }
 
 impl Error {

@@ -2,6 +2,7 @@
 //! models. See ARCHITECTURE.md for the pipeline and where each stage lives.
 
 pub mod camera;
+pub mod cancel;
 pub mod error;
 pub mod geometry;
 pub mod import;

@@ -2,17 +2,59 @@
 //! materials a model file brings) and the render settings; produces the
 //! coefficients eq. 7 multiplies out (`ShadeMaterial`), the textures with
 //! their sampler and UV transform (`SurfaceMaps`), the opacity K it is drawn
-//! with and the visibility `Layer` that follows from them.
+//! with and the visibility `Layer` that follows from them. Textures are
+//! decoded once per renderer (`TextureCache`): a material prepared again
+//! after a change reuses those it still names.
 
 use crate::geometry::{AlphaMode, FileMaterial, TextureSource};
 use crate::lighting::ShadeMaterial;
 use crate::pipeline::frame::Layer;
 use crate::pipeline::surface::{AlphaUse, SurfaceMaps};
-use crate::scene::{Material, RenderSettings, TermSet, TextureMapping, TextureSpec, Transparency};
+use crate::scene::{Material, Pattern, RenderSettings, TermSet, TextureMapping, TextureSpec, Transparency};
 use crate::texture::{ColorSpace, Sampler, Texture, UvTransform};
 use crate::{Error, Result};
 use glam::{Mat2, Vec2, Vec3};
-use std::sync::Arc;
+use std::sync::{Arc, Mutex, MutexGuard};
+
+/// The textures a renderer has decoded, by where they came from and how
+/// their channels are encoded.
+#[derive(Default)]
+pub struct TextureCache {
+    loaded: Mutex<Vec<(TextureKey, ColorSpace, Arc<Texture>)>>,
+}
+
+#[derive(Clone, PartialEq)]
+enum TextureKey {
+    Source(TextureSource),
+    Pattern(Pattern),
+}
+
+impl TextureCache {
+    fn lock(&self) -> MutexGuard<'_, Vec<(TextureKey, ColorSpace, Arc<Texture>)>> {
+        self.loaded.lock().unwrap_or_else(|e| e.into_inner())
+    }
+
+    /// The texture of `key`, made by `make` the first time it is asked for.
+    fn get<E>(&self, key: TextureKey, space: ColorSpace, make: impl FnOnce() -> Result<Texture, E>) -> Result<Arc<Texture>, E> {
+        let found = self.lock().iter().find(|(k, s, _)| *s == space && *k == key).map(|(_, _, t)| t.clone());
+        if let Some(texture) = found {
+            return Ok(texture);
+        }
+        let texture = Arc::new(make()?);
+        self.lock().push((key, space, texture.clone()));
+        Ok(texture)
+    }
+
+    /// The image of `source`, read and decoded the first time it is asked for.
+    pub fn load(&self, source: &TextureSource, space: ColorSpace) -> Result<Arc<Texture>> {
+        self.get(TextureKey::Source(source.clone()), space, || Texture::load(source, space))
+    }
+
+    /// Forgets the textures that no material holds any more.
+    pub fn prune(&self) {
+        self.lock().retain(|(_, _, t)| Arc::strong_count(t) > 1);
+    }
+}
 
 /// One material, ready to draw.
 pub struct Prepared {
@@ -25,14 +67,16 @@ pub struct Prepared {
 
 /// A scene material: its texture replaces C (so C counts as white where
 /// there is one). A texture that cannot be read is an error: the scene asked for it.
-pub fn prepare_scene_material(m: &Material, render: &RenderSettings, at: &str) -> Result<Prepared> {
+pub fn prepare_scene_material(m: &Material, render: &RenderSettings, at: &str, textures: &TextureCache) -> Result<Prepared> {
     let load = |source: TextureSource, space| {
-        Texture::load(&source, space).map(Arc::new).map_err(|e| Error::scene(at.to_string(), e.to_string()))
+        textures.load(&source, space).map_err(|e| Error::scene(at.to_string(), e.to_string()))
     };
     let albedo = match &m.texture {
         None => None,
         Some(TextureSpec::File(path)) => Some(load(TextureSource::File(path.clone()), ColorSpace::Srgb)?),
-        Some(TextureSpec::Pattern(p)) => Some(Arc::new(Texture::from_pattern(p))),
+        Some(TextureSpec::Pattern(p)) => {
+            Some(textures.get(TextureKey::Pattern(*p), ColorSpace::Linear, || Ok::<_, Error>(Texture::from_pattern(p)))?)
+        }
     };
     let bump = match &m.bump {
         Some(path) => Some((load(TextureSource::File(path.clone()), ColorSpace::Linear)?, m.bump_strength)),
@@ -60,10 +104,10 @@ pub fn prepare_scene_material(m: &Material, render: &RenderSettings, at: &str) -
 
 /// A model file's material: map_Kd multiplies Kd and Ka. A texture that
 /// cannot be read is dropped with a warning, as the importer does.
-pub fn prepare_file_material(m: &FileMaterial, render: &RenderSettings, warnings: &mut Vec<String>) -> Prepared {
+pub fn prepare_file_material(m: &FileMaterial, render: &RenderSettings, warnings: &mut Vec<String>, textures: &TextureCache) -> Prepared {
     let mut load = |source: &Option<TextureSource>, space| {
         let source = source.as_ref()?;
-        Texture::load(source, space).map(Arc::new).map_err(|e| warnings.push(format!("{e}; drawn without it"))).ok()
+        textures.load(source, space).map_err(|e| warnings.push(format!("{e}; drawn without it"))).ok()
     };
     let maps = SurfaceMaps {
         albedo: load(&m.diffuse_texture, ColorSpace::Srgb),

@@ -1,91 +1,149 @@
 //! The library's front door: consumes a `Scene`; builds every object's
 //! geometry once (in parallel), places it in the world with its materials,
-//! sets up camera and lights, and renders frames of it.
+//! sets up camera and lights, and renders frames of it, on rayon's threads
+//! or its own, until cancelled. Between frames any part of the scene may
+//! change (`live`); each change redoes only what it invalidates.
+
+mod live;
+mod place;
 
 use crate::camera::{fitted, Bounds, Camera};
-use crate::geometry::edges::EdgeGraph;
-use crate::geometry::solid::is_closed_solid;
-use crate::geometry::{build_shape, object_transform, TriMesh};
+use crate::cancel::CancelToken;
+use crate::geometry::TriMesh;
 use crate::lighting::LightSet;
-use crate::materials::{prepare_file_material, prepare_scene_material};
-use crate::texture::{project_uvs, tangent_frames};
-use crate::pipeline::frame::{Draw, Frame, Layer, Target};
-use crate::pipeline::samples::SUPPORTED_SAMPLES;
+use crate::materials::TextureCache;
 use crate::output::LineDrawing;
+use crate::pipeline::frame::{Draw, Frame, Layer, Target};
 use crate::pipeline::overlay::{dash_lengths, hidden_line_color};
 use crate::pipeline::resolve::{clamp_sample, encode};
+use crate::pipeline::samples::SUPPORTED_SAMPLES;
 use crate::pipeline::{render_frame, render_frame_with_lines, FrameStats, RgbImage};
 use crate::scene::limits::{MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE_PX as MAX_IMAGE_EDGE};
-use crate::scene::{CameraSettings, HiddenEdges, Light, LineStyle, Material, Object, Scene, UvProjection};
-use crate::section;
-use glam::Vec3;
+use crate::scene::{CameraSettings, HiddenEdges, Light, LineStyle, Scene};
+use crate::shadow::{ShadowCache, ShadowWork, Shadows};
 use crate::{Error, Result};
+use glam::Vec3;
+use place::{build_object, place, Placed};
 use rayon::prelude::*;
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
+use std::time::Instant;
 
 /// The most triangles one scene may hold.
 pub const MAX_SCENE_TRIANGLES: usize = 100_000_000;
 
-/// A scene loaded and ready to render, any number of times.
+/// The most threads a renderer may be given.
+pub const MAX_THREADS: usize = 1024;
+
+/// A scene loaded and ready to render, any number of times, and changed
+/// between frames (`set_*`, `update`) at the cost of what each change
+/// invalidates. `render` takes `&self`: one renderer may be shared by threads.
 pub struct Renderer {
+    /// The scene as the renderer shows it, every change applied.
+    scene: Scene,
+    /// By object: what is kept of it besides its draw.
+    objects: Vec<Placed>,
+    /// By object: the draw of a hidden object (visible ones are in `frame.draws`).
+    hidden: Vec<Option<Draw>>,
+    /// The visible objects' draws, in object order, with camera and lights.
     frame: Frame,
     bounds: Option<Bounds>,
-    /// The scene's `render.cull_backfaces`.
-    cull_backfaces: bool,
     warnings: Vec<String>,
+    textures: TextureCache,
+    /// Changes whenever a shadow caster's geometry, placement, visibility or opacity does.
+    casters_version: u64,
+    shadow_cache: Mutex<ShadowCache>,
+    /// The renderer's own threads (None: rayon's global pool).
+    pool: Option<rayon::ThreadPool>,
+    cancel: CancelToken,
 }
 
 impl Renderer {
     /// Builds the geometry of every object and prepares the frame.
     pub fn new(scene: &Scene) -> Result<Renderer> {
+        target_of(scene)?;
+        let built = scene.objects.par_iter().enumerate().map(|(i, _)| build_object(scene, i)).collect::<Result<Vec<_>>>()?;
+        Renderer::with_meshes(scene, built, TextureCache::default())
+    }
+
+    /// A renderer of `scene` whose objects' meshes are already `built`.
+    fn with_meshes(scene: &Scene, built: Vec<Arc<TriMesh>>, textures: TextureCache) -> Result<Renderer> {
         let target = target_of(scene)?;
-        let mut warnings = Vec::new();
-        let draws: Vec<Draw> = scene
-            .objects
-            .par_iter()
+        let (objects, draws): (Vec<Placed>, Vec<Draw>) = built
+            .into_par_iter()
             .enumerate()
-            .map(|(i, object)| {
-                let mut warnings = Vec::new();
-                prepare_draw(scene, i, object, &mut warnings).map(|d| (d, warnings))
-            })
+            .map(|(i, mesh)| place(scene, i, mesh, &textures))
             .collect::<Result<Vec<_>>>()?
             .into_iter()
-            .map(|(d, w)| {
-                warnings.extend(w);
-                d
-            })
-            .collect();
-        let triangles: usize = draws.iter().map(|d| d.mesh.triangles.len()).sum();
-        if triangles > MAX_SCENE_TRIANGLES {
-            return Err(Error::invalid(format!(
-                "scene has {triangles} triangles, more than the limit of {MAX_SCENE_TRIANGLES}"
-            )));
-        }
-        let each: Vec<Option<Bounds>> = draws.par_iter().map(draw_bounds).collect();
-        let bounds = each.iter().flatten().copied().reduce(Bounds::union);
+            .unzip();
+        check_triangles(&draws)?;
+        let bounds = union_of_bounds(&draws);
         let camera = Camera::new(&scene.camera, target.width as f32 / target.height as f32, bounds)?;
-        let mut draws = draws;
-        for (draw, b) in draws.iter_mut().zip(&each) {
-            draw.bounds = *b;
-        }
         let lights = LightSet::new(&scene.lights);
         let frame = Frame { target, camera, lights, draws, shadow_settings: scene.shadows, lines: scene.render.lines, bounds };
-        let mut renderer = Renderer { frame, bounds, cull_backfaces: scene.render.cull_backfaces, warnings };
+        let mut renderer = Renderer {
+            scene: scene.clone(),
+            hidden: objects.iter().map(|_| None).collect(),
+            objects,
+            frame,
+            bounds,
+            warnings: Vec::new(),
+            textures,
+            casters_version: 0,
+            shadow_cache: Mutex::default(),
+            pool: None,
+            cancel: CancelToken::new(),
+        };
+        renderer.collect_warnings();
         renderer.cull_hidden_back_faces();
         Ok(renderer)
     }
 
-    /// Moves the camera: the geometry stays as it was built.
+    /// Renders frames on `threads` threads of the renderer's own (instead of
+    /// rayon's global pool), so renderers in one process do not compete.
+    pub fn set_threads(&mut self, threads: usize) -> Result<()> {
+        if threads == 0 || threads > MAX_THREADS {
+            return Err(Error::invalid(format!("threads = {threads} is outside 1..={MAX_THREADS}")));
+        }
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .thread_name(|i| format!("chiaro-render-{i}"))
+            .build()
+            .map_err(|e| Error::invalid(format!("cannot start {threads} render threads: {e}")))?;
+        self.pool = Some(pool);
+        Ok(())
+    }
+
+    /// The threads a frame is rendered on.
+    pub fn threads(&self) -> usize {
+        self.pool.as_ref().map_or_else(rayon::current_num_threads, rayon::ThreadPool::current_num_threads)
+    }
+
+    /// A handle whose `cancel()`, from any thread, stops the frame being
+    /// rendered (and later ones, until `reset()`) with `Error::Cancelled`.
+    pub fn cancel_handle(&self) -> CancelToken {
+        self.cancel.clone()
+    }
+
+    /// Reads `token` (for instance made from the caller's own flag) instead.
+    pub fn set_cancel_token(&mut self, token: CancelToken) {
+        self.cancel = token;
+    }
+
+    /// Moves the camera: the geometry stays as it was built, and so do the
+    /// shadow maps and the rays' BVH.
     pub fn set_camera(&mut self, settings: &CameraSettings) -> Result<()> {
         let t = &self.frame.target;
         self.frame.camera = Camera::new(settings, t.width as f32 / t.height as f32, self.bounds)?;
+        self.scene.camera = settings.clone();
         self.cull_hidden_back_faces();
         Ok(())
     }
 
-    /// Replaces the lights (ambient, point, directional) of the scene.
+    /// Replaces the lights (ambient, point, directional) of the scene; the
+    /// shadow maps of lights that did not move are kept.
     pub fn set_lights(&mut self, lights: &[Light]) {
         self.frame.lights = LightSet::new(lights);
+        self.scene.lights = lights.to_vec();
     }
 
     /// `settings` as the camera sees them: with `fit`, the eye and target
@@ -99,16 +157,23 @@ impl Renderer {
     /// solids that the camera sees from outside (`seen_from_outside`).
     fn cull_hidden_back_faces(&mut self) {
         let camera = &self.frame.camera;
-        for draw in &mut self.frame.draws {
+        let all = self.scene.render.cull_backfaces;
+        for draw in self.frame.draws.iter_mut().chain(self.hidden.iter_mut().flatten()) {
             let opaque = draw.layers.iter().all(|&l| l == Layer::Opaque);
             let hidden = opaque && draw.closed && draw.bounds.is_some_and(|b| seen_from_outside(&b, camera));
-            draw.cull_backfaces = self.cull_backfaces || hidden;
+            draw.cull_backfaces = all || hidden;
         }
     }
 
-    /// Renders one frame.
-    pub fn render(&self) -> (RgbImage, FrameStats) {
-        render_frame(&self.frame)
+    /// Renders one frame; fails with `Error::Cancelled` when cancelled.
+    pub fn render(&self) -> Result<(RgbImage, FrameStats)> {
+        self.in_pool(|| {
+            let start = Instant::now();
+            let (shadows, work) = self.shadows()?;
+            let shadow_ms = start.elapsed().as_secs_f64() * 1e3;
+            let (image, stats) = render_frame(&self.frame, &shadows, &self.cancel)?;
+            Ok((image, with_shadow_stats(stats, shadow_ms, work)))
+        })
     }
 
     /// Renders a line view (wireframe or hidden-line) as vector polylines.
@@ -117,7 +182,7 @@ impl Renderer {
         if lines.style == LineStyle::Shaded {
             return Err(Error::invalid("a vector drawing needs a line view: set render.style to \"wireframe\" or \"hidden-line\""));
         }
-        let (_, paths, stats) = render_frame_with_lines(&self.frame);
+        let (_, paths, stats) = self.in_pool(|| render_frame_with_lines(&self.frame, &Shadows::default(), &self.cancel))?;
         let target = &self.frame.target;
         let bytes = |c: Vec3| {
             let mut out = [0u8; 3];
@@ -142,8 +207,30 @@ impl Renderer {
         Ok((drawing, stats))
     }
 
+    /// Runs `f` on the renderer's own threads, if it has them.
+    fn in_pool<T: Send>(&self, f: impl FnOnce() -> T + Send) -> T {
+        match &self.pool {
+            Some(pool) => pool.install(f),
+            None => f(),
+        }
+    }
+
+    /// The shadows of this frame: kept maps and BVH, the others built.
+    fn shadows(&self) -> Result<(Shadows, ShadowWork)> {
+        if self.frame.lines.style != LineStyle::Shaded {
+            return Ok((Shadows::default(), ShadowWork::default()));
+        }
+        let mut cache = self.shadow_cache.lock().unwrap_or_else(|e| e.into_inner());
+        Shadows::build(&self.frame, self.casters_version, &mut cache, &self.cancel)
+    }
+
     pub fn frame(&self) -> &Frame {
         &self.frame
+    }
+
+    /// The scene as the renderer shows it, with every change applied.
+    pub fn scene(&self) -> &Scene {
+        &self.scene
     }
 
     /// World-space bounds of everything drawn (None for an empty scene).
@@ -159,6 +246,37 @@ impl Renderer {
     pub fn triangle_count(&self) -> usize {
         self.frame.draws.iter().map(|d| d.mesh.triangles.len()).sum()
     }
+
+    fn collect_warnings(&mut self) {
+        self.warnings = self.objects.iter().flat_map(|p| p.warnings.iter().cloned()).collect();
+    }
+}
+
+/// `stats` of a frame whose shadows took `shadow_ms` and `work`.
+fn with_shadow_stats(stats: FrameStats, shadow_ms: f64, work: ShadowWork) -> FrameStats {
+    FrameStats {
+        shadow_ms,
+        shadow_maps_rendered: work.maps_rendered,
+        bvh_built: work.bvh_built,
+        total_ms: stats.total_ms + shadow_ms,
+        ..stats
+    }
+}
+
+/// Refuses scenes of more than `MAX_SCENE_TRIANGLES` triangles.
+fn check_triangles(draws: &[Draw]) -> Result<()> {
+    let triangles: usize = draws.iter().map(|d| d.mesh.triangles.len()).sum();
+    if triangles > MAX_SCENE_TRIANGLES {
+        return Err(Error::invalid(format!(
+            "scene has {triangles} triangles, more than the limit of {MAX_SCENE_TRIANGLES}"
+        )));
+    }
+    Ok(())
+}
+
+/// The box around the bounds of `draws`.
+fn union_of_bounds(draws: &[Draw]) -> Option<Bounds> {
+    draws.iter().filter_map(|d| d.bounds).reduce(Bounds::union)
 }
 
 /// Image settings, checked against the limits.
@@ -184,70 +302,6 @@ fn target_of(scene: &Scene) -> Result<Target> {
         output: im.output,
         transparency: scene.render.transparency,
     })
-}
-
-/// Builds object `index`'s mesh and places it with its materials; what was
-/// tolerated on the way (a model's texture that cannot be read) is added to `warnings`.
-fn prepare_draw(scene: &Scene, index: usize, object: &Object, warnings: &mut Vec<String>) -> Result<Draw> {
-    let at = |key: &str| format!("{} objects.{index}{key}", scene.origin);
-    let mesh: TriMesh = build_shape(&object.shape, object.normals, object.crease_angle_deg)
-        .map_err(|e| Error::scene(at(""), e.to_string()))?;
-    let r = &scene.render;
-    let (mut prepared, projection) = match &object.material {
-        Some(name) => {
-            let m = scene.materials.get(name).ok_or_else(|| Error::scene(at(".material"), format!("no material named `{name}`")))?;
-            (vec![prepare_scene_material(m, r, &at(".material"))?], m.mapping.projection)
-        }
-        None if !mesh.materials.is_empty() => {
-            let mut file_warnings = Vec::new();
-            let p = mesh.materials.iter().map(|m| prepare_file_material(m, r, &mut file_warnings)).collect();
-            warnings.extend(file_warnings.into_iter().map(|w| format!("{}: {w}", at(""))));
-            (p, UvProjection::Mesh)
-        }
-        None => (vec![prepare_scene_material(&Material::DEFAULT, r, &at(""))?], UvProjection::Mesh),
-    };
-    let mut mesh = mesh;
-    if object.material.is_some() {
-        mesh.triangle_materials.clear();
-    }
-    let textured = prepared.iter().any(|p| p.maps.is_some());
-    // Meshes without UVs (STL, PLY) get a box projection unless one is chosen.
-    let projection = match projection {
-        UvProjection::Mesh if textured && mesh.uvs.is_empty() => UvProjection::Box,
-        p => p,
-    };
-    if textured && projection != UvProjection::Mesh {
-        mesh = project_uvs(&mesh, projection);
-    }
-    let world_from_object = object_transform(object.position, object.rotation_deg, object.scale);
-    let mesh = section::cut_object(scene, index, mesh, &world_from_object, &mut prepared, warnings)?;
-    let shading = object.shading.unwrap_or(r.shading);
-    let closed = is_closed_solid(&mesh);
-    let materials = prepared.iter().map(|p| p.shade).collect();
-    let mut draw = Draw::new(Arc::new(mesh), world_from_object, shading, materials);
-    draw.closed = closed;
-    draw.view_opacity = prepared.iter().map(|p| p.view_opacity).collect();
-    draw.layers = prepared.iter().map(|p| p.layer).collect();
-    if prepared.iter().any(|p| p.maps.as_ref().is_some_and(|m| m.perturbs_normal())) {
-        draw.tangents = tangent_frames(&draw.mesh);
-    }
-    draw.maps = prepared.into_iter().map(|p| p.maps).collect();
-    draw.casts_shadows = object.casts_shadows;
-    draw.receives_shadows = object.receives_shadows;
-    draw.edge_modes = object.edges.unwrap_or(r.lines.edges);
-    if !draw.edge_modes.is_empty() {
-        draw.edges = Some(Arc::new(EdgeGraph::build(&draw.mesh, &draw.world_from_object)));
-    }
-    Ok(draw)
-}
-
-/// The box around one draw's world-space vertices.
-fn draw_bounds(d: &Draw) -> Option<Bounds> {
-    let first = d.world_from_object.transform_point3(*d.mesh.positions.first()?);
-    Some(d.mesh.positions.iter().fold(Bounds { min: first, max: first }, |b, &p| {
-        let q = d.world_from_object.transform_point3(p);
-        Bounds { min: b.min.min(q), max: b.max.max(q) }
-    }))
 }
 
 /// True when the whole box `b` of a draw lies beyond the near plane, so the

@@ -86,7 +86,7 @@ fn dark(c: Vec3) -> bool {
 #[test]
 fn hidden_line_cube_draws_its_nine_visible_edges_and_none_of_the_three_hidden() {
     let r = load(UNIT_CUBE_ISO, &[]);
-    let img = r.render().0;
+    let img = r.render().expect("renders").0;
     let edges = cube_edges();
     assert_eq!(edges.iter().filter(|e| e.2).count(), 9);
     for (a, b, seen) in edges {
@@ -106,7 +106,7 @@ fn hidden_line_cube_draws_its_nine_visible_edges_and_none_of_the_three_hidden() 
 #[test]
 fn dashed_hidden_edges_are_drawn_in_dashes_and_faint_ones_lighter() {
     let r = load(UNIT_CUBE_ISO, &["render.hidden_edges=\"dashed\""]);
-    let img = r.render().0;
+    let img = r.render().expect("renders").0;
     for (a, b, seen) in cube_edges().into_iter().filter(|e| !e.2) {
         let points = points_along(project(&r, a), project(&r, b), 4.0);
         let on = fraction_on(&img, &points, dark);
@@ -115,7 +115,7 @@ fn dashed_hidden_edges_are_drawn_in_dashes_and_faint_ones_lighter() {
         let _ = seen;
     }
     let r = load(UNIT_CUBE_ISO, &["render.hidden_edges=\"faint\""]);
-    let img = r.render().0;
+    let img = r.render().expect("renders").0;
     for (a, b, _) in cube_edges().into_iter().filter(|e| !e.2) {
         let points = points_along(project(&r, a), project(&r, b), 4.0);
         let faint = |c: Vec3| c.max_element() < 0.97 && c.min_element() > 0.5;
@@ -226,7 +226,7 @@ fn edges_on_coplanar_and_crease_faces_are_drawn_at_every_pixel_at_any_zoom_and_a
         for eye in eyes {
             let eye = eye * size.max_element();
             let r = load(&all_edges_box(size, eye, view_height), &[]);
-            let img = r.render().0;
+            let img = r.render().expect("renders").0;
             let mut checked = 0;
             for (a, b) in seen_edges(&r, eye) {
                 let points: Vec<Vec2> = points_along(project(&r, a), project(&r, b), 2.0)

@@ -34,7 +34,7 @@ fn example_scenes() -> Vec<PathBuf> {
 fn render(path: &Path, extra: &[&str]) -> Result<RgbImage, String> {
     let overrides: Vec<String> = QUICK.iter().chain(extra).map(|s| s.to_string()).collect();
     let scene = load_scene(path, &overrides).map_err(|e| e.to_string())?;
-    Ok(Renderer::new(&scene).map_err(|e| e.to_string())?.render().0)
+    Ok(Renderer::new(&scene).map_err(|e| e.to_string())?.render().map_err(|e| e.to_string())?.0)
 }
 
 /// What is wrong with the example at `path`, if anything.

@@ -54,7 +54,7 @@ fn differing_pixels(a: &RgbImage, b: &RgbImage) -> usize {
 
 fn check(name: &str, scene_path: &Path) -> Result<(), String> {
     let scene = load_scene(scene_path, &[]).map_err(|e| format!("{name}: {e}"))?;
-    let (actual, _) = Renderer::new(&scene).map_err(|e| format!("{name}: {e}"))?.render();
+    let (actual, _) = Renderer::new(&scene).map_err(|e| format!("{name}: {e}"))?.render().map_err(|e| format!("{name}: {e}"))?;
     let golden = root().join("tests/golden").join(format!("{name}.png"));
     if std::env::var_os("CHIARO_BLESS").is_some() {
         write_png(&actual, &golden).map_err(|e| e.to_string())?;

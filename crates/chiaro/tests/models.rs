@@ -141,7 +141,7 @@ file = "{file}"
 fn render(scene: &str) -> RgbImage {
     let scene = parse_scene(scene, SceneFormat::Toml, &data(), "model scene", &[]).expect("the scene parses");
     let renderer = Renderer::new(&scene).expect("the model renders");
-    renderer.render().0
+    renderer.render().expect("renders").0
 }
 
 /// For every pixel: does something cover it (is it not the background)?

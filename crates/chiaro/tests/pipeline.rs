@@ -9,7 +9,7 @@ use std::path::Path;
 
 fn render_with_threads(threads: usize, scene: &chiaro::scene::Scene) -> RgbImage {
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("thread pool");
-    pool.install(|| Renderer::new(scene).expect("scene loads").render().0)
+    pool.install(|| Renderer::new(scene).expect("scene loads").render().expect("renders").0)
 }
 
 #[test]
@@ -58,7 +58,7 @@ fn triangles_crossing_the_near_plane_leave_no_holes() {
     for shading in ["flat", "gouraud", "phong"] {
         let scene = parse_scene(toml, SceneFormat::Toml, Path::new("."), "near plane", &[format!("render.shading={shading}")])
             .expect("scene parses");
-        let img = Renderer::new(&scene).expect("loads").render().0;
+        let img = Renderer::new(&scene).expect("loads").render().expect("renders").0;
         let red = |x: u32, y: u32| {
             let i = ((y * img.width + x) * 3) as usize;
             (img.pixels[i], img.pixels[i + 2])
@@ -102,7 +102,7 @@ fn fit_frames_every_object() {
         material = "white"
     "#;
     let scene = parse_scene(toml, SceneFormat::Toml, Path::new("."), "fit", &[]).expect("scene parses");
-    let img = Renderer::new(&scene).expect("loads").render().0;
+    let img = Renderer::new(&scene).expect("loads").render().expect("renders").0;
     let lit: Vec<(u32, u32)> = (0..img.height)
         .flat_map(|y| (0..img.width).map(move |x| (x, y)))
         .filter(|&(x, y)| img.pixels[((y * img.width + x) * 3) as usize] > 0)
@@ -148,7 +148,7 @@ fn multisampling_smooths_edges() {
     let stats = |samples: u32| {
         let scene = parse_scene(toml, SceneFormat::Toml, Path::new("."), "aa", &[format!("image.samples={samples}")])
             .expect("scene parses");
-        let img = Renderer::new(&scene).expect("loads").render().0;
+        let img = Renderer::new(&scene).expect("loads").render().expect("renders").0;
         let greys: Vec<u8> = img.pixels.chunks(3).map(|p| p[0]).collect();
         let partial = greys.iter().filter(|&&g| g > 0 && g < 255).count();
         let mean = greys.iter().map(|&g| g as f64 / 255.0).sum::<f64>() / greys.len() as f64;
@@ -204,6 +204,6 @@ fn closed_solids_are_detected_and_still_seen_from_inside() {
         material = "wall"
     "#;
     let scene = parse_scene(toml, SceneFormat::Toml, Path::new("."), "inside", &[]).expect("scene parses");
-    let img = Renderer::new(&scene).expect("loads").render().0;
+    let img = Renderer::new(&scene).expect("loads").render().expect("renders").0;
     assert!(img.pixels.chunks(3).all(|p| p == [255, 0, 0]), "every pixel sees a wall of the box around the eye");
 }

@@ -19,7 +19,7 @@ fn load(toml: &str, overrides: &[&str]) -> Renderer {
 }
 
 fn render(toml: &str, overrides: &[&str]) -> RgbImage {
-    load(toml, overrides).render().0
+    load(toml, overrides).render().expect("renders").0
 }
 
 /// Where world point `p` lands in the image, in pixels (pixel centres at +½).
@@ -89,7 +89,7 @@ fn a_sphere_cut_through_its_centre_shows_a_cap_of_area_pi_r_squared() {
         let r = load(&format!("{TOP_VIEW}{CUT_SPHERE}"), overrides);
         assert!(r.warnings().is_empty(), "{overrides:?}: warnings: {:?}", r.warnings());
         assert!(r.frame().draws[0].closed, "{overrides:?}: a capped closed solid is still a closed solid");
-        let img = r.render().0;
+        let img = r.render().expect("renders").0;
         let cap = mask(&img, is_green).iter().filter(|&&m| m).count() as f64;
         let radius_px = 400.0 / 2.5;
         let expected = std::f64::consts::PI * radius_px * radius_px;
@@ -103,7 +103,7 @@ fn a_sphere_cut_through_its_centre_shows_a_cap_of_area_pi_r_squared() {
 fn an_object_cut_away_entirely_draws_nothing() {
     let r = load(&format!("{TOP_VIEW}{CUT_SPHERE}"), &["sections.0.point=[0, 0, -2]"]);
     assert!(r.frame().draws[0].mesh.triangles.is_empty() && r.warnings().is_empty());
-    assert!(r.render().0.pixels.iter().all(|&c| c == 0), "only the background shows");
+    assert!(r.render().expect("renders").0.pixels.iter().all(|&c| c == 0), "only the background shows");
 }
 
 /// The polygon where the plane (point q, normal n) cuts the cube [−½, ½]³,
@@ -166,7 +166,7 @@ fn box_cap_mismatch(q: Vec3, n: Vec3) -> (usize, f32, usize) {
     assert!(r.warnings().is_empty(), "warnings: {:?}", r.warnings());
     assert!(r.frame().draws[0].closed, "the capped box is still a closed solid");
     let polygon: Vec<Vec2> = plane_through_cube(q, n).iter().map(|&p| to_pixel(&r, p)).collect();
-    let img = r.render().0;
+    let img = r.render().expect("renders").0;
     let (mut mismatched, mut worst, mut area) = (0, 0.0f32, 0);
     for y in 0..img.height {
         for x in 0..img.width {
@@ -263,7 +263,7 @@ fn a_cad_part_cut_in_two_shows_solid_caps_with_its_holes_open() {
     let r = load(PART, &[]);
     assert!(r.warnings().is_empty(), "warnings: {:?}", r.warnings());
     assert!(r.frame().draws[0].closed, "the capped part is still a closed solid");
-    let img = r.render().0;
+    let img = r.render().expect("renders").0;
     let cap = mask(&img, is_green);
     let holes = enclosed_regions(&img, &cap.iter().map(|&c| !c).collect::<Vec<_>>());
     let through = holes.iter().filter(|h| h.iter().any(|&i| img.pixels[3 * i..3 * i + 3] == [0, 0, 0])).count();
@@ -293,7 +293,7 @@ fn an_open_mesh_is_cut_without_a_cap_and_one_warning_names_it() {
     assert!(!tube.mesh.triangles.is_empty(), "the kept half of the tube is drawn");
     let sphere = &r.frame().draws[1];
     assert!(sphere.closed && sphere.materials.len() == 2, "the sphere beside it is capped");
-    let img = r.render().0;
+    let img = r.render().expect("renders").0;
     assert!(mask(&img, |c| c.x > 0.1).iter().any(|&m| m), "the cut tube is drawn");
 }
 
@@ -332,7 +332,7 @@ cap_color = [0, 0, 1]
 fn two_planes_cut_away_a_quadrant_and_show_two_caps() {
     let r = load(TWO_PLANES, &[]);
     assert!(r.warnings().is_empty(), "warnings: {:?}", r.warnings());
-    let img = r.render().0;
+    let img = r.render().expect("renders").0;
     let at = |p: Vec3| pixel_at(&img, to_pixel(&r, p));
     assert!(is_green(at(Vec3::new(0.0, 0.2, -0.5))), "the cap of x = 0 is at x = 0, z < 0: {}", at(Vec3::new(0.0, 0.2, -0.5)));
     assert!(is_blue(at(Vec3::new(-0.5, 0.2, 0.0))), "the cap of z = 0 is at z = 0, x < 0: {}", at(Vec3::new(-0.5, 0.2, 0.0)));
@@ -370,8 +370,8 @@ fn without_a_cap_the_inside_shows() {
     let capped = load(&scene, &[]);
     let open = load(&scene, &["sections.0.cap=false"]);
     assert!(capped.frame().draws[0].closed && !open.frame().draws[0].closed, "cap = false leaves the solid open");
-    assert!(is_green(pixel(&capped.render().0, 200, 200)), "capped: the cap shows");
-    let inside = pixel(&open.render().0, 200, 200);
+    assert!(is_green(pixel(&capped.render().expect("renders").0, 200, 200)), "capped: the cap shows");
+    let inside = pixel(&open.render().expect("renders").0, 200, 200);
     assert!(inside.x > 0.3 && inside.y < 0.05, "uncapped: the inside of the sphere shows, got {inside}");
 }
 
@@ -440,7 +440,7 @@ fn a_cap_is_lit_by_eq7_with_the_plane_normal() {
     for shading in ["flat", "gouraud", "phong"] {
         let set = format!("render.shading={shading}");
         let r = load(LIT_CAP, &[eye.as_str(), set.as_str()]);
-        let img = r.render().0;
+        let img = r.render().expect("renders").0;
         assert_level(pixel_at(&img, to_pixel(&r, Vec3::new(0.1, 0.0, 0.0))), expected, &format!("{shading} cap"));
     }
 }
@@ -458,7 +458,7 @@ fn a_cap_receives_a_shadow_and_has_no_acne() {
         blocker.x, blocker.y, blocker.z
     );
     let r = load(&toml, &[eye.as_str(), "lights.1.shadows=true", "sections.0.objects=[0]"]);
-    let img = r.render().0;
+    let img = r.render().expect("renders").0;
     let c = Vec3::new(0.3, 0.7, 0.4);
     let lit_point = shadow + Vec3::new(-0.4, -0.3, 0.0) - n * n.dot(Vec3::new(-0.4, -0.3, 0.0));
     assert_level(pixel_at(&img, to_pixel(&r, shadow)), eq7(c, n, n, false), "cap in the box's shadow");
@@ -467,7 +467,7 @@ fn a_cap_receives_a_shadow_and_has_no_acne() {
 
 fn render_with_threads(threads: usize, r: &Renderer) -> RgbImage {
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("thread pool");
-    pool.install(|| r.render().0)
+    pool.install(|| r.render().expect("renders").0)
 }
 
 #[test]

@@ -11,7 +11,7 @@ use std::path::Path;
 fn render(toml: &str, overrides: &[&str]) -> RgbImage {
     let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
     let scene = parse_scene(toml, SceneFormat::Toml, Path::new("."), "test scene", &overrides).expect("scene parses");
-    Renderer::new(&scene).expect("scene loads").render().0
+    Renderer::new(&scene).expect("scene loads").render().expect("renders").0
 }
 
 fn pixel(img: &RgbImage, x: u32, y: u32) -> Vec3 {

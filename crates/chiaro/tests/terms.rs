@@ -69,7 +69,7 @@ material = "floor"
 fn render(overrides: &[&str]) -> RgbImage {
     let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
     let scene = parse_scene(SCENE, SceneFormat::Toml, Path::new("."), "terms scene", &overrides).expect("scene parses");
-    Renderer::new(&scene).expect("scene loads").render().0
+    Renderer::new(&scene).expect("scene loads").render().expect("renders").0
 }
 
 fn with_terms(shading: &str, terms: &str) -> RgbImage {

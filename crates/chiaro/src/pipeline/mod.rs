@@ -35,7 +35,9 @@ pub mod vertex;
 
 use assemble::{assemble_chunk, chunk_ranges, SetupChunk};
 use bin::{TileGrid, TILE};
+use crate::cancel::CancelToken;
 use crate::shadow::Shadows;
+use crate::{Error, Result};
 use frame::{Frame, Target};
 use composite::composite_tile;
 use raster::{collect_fragments, rasterize_tested, rasterize_triangle, TileBuffers, TileRect};
@@ -59,6 +61,10 @@ pub struct FrameStats {
     pub triangles_setup: usize,
     /// Shadow maps (or the rays' BVH) of every shadow-casting light.
     pub shadow_ms: f64,
+    /// Shadow maps rendered for this frame (the others were kept from earlier frames).
+    pub shadow_maps_rendered: usize,
+    /// The shadow rays' BVH was built for this frame (not kept from an earlier one).
+    pub bvh_built: bool,
     pub vertex_ms: f64,
     pub setup_ms: f64,
     /// Wall time of the tile pass (raster + shade + resolve).
@@ -79,25 +85,23 @@ pub struct RgbImage {
     pub pixels: Vec<u8>,
 }
 
-/// Renders one frame.
-pub fn render_frame(frame: &Frame) -> (RgbImage, FrameStats) {
-    let (image, _, stats) = render(frame, false);
-    (image, stats)
+/// Renders one frame with the lights' `shadows`; fails with
+/// `Error::Cancelled` when `cancel` is set before the frame is done.
+pub fn render_frame(frame: &Frame, shadows: &Shadows, cancel: &CancelToken) -> Result<(RgbImage, FrameStats)> {
+    let (image, _, stats) = render(frame, shadows, cancel, false)?;
+    Ok((image, stats))
 }
 
 /// Renders one frame, and the visible (and hidden) runs of its edges as
 /// polylines in pixels, for vector output.
-pub fn render_frame_with_lines(frame: &Frame) -> (RgbImage, Vec<LinePath>, FrameStats) {
-    render(frame, true)
+pub fn render_frame_with_lines(frame: &Frame, shadows: &Shadows, cancel: &CancelToken) -> Result<(RgbImage, Vec<LinePath>, FrameStats)> {
+    render(frame, shadows, cancel, true)
 }
 
-fn render(frame: &Frame, with_paths: bool) -> (RgbImage, Vec<LinePath>, FrameStats) {
+fn render(frame: &Frame, shadows: &Shadows, cancel: &CancelToken, with_paths: bool) -> Result<(RgbImage, Vec<LinePath>, FrameStats)> {
+    cancel.check()?;
     let start = Instant::now();
     let mut stats = FrameStats { triangles: frame.draws.iter().map(|d| d.mesh.triangles.len()).sum(), ..Default::default() };
-    let shaded = frame.lines.style == LineStyle::Shaded;
-    let shadows = if shaded { Shadows::build(frame) } else { Shadows::default() };
-    let t_shadows = Instant::now();
-    stats.shadow_ms = ms(t_shadows - start);
     let verts: Vec<DrawVertices> = frame.draws.iter().map(|d| run_vertex_stage(frame, d)).collect();
     let t_vertex = Instant::now();
     let pattern = SamplePattern::new(frame.target.samples);
@@ -107,14 +111,16 @@ fn render(frame: &Frame, with_paths: bool) -> (RgbImage, Vec<LinePath>, FrameSta
     let t_setup = Instant::now();
     let edges = prepare_edges(frame, &verts, &grid, with_paths);
     let t_edges = Instant::now();
-    let inputs = ShadeInputs { frame, shadows: &shadows, chunks: &chunks, verts: &verts };
+    cancel.check()?;
+    let inputs = ShadeInputs { frame, shadows, chunks: &chunks, verts: &verts };
     let edges_ref = edges.as_ref();
     let (tiles, raster, shade) = match pattern.len() {
-        4 => render_tiles::<4>(&inputs, edges_ref, &grid, &pattern),
-        8 => render_tiles::<8>(&inputs, edges_ref, &grid, &pattern),
-        16 => render_tiles::<16>(&inputs, edges_ref, &grid, &pattern),
-        _ => render_tiles::<1>(&inputs, edges_ref, &grid, &pattern),
-    };
+        4 => render_tiles::<4>(&inputs, edges_ref, &grid, &pattern, cancel),
+        8 => render_tiles::<8>(&inputs, edges_ref, &grid, &pattern, cancel),
+        16 => render_tiles::<16>(&inputs, edges_ref, &grid, &pattern, cancel),
+        _ => render_tiles::<1>(&inputs, edges_ref, &grid, &pattern, cancel),
+    }
+    .ok_or(Error::Cancelled)?;
     let t_tiles = Instant::now();
     if let Some(e) = edges.as_ref().filter(|e| e.test_visibility) {
         settle_short_runs(e);
@@ -124,14 +130,14 @@ fn render(frame: &Frame, with_paths: bool) -> (RgbImage, Vec<LinePath>, FrameSta
         None => (grid.place(tiles.iter().map(|t| t.rgb8.as_slice()), 3), Vec::new()),
     };
     let end = Instant::now();
-    stats.vertex_ms = ms(t_vertex - t_shadows);
+    stats.vertex_ms = ms(t_vertex - start);
     stats.setup_ms = ms(t_setup - t_vertex);
     stats.tiles_ms = ms(t_tiles - t_edges);
     stats.raster_cpu_ms = ms(raster);
     stats.shade_cpu_ms = ms(shade);
     stats.edges_ms = ms(t_edges - t_setup) + ms(end - t_tiles);
     stats.total_ms = ms(end - start);
-    (RgbImage { width: grid.width, height: grid.height, pixels }, paths, stats)
+    Ok((RgbImage { width: grid.width, height: grid.height, pixels }, paths, stats))
 }
 
 fn ms(d: Duration) -> f64 {
@@ -228,24 +234,29 @@ fn rasterize_tile<const N: usize>(inputs: &ShadeInputs, t: usize, rect: &TileRec
     (buf.tested, buf.transparent, buf.cache) = (tested, transparent, cache);
 }
 
-/// Rasterises and shades every tile in parallel; the tiles' pixels, in order.
+/// Rasterises and shades every tile in parallel; the tiles' pixels, in
+/// order. None when `cancel` was set (it is read before each tile).
 fn render_tiles<const N: usize>(
     inputs: &ShadeInputs,
     edges: Option<&ScreenEdges>,
     grid: &TileGrid,
     pattern: &SamplePattern,
-) -> (Vec<TilePixels>, Duration, Duration) {
+    cancel: &CancelToken,
+) -> Option<(Vec<TilePixels>, Duration, Duration)> {
     let offsets: [(i32, i32); N] = pattern.offsets[..N].try_into().expect("pattern has N samples");
     let tiles: Vec<(TilePixels, Duration, Duration)> = (0..grid.count())
         .into_par_iter()
-        .map_init(|| TileBuffers::new(TILE, N), |buf, t| render_tile::<N>(inputs, edges, grid, t, &offsets, buf))
-        .collect();
+        .map_init(
+            || TileBuffers::new(TILE, N),
+            |buf, t| (!cancel.is_cancelled()).then(|| render_tile::<N>(inputs, edges, grid, t, &offsets, buf)),
+        )
+        .collect::<Option<_>>()?;
     let (mut raster, mut shade) = (Duration::ZERO, Duration::ZERO);
     for (_, r, s) in &tiles {
         raster += *r;
         shade += *s;
     }
-    (tiles.into_iter().map(|(p, _, _)| p).collect(), raster, shade)
+    Some((tiles.into_iter().map(|(p, _, _)| p).collect(), raster, shade))
 }
 
 /// Draws the edges over every tile in parallel, encodes, and assembles the image.

@@ -8,7 +8,7 @@
 
 use super::cap::plane_axes;
 use crate::geometry::FileMaterial;
-use crate::materials::{prepare_file_material, prepare_scene_material, Prepared};
+use crate::materials::{prepare_file_material, prepare_scene_material, Prepared, TextureCache};
 use crate::pipeline::surface::{AlphaUse, SurfaceMaps};
 use crate::scene::{Material, Object, Scene, SectionPlane, TextureFilter, TextureMapping, TextureWrap};
 use crate::texture::{Sampler, Texture};
@@ -28,6 +28,7 @@ pub fn cap_material(
     file_materials: &[FileMaterial],
     section: &SectionPlane,
     at: &str,
+    textures: &TextureCache,
 ) -> Result<Prepared> {
     let r = &scene.render;
     let plain = |m: &Material| Material {
@@ -39,9 +40,9 @@ pub fn cap_material(
         ..m.clone()
     };
     let mut prepared = match (object.material.as_ref().and_then(|name| scene.materials.get(name)), file_materials.first()) {
-        (Some(m), _) => prepare_scene_material(&plain(m), r, at)?,
-        (None, Some(m)) => prepare_file_material(&plain_file(m, section.cap_color), r, &mut Vec::new()),
-        (None, None) => prepare_scene_material(&plain(&Material::DEFAULT), r, at)?,
+        (Some(m), _) => prepare_scene_material(&plain(m), r, at, textures)?,
+        (None, Some(m)) => prepare_file_material(&plain_file(m, section.cap_color), r, &mut Vec::new(), textures),
+        (None, None) => prepare_scene_material(&plain(&Material::DEFAULT), r, at, textures)?,
     };
     if section.hatch {
         prepared.maps = Some(hatch_maps());

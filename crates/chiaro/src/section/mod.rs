@@ -15,8 +15,8 @@ mod cap;
 mod clip;
 mod material;
 
-use crate::geometry::TriMesh;
-use crate::materials::Prepared;
+use crate::geometry::{FileMaterial, TriMesh};
+use crate::materials::{Prepared, TextureCache};
 use crate::scene::{Scene, SectionPlane};
 use crate::Result;
 use glam::{Affine3A, DVec3, Vec2, Vec3};
@@ -49,8 +49,9 @@ impl Plane {
 }
 
 /// Object `index`'s `mesh` cut by the sections that apply to it, with their
-/// caps appended; each cap's material is added to `prepared` (its id is its
-/// place there), and each cut that cannot be capped adds a line to `warnings`.
+/// caps appended, and the sections that were capped, in order; each cap's
+/// material is added to `prepared` (its id is its place there), and each
+/// cut that cannot be capped adds a line to `warnings`.
 pub fn cut_object(
     scene: &Scene,
     index: usize,
@@ -58,26 +59,37 @@ pub fn cut_object(
     world_from_object: &Affine3A,
     prepared: &mut Vec<Prepared>,
     warnings: &mut Vec<String>,
-) -> Result<TriMesh> {
+    textures: &TextureCache,
+) -> Result<(TriMesh, Vec<usize>)> {
     let sections: Vec<(usize, &SectionPlane)> = scene.sections.iter().enumerate().filter(|(_, s)| s.cuts(index)).collect();
     if sections.is_empty() {
-        return Ok(mesh);
+        return Ok((mesh, Vec::new()));
     }
     let planes: Vec<Plane> = sections.iter().map(|(_, s)| Plane::in_object(s, world_from_object)).collect();
     let mut cut = clip::clip_mesh(&mesh, &planes);
+    let mut capped = Vec::new();
     for (k, &(s, section)) in sections.iter().enumerate().filter(|(_, (_, s))| s.cap) {
-        let at = format!("{} sections.{s}", scene.origin);
         match cap_of(&mesh, &planes, k, section, world_from_object) {
             Ok(cap) if cap.triangles.is_empty() => {}
             Ok(cap) => {
-                let object = &scene.objects[index];
-                prepared.push(material::cap_material(scene, object, &mesh.materials, section, &at)?);
+                prepared.push(cap_material(scene, index, &mesh.materials, s, textures)?);
                 append_cap(&mut cut, &cap, prepared.len() as u32 - 1);
+                capped.push(s);
             }
-            Err(why) => warnings.push(format!("{at}: objects.{index} is not capped: {why}; its cut is drawn open")),
+            Err(why) => {
+                let at = format!("{} sections.{s}", scene.origin);
+                warnings.push(format!("{at}: objects.{index} is not capped: {why}; its cut is drawn open"));
+            }
         }
     }
-    Ok(cut)
+    Ok((cut, capped))
+}
+
+/// The material of object `index`'s cap by section `s` (the object's model
+/// file brought `file_materials`).
+pub fn cap_material(scene: &Scene, index: usize, file_materials: &[FileMaterial], s: usize, textures: &TextureCache) -> Result<Prepared> {
+    let at = format!("{} sections.{s}", scene.origin);
+    material::cap_material(scene, &scene.objects[index], file_materials, &scene.sections[s], &at, textures)
 }
 
 /// The cap of plane `k` over `mesh`, clipped by the other planes: vertices

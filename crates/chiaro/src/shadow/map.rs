@@ -1,14 +1,14 @@
 //! Shadow maps: the depth of the casters as one light sees them, rendered by
 //! chiaro's own rasteriser (`pipeline::depth`), then looked up with
 //! percentage-closer filtering. A directional light gets one orthographic
-//! map fitted to what the camera sees; a point light gets a cube map whose
+//! map fitted to the casters (not to the view, so camera moves keep it); a point light gets a cube map whose
 //! six faces are each cropped to where casters appear in them. Depth is kept
 //! as distance along the face's axis, so biases are lengths in the world.
 
-use crate::camera::{orthographic_reversed, perspective_reversed, Bounds, Camera};
+use crate::camera::{orthographic_reversed, perspective_reversed, Bounds};
 use crate::pipeline::depth::render_depth;
 use crate::pipeline::frame::Draw;
-use glam::{Mat4, Vec2, Vec3, Vec4, Vec4Swizzles};
+use glam::{Mat4, Vec2, Vec3, Vec4};
 use rayon::prelude::*;
 
 /// One face of a map: a light view, its cropped projection and the depth.
@@ -49,14 +49,10 @@ pub struct LightMap {
 const FACE_MARGIN_TEXELS: f32 = 4.0;
 
 impl LightMap {
-    /// A directional light travelling along `direction`: an orthographic
-    /// map over the casters, cropped to the part of them the camera can see
-    /// shadows on (`camera`'s frustum within `scene`).
-    pub fn directional(casters: &[&Draw], direction: Vec3, camera: &Camera, scene: Bounds, resolution: u32, softness: f32) -> LightMap {
-        let faces = match casters_box(casters) {
-            Some(casters_box) => vec![directional_face(casters, casters_box, direction, camera, scene, resolution)],
-            None => vec![None],
-        };
+    /// A directional light's map over `window` (`directional_window`);
+    /// None: no caster is seen, nothing is in shadow.
+    pub fn directional(casters: &[&Draw], window: Option<&DirectionalWindow>, softness: f32) -> LightMap {
+        let faces = vec![window.map(|w| directional_face(casters, w))];
         LightMap { position: None, faces, softness }
     }
 
@@ -109,7 +105,27 @@ fn casters_box(casters: &[&Draw]) -> Option<Bounds> {
     casters.iter().filter_map(|d| d.bounds).reduce(Bounds::union)
 }
 
-fn directional_face(casters: &[&Draw], casters_box: Bounds, direction: Vec3, camera: &Camera, scene: Bounds, resolution: u32) -> Option<Face> {
+/// Where a directional light's orthographic map lies: everything its depth
+/// pass depends on besides the casters, so two equal windows over the same
+/// casters give the same map.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DirectionalWindow {
+    view: Mat4,
+    clip_from_world: Mat4,
+    width: u32,
+    height: u32,
+    near: f32,
+    far: f32,
+    texel: f32,
+}
+
+/// The window of a light travelling along `direction`: the light-space box
+/// of the casters, `resolution` texels along its longer side. It does not
+/// depend on the camera, so the map outlives camera moves (and does not
+/// shimmer as the view turns); a close-up of a large scene may want a
+/// higher resolution.
+pub fn directional_window(casters: &[&Draw], direction: Vec3, resolution: u32) -> Option<DirectionalWindow> {
+    let casters_box = casters_box(casters)?;
     let dir = direction.normalize_or_zero();
     let center = casters_box.center();
     let radius = (casters_box.max - casters_box.min).length() * 0.5 + 1e-3;
@@ -117,12 +133,7 @@ fn directional_face(casters: &[&Draw], casters_box: Bounds, direction: Vec3, cam
     let view = Mat4::look_at_rh(center - dir * 2.0 * radius, center, up);
     let to_view = |c: Vec3| view.transform_point3(c);
     let (lo, hi) = extent(casters_box.corners().map(to_view).iter().copied())?;
-    // Shadows matter only where the camera sees the scene: within the
-    // light-space boxes of its view volume and of the scene.
-    let (seen_lo, seen_hi) = extent(frustum_corners(camera).map(to_view).iter().copied())?;
-    let (scene_lo, scene_hi) = extent(scene.corners().map(to_view).iter().copied())?;
-    let (x0, x1) = (lo.x.max(seen_lo.x).max(scene_lo.x), hi.x.min(seen_hi.x).min(scene_hi.x));
-    let (y0, y1) = (lo.y.max(seen_lo.y).max(scene_lo.y), hi.y.min(seen_hi.y).min(scene_hi.y));
+    let (x0, x1, y0, y1) = (lo.x, hi.x, lo.y, hi.y);
     if x0 >= x1 || y0 >= y1 {
         return None;
     }
@@ -134,19 +145,14 @@ fn directional_face(casters: &[&Draw], casters_box: Bounds, direction: Vec3, cam
     let clip_from_view = orthographic_reversed(h, w / h, near, far);
     let shift = Mat4::from_translation(Vec3::new(-cx, -cy, 0.0));
     let clip_from_world = clip_from_view * shift * view;
-    let map = render_depth(casters, clip_from_world, width, height);
-    let depth = map.depth.iter().map(|&z| if z > 0.0 { far - z * (far - near) } else { f32::INFINITY }).collect();
-    Some(Face::new(view, clip_from_world, (width, height), depth, Vec3::ZERO, texel, false))
+    Some(DirectionalWindow { view, clip_from_world, width, height, near, far, texel })
 }
 
-/// The eight corners of the camera's view volume in the world.
-fn frustum_corners(camera: &Camera) -> [Vec3; 8] {
-    let inv = camera.clip_from_world.inverse();
-    [0, 1, 2, 3, 4, 5, 6, 7].map(|i| {
-        let ndc = Vec4::new(if i & 1 == 0 { -1.0 } else { 1.0 }, if i & 2 == 0 { -1.0 } else { 1.0 }, if i & 4 == 0 { 0.0 } else { 1.0 }, 1.0);
-        let p = inv * ndc;
-        p.xyz() / p.w
-    })
+fn directional_face(casters: &[&Draw], w: &DirectionalWindow) -> Face {
+    let (near, far) = (w.near, w.far);
+    let map = render_depth(casters, w.clip_from_world, w.width, w.height);
+    let depth = map.depth.iter().map(|&z| if z > 0.0 { far - z * (far - near) } else { f32::INFINITY }).collect();
+    Face::new(w.view, w.clip_from_world, (w.width, w.height), depth, Vec3::ZERO, w.texel, false)
 }
 
 fn extent(points: impl Iterator<Item = Vec3>) -> Option<(Vec3, Vec3)> {

@@ -18,7 +18,7 @@ pub fn data() -> PathBuf {
 pub fn render(toml: &str, overrides: &[&str]) -> RgbImage {
     let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
     let scene = parse_scene(toml, SceneFormat::Toml, &data(), "test scene", &overrides).expect("scene parses");
-    Renderer::new(&scene).expect("scene loads").render().0
+    Renderer::new(&scene).expect("scene loads").render().expect("renders").0
 }
 
 /// The pixel at (x, y) in [0, 1] per channel.

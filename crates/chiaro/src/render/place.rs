@@ -1,0 +1,150 @@
+//! One object made ready to draw, in steps that a change can redo one at a
+//! time: its mesh built from its shape (the only step that reads files,
+//! done once), its materials resolved, its mesh given UVs and cut by the
+//! sections, and its draw (placement, Gouraud's split, tangents, edges).
+
+use crate::camera::Bounds;
+use crate::geometry::edges::EdgeGraph;
+use crate::geometry::solid::is_closed_solid;
+use crate::geometry::{build_shape, object_transform, TriMesh};
+use crate::materials::{prepare_file_material, prepare_scene_material, Prepared, TextureCache};
+use crate::pipeline::frame::Draw;
+use crate::scene::{EdgeModes, Material, Object, Scene, UvProjection};
+use crate::section;
+use crate::texture::{project_uvs, tangent_frames};
+use crate::{Error, Result};
+use glam::Affine3A;
+use std::sync::Arc;
+
+/// What the renderer keeps of one object besides its draw.
+pub(super) struct Placed {
+    /// The mesh built from the object's shape, before materials and sections change it.
+    pub built: Arc<TriMesh>,
+    /// `built` with its UVs projected and cut by the sections (before Gouraud splits it).
+    pub cut: Arc<TriMesh>,
+    /// The projection `cut`'s UVs were made with (`Mesh`: its own).
+    pub projection: UvProjection,
+    /// The sections whose caps `cut` carries, in order (their materials follow the object's).
+    pub capped: Vec<usize>,
+    /// The edges of the draw's mesh, built the first time some are drawn.
+    pub edges: Option<Arc<EdgeGraph>>,
+    /// What was tolerated while placing it (one line each).
+    pub warnings: Vec<String>,
+}
+
+/// Builds object `index`'s mesh from its shape (reading its file, if any).
+pub(super) fn build_object(scene: &Scene, index: usize) -> Result<Arc<TriMesh>> {
+    let object = &scene.objects[index];
+    build_shape(&object.shape, object.normals, object.crease_angle_deg)
+        .map(Arc::new)
+        .map_err(|e| Error::scene(format!("{} objects.{index}", scene.origin), e.to_string()))
+}
+
+/// The object's placement in the world.
+pub(super) fn transform_of(object: &Object) -> Affine3A {
+    object_transform(object.position, object.rotation_deg, object.scale)
+}
+
+/// Object `index`'s materials ready to draw (its scene material, its file's
+/// own, or the default), and the UV projection its textures need (`Mesh`
+/// when untextured); a model's texture that cannot be read adds a warning.
+pub(super) fn object_materials(
+    scene: &Scene,
+    index: usize,
+    built: &TriMesh,
+    textures: &TextureCache,
+    warnings: &mut Vec<String>,
+) -> Result<(Vec<Prepared>, UvProjection)> {
+    let at = |key: &str| format!("{} objects.{index}{key}", scene.origin);
+    let r = &scene.render;
+    let (prepared, projection) = match &scene.objects[index].material {
+        Some(name) => {
+            let m = scene.materials.get(name).ok_or_else(|| Error::scene(at(".material"), format!("no material named `{name}`")))?;
+            (vec![prepare_scene_material(m, r, &at(".material"), textures)?], m.mapping.projection)
+        }
+        None if !built.materials.is_empty() => {
+            let mut file_warnings = Vec::new();
+            let p = built.materials.iter().map(|m| prepare_file_material(m, r, &mut file_warnings, textures)).collect();
+            warnings.extend(file_warnings.into_iter().map(|w| format!("{}: {w}", at(""))));
+            (p, UvProjection::Mesh)
+        }
+        None => (vec![prepare_scene_material(&Material::DEFAULT, r, &at(""), textures)?], UvProjection::Mesh),
+    };
+    let textured = prepared.iter().any(|p| p.maps.is_some());
+    // Meshes without UVs (STL, PLY) get a box projection unless one is chosen.
+    let projection = match projection {
+        _ if !textured => UvProjection::Mesh,
+        UvProjection::Mesh if built.uvs.is_empty() => UvProjection::Box,
+        p => p,
+    };
+    Ok((prepared, projection))
+}
+
+/// Object `index`, whose mesh is `built`, placed with its materials and cut
+/// by the sections; what was tolerated goes to `Placed::warnings`.
+pub(super) fn place(scene: &Scene, index: usize, built: Arc<TriMesh>, textures: &TextureCache) -> Result<(Placed, Draw)> {
+    let object = &scene.objects[index];
+    let mut warnings = Vec::new();
+    let (mut prepared, projection) = object_materials(scene, index, &built, textures, &mut warnings)?;
+    let world_from_object = transform_of(object);
+    let recolours = object.material.is_some() && !built.triangle_materials.is_empty();
+    let cuts = scene.sections.iter().any(|s| s.cuts(index));
+    let (cut, capped) = if recolours || cuts || projection != UvProjection::Mesh {
+        let mut mesh = (*built).clone();
+        if object.material.is_some() {
+            mesh.triangle_materials.clear();
+        }
+        if projection != UvProjection::Mesh {
+            mesh = project_uvs(&mesh, projection);
+        }
+        let (mesh, capped) = section::cut_object(scene, index, mesh, &world_from_object, &mut prepared, &mut warnings, textures)?;
+        (Arc::new(mesh), capped)
+    } else {
+        (built.clone(), Vec::new())
+    };
+    let closed = is_closed_solid(&cut);
+    let mut placed = Placed { built, cut, projection, capped, edges: None, warnings };
+    let shading = object.shading.unwrap_or(scene.render.shading);
+    let mut draw = Draw::new(placed.cut.clone(), world_from_object, shading, Vec::new());
+    draw.closed = closed;
+    set_materials(&mut draw, prepared);
+    draw.casts_shadows = object.casts_shadows;
+    draw.receives_shadows = object.receives_shadows;
+    draw.bounds = draw_bounds(&draw);
+    set_edges(&mut placed, &mut draw, object.edges.unwrap_or(scene.render.lines.edges));
+    Ok((placed, draw))
+}
+
+/// Gives `draw` the materials `prepared` (by material id): coefficients,
+/// opacity as drawn, layers, textures, and the tangent frames that normal
+/// and bump maps need (kept when it has them already).
+pub(super) fn set_materials(draw: &mut Draw, prepared: Vec<Prepared>) {
+    draw.materials = prepared.iter().map(|p| p.shade).collect();
+    draw.view_opacity = prepared.iter().map(|p| p.view_opacity).collect();
+    draw.layers = prepared.iter().map(|p| p.layer).collect();
+    if !prepared.iter().any(|p| p.maps.as_ref().is_some_and(|m| m.perturbs_normal())) {
+        draw.tangents = Vec::new();
+    } else if draw.tangents.is_empty() {
+        draw.tangents = tangent_frames(&draw.mesh);
+    }
+    draw.maps = prepared.into_iter().map(|p| p.maps).collect();
+}
+
+/// Draws the edges of kinds `modes` of `draw`, building its edge graph the
+/// first time any are asked for.
+pub(super) fn set_edges(placed: &mut Placed, draw: &mut Draw, modes: EdgeModes) {
+    draw.edge_modes = modes;
+    if !modes.is_empty() && placed.edges.is_none() {
+        placed.edges = Some(Arc::new(EdgeGraph::build(&draw.mesh, &draw.world_from_object)));
+    }
+    draw.edges = if modes.is_empty() { None } else { placed.edges.clone() };
+}
+
+/// The box around one draw's world-space vertices.
+pub(super) fn draw_bounds(d: &Draw) -> Option<Bounds> {
+    let first = d.world_from_object.transform_point3(*d.mesh.positions.first()?);
+    Some(d.mesh.positions.iter().fold(Bounds { min: first, max: first }, |b, &p| {
+        let q = d.world_from_object.transform_point3(p);
+        Bounds { min: b.min.min(q), max: b.max.max(q) }
+    }))
+}

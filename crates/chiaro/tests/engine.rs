@@ -1,0 +1,108 @@
+//! The renderer as an engine: fallible frames, a thread budget of its own,
+//! and a cancel flag that stops a frame early.
+
+use chiaro::render::Renderer;
+use chiaro::scene::{demo_scene, Scene};
+use chiaro::Error;
+use std::time::{Duration, Instant};
+
+fn demo(overrides: &[&str]) -> Scene {
+    demo_scene(&overrides.iter().map(|s| s.to_string()).collect::<Vec<_>>()).expect("demo parses")
+}
+
+#[test]
+fn renderer_is_send_and_sync() {
+    fn shareable<T: Send + Sync>() {}
+    shareable::<Renderer>();
+}
+
+#[test]
+fn thread_counts_out_of_range_are_refused() {
+    let mut r = Renderer::new(&demo(&["image.width=64", "image.height=36"])).expect("loads");
+    for n in [0, 1025, usize::MAX] {
+        let e = r.set_threads(n).expect_err("refused").to_string();
+        assert!(e.contains("threads") && !e.contains('\n'), "one line naming the setting: {e}");
+    }
+    r.set_threads(3).expect("three threads");
+    assert_eq!(r.threads(), 3);
+}
+
+#[test]
+fn one_and_two_threads_give_the_same_bits() {
+    let scene = demo(&["image.width=320", "image.height=180", "shadows.resolution=512"]);
+    let images: Vec<_> = [1, 2]
+        .map(|n| {
+            let mut r = Renderer::new(&scene).expect("loads");
+            r.set_threads(n).expect("threads");
+            r.render().expect("renders").0
+        })
+        .into();
+    assert!(images[0] == images[1], "1 thread = 2 threads, bit for bit");
+}
+
+#[test]
+fn two_renderers_of_one_thread_each_render_side_by_side() {
+    let scenes = [
+        demo(&["image.width=240", "image.height=135", "shadows.resolution=512"]),
+        demo(&["image.width=200", "image.height=150", "shadows.resolution=512", "camera.eye=[-4.0, 3.0, 6.0]"]),
+    ];
+    let expected: Vec<_> = scenes.iter().map(|s| Renderer::new(s).expect("loads").render().expect("renders").0).collect();
+    let renderers: Vec<Renderer> = scenes
+        .iter()
+        .map(|s| {
+            let mut r = Renderer::new(s).expect("loads");
+            r.set_threads(1).expect("one thread");
+            r
+        })
+        .collect();
+    let images: Vec<_> = std::thread::scope(|scope| {
+        let jobs: Vec<_> = renderers.iter().map(|r| scope.spawn(move || (0..3).map(|_| r.render().expect("renders").0).collect::<Vec<_>>())).collect();
+        jobs.into_iter().map(|j| j.join().expect("no panic")).collect()
+    });
+    for (k, frames) in images.iter().enumerate() {
+        assert!(frames.iter().all(|f| *f == expected[k]), "renderer {k}: every frame as rendered alone");
+    }
+}
+
+#[test]
+fn a_cancelled_renderer_refuses_frames_until_reset() {
+    let r = Renderer::new(&demo(&["image.width=64", "image.height=36"])).expect("loads");
+    let token = r.cancel_handle();
+    token.cancel();
+    assert!(matches!(r.render(), Err(Error::Cancelled)), "cancelled before the frame");
+    assert_eq!(Error::Cancelled.to_string(), "rendering was cancelled");
+    token.reset();
+    assert!(r.render().is_ok(), "frames run again after reset");
+}
+
+#[test]
+fn cancelling_from_another_thread_stops_a_big_frame_early() {
+    let mut r = Renderer::new(&demo(&["image.width=4096", "image.height=4096", "image.samples=16"])).expect("loads");
+    r.set_threads(2).expect("threads");
+    let token = r.cancel_handle();
+    let (result, stopped) = std::thread::scope(|scope| {
+        let frame = scope.spawn(|| {
+            let result = r.render();
+            (result, Instant::now())
+        });
+        std::thread::sleep(Duration::from_millis(300));
+        let asked = Instant::now();
+        token.cancel();
+        let (result, done) = frame.join().expect("no panic");
+        (result, done.saturating_duration_since(asked))
+    });
+    assert!(matches!(result, Err(Error::Cancelled)), "the frame stops with Error::Cancelled");
+    assert!(stopped < Duration::from_secs(3), "stopped {stopped:?} after the request");
+}
+
+#[test]
+fn a_user_flag_cancels_too() {
+    use std::sync::atomic::{AtomicBool, Ordering};
+    use std::sync::Arc;
+    let mut r = Renderer::new(&demo(&["image.width=64", "image.height=36"])).expect("loads");
+    let flag = Arc::new(AtomicBool::new(false));
+    r.set_cancel_token(flag.clone().into());
+    assert!(r.render().is_ok());
+    flag.store(true, Ordering::Relaxed);
+    assert!(matches!(r.render(), Err(Error::Cancelled)));
+}
