@@ -9,7 +9,7 @@
 use crate::output::{has_extension, pending_png, write_png_into};
 use crate::quantise::quantise;
 use chiaro::output::PendingFile;
-use chiaro::pipeline::RgbImage;
+use chiaro::RgbImage;
 use chiaro::{Error, Result};
 use std::borrow::Cow;
 use std::collections::VecDeque;

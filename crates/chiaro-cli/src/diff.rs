@@ -9,8 +9,8 @@
 //!   red (64) and white (255).
 
 use crate::output::{finish_png, pending_png};
-use crate::stop::Stop;
-use chiaro::pipeline::RgbImage;
+use crate::stop::{self, Stop};
+use chiaro::RgbImage;
 use chiaro::Error;
 use std::path::Path;
 
@@ -83,6 +83,18 @@ fn ghost(p: &[u8]) -> [u8; 3] {
     [(luma / 4) as u8; 3]
 }
 
+/// An error when `output` is one of the `inputs` (the same file, by any
+/// name): an input is never written over.
+fn refuse_overwriting(output: &Path, inputs: &[&Path]) -> Result<(), Error> {
+    let Ok(out) = output.canonicalize() else {
+        return Ok(()); // It does not exist yet, so it is no input.
+    };
+    match inputs.iter().find(|i| i.canonicalize().is_ok_and(|i| i == out)) {
+        Some(input) => Err(Error::file(output, format!("is the input {}: the difference image would write over it; choose another -o", input.display()))),
+        None => Ok(()),
+    }
+}
+
 /// The colour ramp for a difference of `d` ≥ 1 levels, in log2(d).
 fn false_colour(d: u8) -> [u8; 3] {
     const STOPS: [(f32, [f32; 3]); 5] = [
@@ -115,6 +127,9 @@ pub struct DiffOptions<'a> {
 /// Compares the images at `a` and `b`, prints the statistics, writes the
 /// difference image if asked.
 pub fn diff(a_path: &Path, b_path: &Path, options: &DiffOptions) -> Result<(), Stop> {
+    if let Some(out) = options.output {
+        refuse_overwriting(out, &[a_path, b_path])?;
+    }
     let file = options.output.map(pending_png).transpose()?;
     let (a, b) = (read(a_path)?, read(b_path)?);
     if (a.width, a.height) != (b.width, b.height) {
@@ -129,9 +144,9 @@ pub fn diff(a_path: &Path, b_path: &Path, options: &DiffOptions) -> Result<(), S
         finish_png(file, &difference_image(&a, &b))?;
     }
     if options.json {
-        println!("{}", json_report(&stats));
+        stop::say(format_args!("{}\n", json_report(&stats)))?;
     } else {
-        print!("{}", text_report(&stats, a_path, b_path, a.width, a.height));
+        stop::say(format_args!("{}", text_report(&stats, a_path, b_path, a.width, a.height)))?;
     }
     match options.fail_above {
         Some(limit) if stats.max() > limit => Err(Error::invalid(format!(

@@ -3,7 +3,7 @@
 //! embedded in the binary, so sheets look the same on every machine.
 
 use ab_glyph::{point, Font as _, FontRef, PxScale, ScaleFont};
-use chiaro::pipeline::RgbImage;
+use chiaro::RgbImage;
 
 static DEJAVU_SANS: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
 

@@ -16,8 +16,8 @@ mod sweep;
 mod turntable;
 
 use chiaro::output::{write_png, write_svg};
-use chiaro::pipeline::FrameStats;
-use chiaro::render::Renderer;
+use chiaro::FrameStats;
+use chiaro::Renderer;
 use chiaro::scene::{demo_scene, load_scene, parse_scene, Scene, SceneFormat};
 use clap::{Args, Parser, Subcommand};
 use std::path::{Path, PathBuf};
@@ -143,9 +143,9 @@ struct SceneArgs {
     /// Override a scene value: a dotted path and a value, e.g. camera.fov=30.
     #[arg(long = "set", value_name = "PATH=VALUE")]
     overrides: Vec<String>,
-    /// Worker threads (default: one per core).
-    #[arg(long)]
-    threads: Option<usize>,
+    /// Worker threads, 1 to 1024 (default: one per core).
+    #[arg(long, value_parser = clap::value_parser!(u16).range(1..=chiaro::MAX_THREADS as i64))]
+    threads: Option<u16>,
     #[command(flatten)]
     studio: model::StudioArgs,
     #[arg(skip)]
@@ -155,16 +155,16 @@ struct SceneArgs {
 impl SceneArgs {
     /// Reads what SCENE names (a model: its studio scene) once; with
     /// --print-scene prints the studio scene and returns false.
-    fn prepare(&mut self) -> chiaro::Result<bool> {
+    fn prepare(&mut self) -> Result<bool, Stop> {
         self.source = self.read_source()?;
         if !self.studio.print_scene() {
             return Ok(true);
         }
         if !self.overrides.is_empty() {
-            return Err(chiaro::Error::invalid("--print-scene prints the studio scene without --set overrides: leave them out"));
+            return Err(chiaro::Error::invalid("--print-scene prints the studio scene without --set overrides: leave them out").into());
         }
         if let model::Source::Model { toml, .. } = &self.source {
-            print!("{toml}");
+            stop::say(format_args!("{toml}"))?;
         }
         Ok(false)
     }
@@ -233,6 +233,7 @@ fn main() -> ExitCode {
             eprintln!("chiaro: error: {e}");
             ExitCode::FAILURE
         }
+        Err(Stop::OutputClosed) => ExitCode::SUCCESS,
         Err(Stop::Interrupted) => {
             eprintln!("chiaro: interrupted");
             ExitCode::from(130)
@@ -256,10 +257,9 @@ fn run(mut command: Command) -> Result<(), Stop> {
             for w in warnings {
                 eprintln!("chiaro: warning: {w}");
             }
-            print!("{}", chiaro::import::mesh_info(&mesh));
-            Ok(())
+            stop::say(format_args!("{}", chiaro::import::mesh_info(&mesh)))
         }
-        Command::Bench { scene, frames, json } => with_threads(scene.threads, || Ok(bench(&scene, frames, json)?)),
+        Command::Bench { scene, frames, json } => with_threads(scene.threads, || bench(&scene, frames, json)),
         Command::Sweep { scene, varies, output } => {
             stop::catch_ctrl_c();
             with_threads(scene.threads, || sweep::sweep(&scene, &varies, &output))
@@ -276,11 +276,11 @@ fn run(mut command: Command) -> Result<(), Stop> {
 }
 
 /// Runs `f` on a pool of `threads` workers (or rayon's default pool).
-fn with_threads(threads: Option<usize>, f: impl FnOnce() -> Result<(), Stop> + Send) -> Result<(), Stop> {
+fn with_threads(threads: Option<u16>, f: impl FnOnce() -> Result<(), Stop> + Send) -> Result<(), Stop> {
     match threads {
         None => f(),
         Some(n) => rayon::ThreadPoolBuilder::new()
-            .num_threads(n.max(1))
+            .num_threads(n as usize)
             .build()
             .map_err(|e| chiaro::Error::invalid(format!("cannot start {n} threads: {e}")))?
             .install(f),
@@ -289,7 +289,8 @@ fn with_threads(threads: Option<usize>, f: impl FnOnce() -> Result<(), Stop> + S
 
 fn render(args: &SceneArgs, output: &Path) -> Result<(), Stop> {
     let scene = args.load()?;
-    let renderer = Renderer::new(&scene)?;
+    let mut renderer = Renderer::new(&scene)?;
+    renderer.set_cancel_token(stop::token().clone());
     for w in renderer.warnings() {
         eprintln!("chiaro: warning: {w}");
     }
@@ -305,22 +306,22 @@ fn render(args: &SceneArgs, output: &Path) -> Result<(), Stop> {
         write_png(&image, output)?;
         stats
     };
-    println!(
-        "{}: {}x{} px, {} samples, {} triangles, {:.1} ms",
+    stop::say(format_args!(
+        "{}: {}x{} px, {} samples, {} triangles, {:.1} ms\n",
         output.display(),
         scene.image.width,
         scene.image.height,
         scene.image.samples,
         stats.triangles,
         stats.total_ms
-    );
-    Ok(())
+    ))
 }
 
-fn bench(args: &SceneArgs, frames: u32, json: bool) -> chiaro::Result<()> {
+fn bench(args: &SceneArgs, frames: u32, json: bool) -> Result<(), Stop> {
     const WARMUP_FRAMES: usize = 2;
     let scene = args.load()?;
-    let renderer = Renderer::new(&scene)?;
+    let mut renderer = Renderer::new(&scene)?;
+    renderer.set_cancel_token(stop::token().clone());
     for w in renderer.warnings() {
         eprintln!("chiaro: warning: {w}");
     }
@@ -352,19 +353,18 @@ fn bench(args: &SceneArgs, frames: u32, json: bool) -> chiaro::Result<()> {
         },
     });
     if json {
-        println!("{report}");
+        stop::say(format_args!("{report}\n"))
     } else {
         let st = &report["stages_median_ms"];
-        println!(
+        stop::say(format_args!(
             "{} frames of {}x{} ({} samples, {} triangles, {} threads): median {:.2} ms, min {:.2}, max {:.2}\n  \
-             stages (median ms): shadows {:.2}, vertex {:.2}, setup+bin {:.2}, tiles {:.2} (CPU: raster {:.2}, shade {:.2}), edges {:.2}",
+             stages (median ms): shadows {:.2}, vertex {:.2}, setup+bin {:.2}, tiles {:.2} (CPU: raster {:.2}, shade {:.2}), edges {:.2}\n",
             stats.len(), scene.image.width, scene.image.height, scene.image.samples, renderer.triangle_count(),
             rayon::current_num_threads(), report["median_ms"].as_f64().unwrap_or(0.0), min, max,
             st["shadows"].as_f64().unwrap_or(0.0), st["vertex"].as_f64().unwrap_or(0.0), st["setup"].as_f64().unwrap_or(0.0), st["tiles"].as_f64().unwrap_or(0.0),
             st["raster_cpu"].as_f64().unwrap_or(0.0), st["shade_cpu"].as_f64().unwrap_or(0.0), st["edges"].as_f64().unwrap_or(0.0)
-        );
+        ))
     }
-    Ok(())
 }
 
 fn median(mut v: Vec<f64>) -> f64 {

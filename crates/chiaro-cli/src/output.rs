@@ -2,7 +2,7 @@
 //! into place (the library's `PendingFile`), so none is ever half-written.
 
 use chiaro::output::{encode_png, PendingFile};
-use chiaro::pipeline::RgbImage;
+use chiaro::RgbImage;
 use chiaro::{Error, Result};
 use std::io::Write;
 use std::path::Path;

@@ -15,7 +15,7 @@
 //! shortened with "…". Background white, text near-black.
 
 use crate::label::Font;
-use chiaro::pipeline::RgbImage;
+use chiaro::RgbImage;
 
 /// Space between cells and around them.
 pub const PAD: u32 = 8;

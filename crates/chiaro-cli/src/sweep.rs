@@ -9,9 +9,9 @@ use crate::label::Font;
 use crate::output::{finish_png, pending_png};
 use crate::progress::Progress;
 use crate::sheet::{compose, Layout, LABEL_PX};
-use crate::stop::{check, Stop};
+use crate::stop::{self, check, Stop};
 use crate::SceneArgs;
-use chiaro::render::Renderer;
+use chiaro::Renderer;
 use chiaro::scene::{RenderSettings, Scene};
 use chiaro::Error;
 use std::path::Path;
@@ -124,15 +124,14 @@ pub fn sweep(args: &SceneArgs, varies: &[String], output: &Path) -> Result<(), S
     let cells = render_cells(&scenes)?;
     let sheet = compose(&layout, &font, &cells);
     finish_png(file, &sheet)?;
-    println!(
-        "{}: {} × {} cells of {width}×{height} px, {}×{} px",
+    stop::say(format_args!(
+        "{}: {} × {} cells of {width}×{height} px, {}×{} px\n",
         output.display(),
         layout.rows,
         layout.cols,
         sheet.width,
         sheet.height
-    );
-    Ok(())
+    ))
 }
 
 /// The scene parser names an override as `--set PATH=VALUE`; those that
@@ -146,13 +145,14 @@ fn named_as_vary(e: Error, sets: &[String]) -> Error {
 }
 
 /// Renders every scene, in order, with a progress bar; stops between cells on Ctrl-C.
-fn render_cells(scenes: &[Scene]) -> Result<Vec<chiaro::pipeline::RgbImage>, Stop> {
+fn render_cells(scenes: &[Scene]) -> Result<Vec<chiaro::RgbImage>, Stop> {
     let progress = Progress::new(scenes.len() as u64, "cells");
     let mut warned: Vec<String> = Vec::new();
     let mut cells = Vec::with_capacity(scenes.len());
     for scene in scenes {
         check()?;
-        let renderer = Renderer::new(scene)?;
+        let mut renderer = Renderer::new(scene)?;
+        renderer.set_cancel_token(stop::token().clone());
         for w in renderer.warnings() {
             if !warned.contains(w) {
                 progress.println(&format!("chiaro: warning: {w}"));

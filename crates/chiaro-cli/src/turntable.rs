@@ -7,9 +7,9 @@
 
 use crate::animation::Frames;
 use crate::progress::Progress;
-use crate::stop::{check, Stop};
+use crate::stop::{self, check, Stop};
 use crate::SceneArgs;
-use chiaro::render::Renderer;
+use chiaro::Renderer;
 use chiaro::scene::{CameraSettings, Light, Projection};
 use chiaro::Error;
 use clap::ValueEnum;
@@ -68,6 +68,7 @@ pub fn turntable(args: &SceneArgs, turn: &Turn, output: &Path) -> Result<(), Sto
     }
     let mut frames = Frames::create(output, scene.image.width, scene.image.height, turn.frames, turn.fps)?;
     let mut renderer = Renderer::new(&scene)?;
+    renderer.set_cancel_token(stop::token().clone());
     for w in renderer.warnings() {
         eprintln!("chiaro: warning: {w}");
     }
@@ -90,7 +91,7 @@ pub fn turntable(args: &SceneArgs, turn: &Turn, output: &Path) -> Result<(), Sto
     frames.finish()?;
     drop(progress);
     let (w, h) = (scene.image.width, scene.image.height);
-    println!("{}: {} frames of {w}×{h} px at {} fps", output.display(), turn.frames, turn.fps);
+    stop::say(format_args!("{}: {} frames of {w}×{h} px at {} fps\n", output.display(), turn.frames, turn.fps))?;
     Ok(())
 }
 

@@ -335,7 +335,7 @@ fn bench_json_prints_one_object_with_timings_and_stages() {
     assert_eq!(report["frames"], 3);
     assert_eq!((report["width"].as_u64(), report["height"].as_u64()), (Some(64), Some(48)));
     let loaded = chiaro::scene::load_scene(&scene, &[]).unwrap();
-    let triangles = chiaro::render::Renderer::new(&loaded).unwrap().triangle_count();
+    let triangles = chiaro::Renderer::new(&loaded).unwrap().triangle_count();
     assert_eq!(report["triangles"].as_u64(), Some(triangles as u64), "{report}");
     let stages = report["stages_median_ms"].as_object().expect("a per-stage object");
     assert!(!stages.is_empty());

@@ -526,6 +526,18 @@ fn images_of_different_sizes_or_unreadable_files_are_errors() {
     fail(&dir, &["diff", "a.png", "a.png", "-o", "d.jpg"], &["d.jpg", ".png"]);
 }
 
+#[test]
+fn diff_never_writes_over_an_input() {
+    let dir = Scratch::new();
+    png(&dir, "a.png", 4, 4, &[]);
+    png(&dir, "b.png", 4, 4, &[(0, 0, [43, 80, 120])]);
+    std::fs::create_dir(dir.path("sub")).unwrap();
+    let before = std::fs::read(dir.path("a.png")).unwrap();
+    fail(&dir, &["diff", "a.png", "b.png", "-o", "a.png"], &["a.png", "is the input a.png"]);
+    fail(&dir, &["diff", "a.png", "b.png", "-o", "./sub/../b.png"], &["is the input b.png"]);
+    assert_eq!(std::fs::read(dir.path("a.png")).unwrap(), before, "a.png is untouched");
+}
+
 // --------------------------------------------------------------- Ctrl-C
 
 /// SIGINT during a long turntable: it stops after the frame in progress,
@@ -550,4 +562,53 @@ fn ctrl_c_stops_a_turntable_cleanly() {
     assert_eq!(out.status.code(), Some(130), "stderr: {}", text(&out.stderr));
     assert_eq!(text(&out.stderr), "chiaro: interrupted\n");
     assert_eq!(dir.listing(), before, "a file was left behind");
+}
+
+/// SIGTERM and a second Ctrl-C: the first signal of either kind cancels the
+/// frame in progress at its next tile (exit 130, no file left); a second
+/// Ctrl-C ends the process at once.
+#[cfg(unix)]
+#[test]
+fn sigterm_cancels_a_long_render_mid_frame_and_leaves_no_file() {
+    let dir = Scratch::new();
+    dir.write("s.toml", SCENE);
+    let before = dir.listing();
+    // One frame of this size takes many seconds: the signal must stop it between tiles.
+    let args = ["render", "s.toml", "--width", "8000", "--height", "8000", "--set", "image.samples=16", "-o", "big.png"];
+    let child = dir.command(&args).stdout(std::process::Stdio::piped()).stderr(std::process::Stdio::piped()).spawn().unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    let pid = child.id().to_string();
+    let sent = std::time::Instant::now();
+    assert!(Command::new("kill").args(["-TERM", &pid]).status().unwrap().success());
+    let out = child.wait_with_output().unwrap();
+    assert!(sent.elapsed().as_secs() < 10, "the frame was not cancelled: it took {:?}", sent.elapsed());
+    assert_eq!(out.status.code(), Some(130), "stderr: {}", text(&out.stderr));
+    assert_eq!(text(&out.stderr), "chiaro: interrupted\n");
+    assert_eq!(dir.listing(), before, "a file was left behind");
+}
+
+#[cfg(unix)]
+#[test]
+fn a_closed_standard_output_ends_the_command_quietly() {
+    let dir = Scratch::new();
+    dir.write("s.toml", SCENE);
+    for args in [&["render", "s.toml", "--width", "32", "--height", "32", "-o", "x.png"][..], &["bench", "s.toml", "--width", "32", "--height", "32", "--frames", "1"]] {
+        let mut child = dir.command(args).stdout(std::process::Stdio::piped()).stderr(std::process::Stdio::piped()).spawn().unwrap();
+        drop(child.stdout.take()); // the reader goes away before anything is printed
+        let out = child.wait_with_output().unwrap();
+        assert_eq!(out.status.code(), Some(0), "{args:?}: stderr {}", text(&out.stderr));
+        assert_eq!(text(&out.stderr), "", "{args:?}: no panic, no message");
+    }
+}
+
+#[test]
+fn thread_counts_beyond_the_limit_are_refused() {
+    let dir = Scratch::new();
+    dir.write("s.toml", SCENE);
+    for n in ["0", "1025", "20000"] {
+        let out = dir.run(&["render", "s.toml", "--threads", n, "-o", "x.png"]);
+        assert_eq!(out.status.code(), Some(2), "--threads {n}");
+        let err = text(&out.stderr);
+        assert!(err.contains("--threads") && err.contains("1..=1024") && err.lines().count() == 1, "--threads {n}: {err}");
+    }
 }

@@ -2,8 +2,6 @@
 //!
 //! - `load/*`: scene parse + geometry build (`Renderer::new`): the built-in
 //!   teapot, the Newell patch file, an STL part, a sphere of 100k triangles.
-//! - `vertex/*`: the vertex stage alone on the 100k sphere (Gouraud also
-//!   lights every vertex there).
 //! - `frame/*`: whole frames: the demo scene; the 100k sphere on a floor at
 //!   1024 × 1024 with 1 and 4 samples, for flat, Gouraud and Phong; the
 //!   same with a 1M-triangle sphere at 1 sample (10 criterion samples).
@@ -17,9 +15,7 @@
 //!   cargo bench -p chiaro --bench pipeline -- --quick          (a fast look)
 //!   cargo bench -p chiaro --bench pipeline -- frame/sphere-100k  (one group)
 
-use chiaro::pipeline::vertex::run_vertex_stage;
-use chiaro::pipeline::FrameStats;
-use chiaro::render::Renderer;
+use chiaro::{FrameStats, Renderer};
 use chiaro::scene::{demo_scene, parse_scene, Scene, SceneFormat};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use std::hint::black_box;
@@ -137,19 +133,6 @@ fn bench_load(c: &mut Criterion) {
     group.finish();
 }
 
-fn bench_vertex(c: &mut Criterion) {
-    let mut group = c.benchmark_group("vertex");
-    for shading in ["phong", "gouraud"] {
-        let scene = parse(&sphere_scene_toml(SEGMENTS_100K, shading, 1), Path::new("."), &[]);
-        let renderer = Renderer::new(&scene).expect("scene loads");
-        let frame = renderer.frame();
-        group.bench_function(BenchmarkId::new("sphere-100k", shading), |b| {
-            b.iter(|| frame.draws.iter().map(|d| run_vertex_stage(frame, d)).collect::<Vec<_>>())
-        });
-    }
-    group.finish();
-}
-
 /// The median of each stage over `REPORT_FRAMES` frames, on one line.
 fn report_stages(name: &str, renderer: &Renderer) {
     let stats: Vec<FrameStats> = (0..REPORT_FRAMES).map(|_| renderer.render().expect("renders").1).collect();
@@ -205,6 +188,5 @@ fn bench_frame_sphere_1m(c: &mut Criterion) {
 }
 
 criterion_group!(load, bench_load);
-criterion_group!(stages, bench_vertex);
 criterion_group!(frames, bench_frame_demo, bench_frame_sphere_100k, bench_frame_sphere_1m);
-criterion_main!(load, stages, frames);
+criterion_main!(load, frames);

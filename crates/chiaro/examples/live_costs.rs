@@ -4,7 +4,7 @@
 //!
 //!   cargo run --release -p chiaro --example live_costs
 
-use chiaro::render::Renderer;
+use chiaro::Renderer;
 use chiaro::scene::{demo_scene, EdgeModes, Light, Scene, SectionPlane, Shading};
 use glam::Vec3;
 use std::time::Instant;

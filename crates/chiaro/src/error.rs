@@ -3,15 +3,24 @@
 
 use std::path::Path;
 
-/// A failure the user can act on, printed as one line.
+/// A failure the user can act on, printed as one line. More kinds may come:
+/// match the ones you handle and keep a `_` arm.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum Error {
     /// A scene file or override that does not describe a valid scene.
     #[error("scene {where_}: {why}")]
     Scene { where_: String, why: String },
-    /// A model, patch or image file that cannot be read.
+    /// A file that cannot be read or written (a scene, model, patch file,
+    /// texture or output); `source` is the operating system's error, where
+    /// one caused it.
     #[error("{path}: {why}")]
-    File { path: String, why: String },
+    File {
+        path: String,
+        why: String,
+        #[source]
+        source: Option<std::io::Error>,
+    },
     /// A request that breaks a resource limit or a precondition.
     #[error("{0}")]
     Invalid(String),
@@ -28,7 +37,13 @@ impl Error {
 
     /// A problem with the file at `path`.
     pub fn file(path: &Path, why: impl std::fmt::Display) -> Self {
-        Error::File { path: path.display().to_string(), why: why.to_string() }
+        Error::File { path: path.display().to_string(), why: why.to_string(), source: None }
+    }
+
+    /// The operating system's error `source` with the file at `path`, while
+    /// doing `what` ("cannot read file", "cannot write").
+    pub fn io(path: &Path, what: &str, source: std::io::Error) -> Self {
+        Error::File { path: path.display().to_string(), why: format!("{what}: {source}"), source: Some(source) }
     }
 
     /// A precondition or resource limit that the request breaks.

@@ -4,12 +4,50 @@
 //! before it is opened), and never more than a limit of bytes, whatever the
 //! file's size turns out to be while it is read; every failure is one line.
 
+use crate::Error;
 use std::fs::File;
 use std::io::Read;
 use std::path::{Path, PathBuf};
 
-/// Why a file cannot be read: one line, without the path (the caller names it).
-pub type Why = String;
+/// Why a file cannot be read: one line, without the path (the caller names
+/// it), and the operating system's error where one caused it.
+#[derive(Debug)]
+pub struct Refused {
+    pub why: String,
+    pub source: Option<std::io::Error>,
+}
+
+impl Refused {
+    fn io(what: &str, e: std::io::Error) -> Refused {
+        Refused { why: format!("{what}: {e}"), source: Some(e) }
+    }
+
+    /// The error naming the file at `path`.
+    pub fn at(self, path: &Path) -> Error {
+        Error::File { path: path.display().to_string(), why: self.why, source: self.source }
+    }
+}
+
+impl From<&str> for Refused {
+    fn from(why: &str) -> Refused {
+        Refused { why: why.to_string(), source: None }
+    }
+}
+
+impl From<String> for Refused {
+    fn from(why: String) -> Refused {
+        Refused { why, source: None }
+    }
+}
+
+impl std::fmt::Display for Refused {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.why)
+    }
+}
+
+/// Why a file cannot be read, as `open_regular` and `read_limited` say it.
+pub type Why = Refused;
 
 /// The most bytes a kind of file may have, and the constant that sets it
 /// (named in the message when a file is larger).
@@ -24,8 +62,8 @@ pub struct Limit {
 pub fn open_regular(path: &Path, limit: Limit) -> Result<(File, u64), Why> {
     // Checked before opening: opening a FIFO would wait for a writer.
     let meta = std::fs::metadata(path).map_err(|e| match e.kind() {
-        std::io::ErrorKind::NotFound => "file not found".to_string(),
-        _ => format!("cannot read file: {e}"),
+        std::io::ErrorKind::NotFound => Refused { why: "file not found".into(), source: Some(e) },
+        _ => Refused::io("cannot read file", e),
     })?;
     if meta.is_dir() {
         return Err("is a directory, not a file".into());
@@ -33,13 +71,13 @@ pub fn open_regular(path: &Path, limit: Limit) -> Result<(File, u64), Why> {
     if !meta.is_file() {
         return Err("is not a regular file".into());
     }
-    let file = File::open(path).map_err(|e| format!("cannot read file: {e}"))?;
-    let len = file.metadata().map_err(|e| format!("cannot read file: {e}"))?.len();
+    let file = File::open(path).map_err(|e| Refused::io("cannot read file", e))?;
+    let len = file.metadata().map_err(|e| Refused::io("cannot read file", e))?.len();
     if len == 0 {
         return Err("file is empty".into());
     }
     if len > limit.bytes {
-        return Err(format!("file is {len} bytes, over the limit of {} bytes ({})", limit.bytes, limit.name));
+        return Err(format!("file is {len} bytes, over the limit of {} bytes ({})", limit.bytes, limit.name).into());
     }
     Ok((file, len))
 }
@@ -49,9 +87,9 @@ pub fn open_regular(path: &Path, limit: Limit) -> Result<(File, u64), Why> {
 pub fn read_limited(path: &Path, limit: Limit) -> Result<Vec<u8>, Why> {
     let (file, len) = open_regular(path, limit)?;
     let mut bytes = Vec::with_capacity(len as usize);
-    file.take(limit.bytes.saturating_add(1)).read_to_end(&mut bytes).map_err(|e| format!("cannot read file: {e}"))?;
+    file.take(limit.bytes.saturating_add(1)).read_to_end(&mut bytes).map_err(|e| Refused::io("cannot read file", e))?;
     if bytes.len() as u64 > limit.bytes {
-        return Err(format!("file grew past the limit of {} bytes ({}) while it was read", limit.bytes, limit.name));
+        return Err(format!("file grew past the limit of {} bytes ({}) while it was read", limit.bytes, limit.name).into());
     }
     Ok(bytes)
 }
@@ -59,7 +97,7 @@ pub fn read_limited(path: &Path, limit: Limit) -> Result<Vec<u8>, Why> {
 /// `name` (a relative path a model file gives, already decoded) resolved
 /// against `folder`, refused unless it stays inside `folder`: a model may
 /// name files beside it or below it, not elsewhere on the machine.
-pub fn inside_folder(folder: &Path, name: &str) -> Result<PathBuf, Why> {
+pub fn inside_folder(folder: &Path, name: &str) -> Result<PathBuf, String> {
     let relative = Path::new(name);
     let escapes = relative.is_absolute()
         || relative.components().any(|c| matches!(c, std::path::Component::ParentDir | std::path::Component::Prefix(_)));
@@ -78,16 +116,18 @@ mod tests {
 
     #[test]
     fn special_files_folders_and_oversized_files_are_refused() {
-        assert_eq!(read_limited(Path::new("/dev/zero"), TEN).unwrap_err(), "is not a regular file");
+        assert_eq!(read_limited(Path::new("/dev/zero"), TEN).unwrap_err().why, "is not a regular file");
         let dir = tempfile::tempdir().unwrap();
-        assert!(read_limited(dir.path(), TEN).unwrap_err().contains("directory"));
+        assert!(read_limited(dir.path(), TEN).unwrap_err().why.contains("directory"));
         let file = dir.path().join("f.txt");
         std::fs::write(&file, b"0123456789").unwrap();
         assert_eq!(read_limited(&file, TEN).unwrap(), b"0123456789");
-        assert_eq!(read_limited(&file, NINE).unwrap_err(), "file is 10 bytes, over the limit of 9 bytes (NINE)");
+        assert_eq!(read_limited(&file, NINE).unwrap_err().why, "file is 10 bytes, over the limit of 9 bytes (NINE)");
         std::fs::write(&file, b"").unwrap();
-        assert_eq!(read_limited(&file, NINE).unwrap_err(), "file is empty");
-        assert_eq!(read_limited(&dir.path().join("none"), NINE).unwrap_err(), "file not found");
+        assert_eq!(read_limited(&file, NINE).unwrap_err().why, "file is empty");
+        let missing = read_limited(&dir.path().join("none"), NINE).unwrap_err();
+        assert_eq!(missing.why, "file not found");
+        assert_eq!(missing.source.map(|e| e.kind()), Some(std::io::ErrorKind::NotFound), "the io::Error is kept");
     }
 
     #[test]

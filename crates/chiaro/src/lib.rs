@@ -1,22 +1,26 @@
-//! chiaro: a fast CPU renderer for the visual realism of CAD and geometric
-//! models. See ARCHITECTURE.md for the pipeline and where each stage lives.
+#![doc = include_str!("../../../docs/library.md")]
 
-pub mod camera;
-pub mod cancel;
-pub mod error;
+mod camera;
+mod cancel;
+mod error;
 mod files;
 pub mod geometry;
 pub mod import;
-pub mod lanes;
-pub mod lighting;
-pub mod materials;
+mod lanes;
+mod lighting;
+mod materials;
 pub mod output;
-pub mod pipeline;
+mod pipeline;
 pub mod ray;
-pub mod render;
+mod render;
 pub mod scene;
-pub mod section;
-pub mod shadow;
+mod section;
+mod shadow;
 pub mod texture;
 
+pub use camera::Bounds;
+pub use cancel::CancelToken;
 pub use error::{Error, Result};
+pub use pipeline::{FrameStats, RgbImage};
+pub use render::{DrawnObject, Renderer, MAX_SCENE_TRIANGLES, MAX_THREADS};
+pub use scene::{demo_scene, load_scene, parse_scene, Scene, SceneFormat};

@@ -21,7 +21,7 @@ pub fn write_png(image: &RgbImage, path: &Path) -> Result<()> {
     let file = PendingFile::create(path)?;
     let mut out = file.writer()?;
     encode_png(image, &mut out, path)?;
-    out.flush().map_err(|e| Error::file(path, format!("cannot write: {e}")))?;
+    out.flush().map_err(|e| Error::io(path, "cannot write", e))?;
     drop(out);
     file.commit()
 }
@@ -48,7 +48,7 @@ pub fn write_svg(drawing: &LineDrawing, path: &Path) -> Result<()> {
     let mut out = file.writer()?;
     out.write_all(svg_text(drawing).as_bytes())
         .and_then(|()| out.flush())
-        .map_err(|e| Error::file(path, format!("cannot write: {e}")))?;
+        .map_err(|e| Error::io(path, "cannot write", e))?;
     drop(out);
     file.commit()
 }
@@ -118,7 +118,7 @@ impl PendingFile {
             .prefix(".chiaro-")
             .suffix(&suffix)
             .tempfile_in(dir)
-            .map_err(|e| Error::file(path, format!("cannot write: {e}")))?;
+            .map_err(|e| Error::io(path, "cannot write", e))?;
         Ok(PendingFile { path: path.to_path_buf(), tmp: tmp.into_temp_path() })
     }
 
@@ -126,7 +126,7 @@ impl PendingFile {
     /// before `commit`).
     pub fn writer(&self) -> Result<BufWriter<File>> {
         let file = File::options().write(true).truncate(true).open(&self.tmp);
-        file.map(BufWriter::new).map_err(|e| Error::file(&self.path, format!("cannot write: {e}")))
+        file.map(BufWriter::new).map_err(|e| Error::io(&self.path, "cannot write", e))
     }
 
     /// Where the file goes.
@@ -137,7 +137,7 @@ impl PendingFile {
     /// Gives the file the permissions of a new file and renames it into place.
     pub fn commit(self) -> Result<()> {
         set_new_file_permissions(&self.tmp);
-        self.tmp.persist(&self.path).map_err(|e| Error::file(&self.path, format!("cannot write: {}", e.error)))?;
+        self.tmp.persist(&self.path).map_err(|e| Error::io(&self.path, "cannot write", e.error))?;
         Ok(())
     }
 }

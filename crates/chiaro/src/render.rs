@@ -22,7 +22,8 @@ use crate::scene::limits::{MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE_PX as MAX_IMAGE_EDGE
 use crate::scene::{CameraSettings, HiddenEdges, Light, LineStyle, Scene};
 use crate::shadow::{ShadowCache, ShadowWork, Shadows};
 use crate::{Error, Result};
-use glam::Vec3;
+use glam::{Vec2, Vec3};
+use crate::geometry::edges::EdgeGraph;
 use place::{build_object, place, Placed};
 use rayon::prelude::*;
 use std::sync::{Arc, Mutex};
@@ -33,6 +34,28 @@ pub const MAX_SCENE_TRIANGLES: usize = 100_000_000;
 
 /// The most threads a renderer may be given.
 pub const MAX_THREADS: usize = 1024;
+
+/// One object as the renderer draws it (`Renderer::drawn`): its mesh after
+/// section cuts (and Gouraud's split of vertices between materials), in its
+/// own coordinates.
+#[derive(Clone, Copy, Debug)]
+pub struct DrawnObject<'a> {
+    pub mesh: &'a TriMesh,
+    /// A closed solid seen from outside: its back faces are skipped.
+    pub closed: bool,
+    /// Materials it is drawn with: its own, and the caps' of each section that closes it.
+    pub materials: usize,
+    /// Its edges, where some are drawn.
+    pub edges: Option<&'a EdgeGraph>,
+    draw: &'a Draw,
+}
+
+impl<'a> DrawnObject<'a> {
+    /// The colour texture of its material `m`, if that has one.
+    pub fn texture(&self, m: usize) -> Option<&'a Arc<crate::texture::Texture>> {
+        self.draw.maps_of(m).and_then(|maps| maps.albedo.as_ref())
+    }
+}
 
 /// A scene loaded and ready to render, any number of times, and changed
 /// between frames (`set_*`, `update`) at the cost of what each change
@@ -225,8 +248,25 @@ impl Renderer {
         Shadows::build(&self.frame, self.casters_version, &mut cache, &self.cancel)
     }
 
-    pub fn frame(&self) -> &Frame {
-        &self.frame
+    /// Where world point `p` lands in the image, in pixels (pixel centres at
+    /// +½, y down); None when it is not in front of the eye.
+    pub fn to_pixel(&self, p: Vec3) -> Option<Vec2> {
+        let c = self.frame.camera.clip_from_world * p.extend(1.0);
+        let t = &self.frame.target;
+        (c.w > 0.0).then(|| Vec2::new((c.x / c.w + 1.0) * 0.5 * t.width as f32, (1.0 - c.y / c.w) * 0.5 * t.height as f32))
+    }
+
+    /// Object `i` as it is drawn now; None when it is hidden or there is no such object.
+    pub fn drawn(&self, i: usize) -> Option<DrawnObject<'_>> {
+        let slot = self.draw_slot(i)?;
+        let draw = &self.frame.draws[slot];
+        Some(DrawnObject { mesh: &draw.mesh, closed: draw.closed, materials: draw.materials.len(), edges: draw.edges.as_deref(), draw })
+    }
+
+    /// Where object `i`'s draw is in `frame.draws` (the visible objects in order).
+    fn draw_slot(&self, i: usize) -> Option<usize> {
+        let visible = |j: usize| self.hidden[j].is_none();
+        (i < self.hidden.len() && visible(i)).then(|| (0..i).filter(|&j| visible(j)).count())
     }
 
     /// The scene as the renderer shows it, with every change applied.

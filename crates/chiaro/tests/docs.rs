@@ -56,7 +56,7 @@ fn render_snippet(text: &str, format: SceneFormat) -> Result<(), String> {
     }
     let quick = ["image.width=96", "image.height=64", "image.samples=1"].map(String::from);
     let scene = parse_scene(text, format, dir.path(), "snippet", &quick).map_err(|e| e.to_string())?;
-    chiaro::render::Renderer::new(&scene).map_err(|e| e.to_string())?.render();
+    chiaro::Renderer::new(&scene).map_err(|e| e.to_string())?.render().map_err(|e| e.to_string())?;
     Ok(())
 }
 

@@ -7,8 +7,8 @@ mod common;
 
 use chiaro::geometry::edges::NO_FACE;
 use chiaro::output::svg_text;
-use chiaro::pipeline::RgbImage;
-use chiaro::render::Renderer;
+use chiaro::RgbImage;
+use chiaro::Renderer;
 use chiaro::scene::{parse_scene, SceneFormat};
 use common::{data, pixel};
 use glam::{Vec2, Vec3};
@@ -21,10 +21,7 @@ fn load(toml: &str, overrides: &[&str]) -> Renderer {
 
 /// The pixel position of world point `p` in the renderer's image.
 fn project(r: &Renderer, p: Vec3) -> Vec2 {
-    let f = r.frame();
-    let c = f.camera.clip_from_world * p.extend(1.0);
-    let ndc = c.truncate() / c.w;
-    Vec2::new((ndc.x + 1.0) * 0.5 * f.target.width as f32, (1.0 - ndc.y) * 0.5 * f.target.height as f32)
+    r.to_pixel(p).expect("in front of the camera")
 }
 
 /// Points one pixel apart along a → b, leaving out `margin` pixels at each end.
@@ -198,15 +195,15 @@ material = "m"
 /// direction `eye` (orthographic): those with a face towards the eye,
 /// the diagonals of the box's faces included.
 fn seen_edges(r: &Renderer, eye: Vec3) -> Vec<(Vec3, Vec3)> {
-    let draw = &r.frame().draws[0];
-    let mesh = &draw.mesh;
+    let draw = r.drawn(0).expect("object 0 is drawn");
+    let mesh = draw.mesh;
     let faces_eye = |f: u32| {
         f != NO_FACE && {
             let [a, b, c] = mesh.triangles[f as usize].map(|i| mesh.positions[i as usize]);
             (b - a).cross(c - a).dot(eye) > 1e-3 * (b - a).cross(c - a).length() * eye.length()
         }
     };
-    let graph = draw.edges.as_ref().expect("edges are drawn");
+    let graph = draw.edges.expect("edges are drawn");
     graph
         .edges
         .iter()

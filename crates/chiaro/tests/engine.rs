@@ -1,7 +1,7 @@
 //! The renderer as an engine: fallible frames, a thread budget of its own,
 //! and a cancel flag that stops a frame early.
 
-use chiaro::render::Renderer;
+use chiaro::Renderer;
 use chiaro::scene::{demo_scene, Scene};
 use chiaro::Error;
 use std::time::{Duration, Instant};

@@ -3,8 +3,8 @@
 //! a good part of the image differs from the same scene with no objects, and
 //! it is shaded, not one flat colour.
 
-use chiaro::pipeline::RgbImage;
-use chiaro::render::Renderer;
+use chiaro::RgbImage;
+use chiaro::Renderer;
 use chiaro::scene::load_scene;
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};

@@ -5,8 +5,8 @@
 //! re-blesses (look at every image before committing it).
 
 use chiaro::output::write_png;
-use chiaro::pipeline::RgbImage;
-use chiaro::render::Renderer;
+use chiaro::RgbImage;
+use chiaro::Renderer;
 use chiaro::scene::load_scene;
 use std::path::{Path, PathBuf};
 

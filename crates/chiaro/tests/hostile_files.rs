@@ -51,7 +51,7 @@ fn special_files_are_refused_as_scenes_patches_and_models() {
     fifo(&patch_fifo);
     let scene = write(dir.path(), "patches.toml", "[[objects]]\nshape = \"bezier\"\nfile = \"pipe.bpt\"\n");
     let loaded = load_scene(&scene, &[]).expect("the scene itself is fine");
-    one_line_error(chiaro::render::Renderer::new(&loaded), &["pipe.bpt", "not a regular file"]);
+    one_line_error(chiaro::Renderer::new(&loaded), &["pipe.bpt", "not a regular file"]);
     let texture_fifo = dir.path().join("pipe.png");
     fifo(&texture_fifo);
     let scene = write(
@@ -60,7 +60,7 @@ fn special_files_are_refused_as_scenes_patches_and_models() {
         "[materials.m]\ntexture = \"pipe.png\"\n[[objects]]\nshape = \"sphere\"\nmaterial = \"m\"\n",
     );
     let loaded = load_scene(&scene, &[]).expect("the scene itself is fine");
-    one_line_error(chiaro::render::Renderer::new(&loaded), &["pipe.png", "not a regular file"]);
+    one_line_error(chiaro::Renderer::new(&loaded), &["pipe.png", "not a regular file"]);
 }
 
 #[test]

@@ -4,8 +4,8 @@
 //! (counted in `FrameStats`), the rays' BVH, geometry (the draws' meshes
 //! stay the same allocations).
 
-use chiaro::pipeline::{FrameStats, RgbImage};
-use chiaro::render::Renderer;
+use chiaro::{FrameStats, RgbImage};
+use chiaro::Renderer;
 use chiaro::scene::{demo_scene, EdgeModes, LineStyle, Light, Scene, SectionPlane, Shading, ShadowMethod, Shape, Transparency};
 use glam::Vec3;
 use std::sync::Arc;
@@ -35,7 +35,7 @@ fn assert_as_fresh(r: &Renderer, scene: &Scene, before: &RgbImage, what: &str) -
 }
 
 fn meshes(r: &Renderer) -> Vec<usize> {
-    r.frame().draws.iter().map(|d| Arc::as_ptr(&d.mesh) as usize).collect()
+    (0..r.scene().objects.len()).filter_map(|i| r.drawn(i)).map(|d| d.mesh as *const _ as usize).collect()
 }
 
 #[test]
@@ -89,7 +89,7 @@ fn a_material_change_keeps_the_geometry_and_the_textures() {
     let mut scene = demo(&[]);
     let mut r = Renderer::new(&scene).expect("loads");
     let (before, _) = frame(&r);
-    let (geometry, checker) = (meshes(&r), r.frame().draws[0].maps_of(0).and_then(|m| m.albedo.clone()).expect("a checker"));
+    let (geometry, checker) = (meshes(&r), r.drawn(0).and_then(|d| d.texture(0)).cloned().expect("a checker"));
     let plastic = scene.materials.get_mut("red_plastic").expect("in the demo");
     (plastic.color, plastic.ks, plastic.shininess, plastic.kd) = (Vec3::new(0.1, 0.5, 0.9), 0.1, 8.0, 0.5);
     r.set_material("red_plastic", &scene.materials["red_plastic"]).expect("material");
@@ -100,7 +100,7 @@ fn a_material_change_keeps_the_geometry_and_the_textures() {
     floor.ks = 0.5;
     r.set_material("floor", &scene.materials["floor"]).expect("material");
     assert_as_fresh(&r, &scene, &before, "floor's ks");
-    let kept = r.frame().draws[0].maps_of(0).and_then(|m| m.albedo.clone()).expect("a checker");
+    let kept = r.drawn(0).and_then(|d| d.texture(0)).cloned().expect("a checker");
     assert!(Arc::ptr_eq(&checker, &kept), "the floor's texture is reused");
     assert_eq!(meshes(&r), geometry, "no mesh was made again");
     let glass = scene.materials.get_mut("glass").expect("in the demo");

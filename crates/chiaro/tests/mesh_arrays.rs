@@ -4,7 +4,7 @@
 //! errors, in code and in the scene text alike.
 
 use chiaro::geometry::build_shape;
-use chiaro::render::Renderer;
+use chiaro::Renderer;
 use chiaro::scene::*;
 use chiaro::Error;
 use glam::{Vec2, Vec3};
@@ -81,7 +81,7 @@ fn scene_of(shape: Shape, normals: NormalMode, crease: Option<f32>) -> Scene {
 }
 
 fn pixels(scene: &Scene) -> Vec<u8> {
-    Renderer::new(scene).unwrap_or_else(|e| panic!("{e}")).render().0.pixels
+    Renderer::new(scene).unwrap_or_else(|e| panic!("{e}")).render().expect("renders").0.pixels
 }
 
 #[test]

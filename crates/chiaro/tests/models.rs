@@ -1,13 +1,13 @@
 //! Real models end to end: every model in tests/data/models (and the PLY
 //! conversions in tests/data/ply) loads through `chiaro::import::load_mesh`,
 //! `mesh_info` reports the counts that tests/data/models/SOURCES.md records,
-//! and the model renders through `chiaro::render::Renderer` in a small scene
+//! and the model renders through `chiaro::Renderer` in a small scene
 //! framed with `camera.fit`: it covers a sensible part of the image, stays
 //! inside the frame, and every shading algorithm covers the same pixels.
 
 use chiaro::import::{load_mesh, mesh_info, MeshInfo};
-use chiaro::pipeline::RgbImage;
-use chiaro::render::Renderer;
+use chiaro::RgbImage;
+use chiaro::Renderer;
 use chiaro::scene::{parse_scene, SceneFormat};
 use glam::Vec3;
 use std::path::{Path, PathBuf};

@@ -2,8 +2,8 @@
 //! threads, triangles crossing the near plane render without holes, and
 //! `fit` frames the scene.
 
-use chiaro::pipeline::RgbImage;
-use chiaro::render::Renderer;
+use chiaro::RgbImage;
+use chiaro::Renderer;
 use chiaro::scene::{demo_scene, parse_scene, SceneFormat};
 use std::path::Path;
 

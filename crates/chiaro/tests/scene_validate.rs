@@ -3,7 +3,7 @@
 //! same reason as the scene text given that value, and names the key where
 //! the parser names the line or override. `Renderer::new` validates.
 
-use chiaro::render::Renderer;
+use chiaro::Renderer;
 use chiaro::scene::*;
 use chiaro::Error;
 use glam::{Vec2, Vec3};

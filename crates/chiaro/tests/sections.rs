@@ -6,8 +6,8 @@
 
 mod common;
 
-use chiaro::pipeline::RgbImage;
-use chiaro::render::Renderer;
+use chiaro::RgbImage;
+use chiaro::Renderer;
 use chiaro::scene::{parse_scene, SceneFormat};
 use common::{data, level, pixel};
 use glam::{Vec2, Vec3};
@@ -24,9 +24,7 @@ fn render(toml: &str, overrides: &[&str]) -> RgbImage {
 
 /// Where world point `p` lands in the image, in pixels (pixel centres at +½).
 fn to_pixel(r: &Renderer, p: Vec3) -> Vec2 {
-    let (frame, c) = (r.frame(), r.frame().camera.clip_from_world * p.extend(1.0));
-    let (w, h) = (frame.target.width as f32, frame.target.height as f32);
-    Vec2::new((c.x / c.w + 1.0) * 0.5 * w, (1.0 - c.y / c.w) * 0.5 * h)
+    r.to_pixel(p).expect("in front of the camera")
 }
 
 fn pixel_at(img: &RgbImage, p: Vec2) -> Vec3 {
@@ -88,7 +86,7 @@ fn a_sphere_cut_through_its_centre_shows_a_cap_of_area_pi_r_squared() {
     for overrides in [&[][..], &["objects.0.scale=[-1, 1, 1]"], &["render.shading=gouraud"]] {
         let r = load(&format!("{TOP_VIEW}{CUT_SPHERE}"), overrides);
         assert!(r.warnings().is_empty(), "{overrides:?}: warnings: {:?}", r.warnings());
-        assert!(r.frame().draws[0].closed, "{overrides:?}: a capped closed solid is still a closed solid");
+        assert!(r.drawn(0).unwrap().closed, "{overrides:?}: a capped closed solid is still a closed solid");
         let img = r.render().expect("renders").0;
         let cap = mask(&img, is_green).iter().filter(|&&m| m).count() as f64;
         let radius_px = 400.0 / 2.5;
@@ -102,7 +100,7 @@ fn a_sphere_cut_through_its_centre_shows_a_cap_of_area_pi_r_squared() {
 #[test]
 fn an_object_cut_away_entirely_draws_nothing() {
     let r = load(&format!("{TOP_VIEW}{CUT_SPHERE}"), &["sections.0.point=[0, 0, -2]"]);
-    assert!(r.frame().draws[0].mesh.triangles.is_empty() && r.warnings().is_empty());
+    assert!(r.drawn(0).unwrap().mesh.triangles.is_empty() && r.warnings().is_empty());
     assert!(r.render().expect("renders").0.pixels.iter().all(|&c| c == 0), "only the background shows");
 }
 
@@ -164,7 +162,7 @@ fn box_cap_mismatch(q: Vec3, n: Vec3) -> (usize, f32, usize) {
     let camera = [format!("camera.eye=[{}, {}, {}]", eye.x, eye.y, eye.z), format!("camera.target=[{}, {}, {}]", q.x, q.y, q.z)];
     let r = load(&toml, &[camera[0].as_str(), camera[1].as_str(), "camera.view_height=2.0"]);
     assert!(r.warnings().is_empty(), "warnings: {:?}", r.warnings());
-    assert!(r.frame().draws[0].closed, "the capped box is still a closed solid");
+    assert!(r.drawn(0).unwrap().closed, "the capped box is still a closed solid");
     let polygon: Vec<Vec2> = plane_through_cube(q, n).iter().map(|&p| to_pixel(&r, p)).collect();
     let img = r.render().expect("renders").0;
     let (mut mismatched, mut worst, mut area) = (0, 0.0f32, 0);
@@ -262,7 +260,7 @@ fn enclosed_regions(img: &RgbImage, open: &[bool]) -> Vec<Vec<usize>> {
 fn a_cad_part_cut_in_two_shows_solid_caps_with_its_holes_open() {
     let r = load(PART, &[]);
     assert!(r.warnings().is_empty(), "warnings: {:?}", r.warnings());
-    assert!(r.frame().draws[0].closed, "the capped part is still a closed solid");
+    assert!(r.drawn(0).unwrap().closed, "the capped part is still a closed solid");
     let img = r.render().expect("renders").0;
     let cap = mask(&img, is_green);
     let holes = enclosed_regions(&img, &cap.iter().map(|&c| !c).collect::<Vec<_>>());
@@ -286,13 +284,13 @@ fn an_open_mesh_is_cut_without_a_cap_and_one_warning_names_it() {
     let warnings = r.warnings();
     assert_eq!(warnings.len(), 1, "warnings: {warnings:?}");
     assert!(warnings[0].contains("objects.0") && warnings[0].contains("sections.0"), "warning: {}", warnings[0]);
-    let tube = &r.frame().draws[0];
-    assert_eq!(tube.materials.len(), 1, "the open tube gets no cap material");
+    let tube = &r.drawn(0).unwrap();
+    assert_eq!(tube.materials, 1, "the open tube gets no cap material");
     assert!(tube.mesh.triangle_materials.iter().all(|&m| m == 0), "the open tube has no cap triangles");
     assert!(!tube.closed, "the cut tube is open, so its inside is drawn");
     assert!(!tube.mesh.triangles.is_empty(), "the kept half of the tube is drawn");
-    let sphere = &r.frame().draws[1];
-    assert!(sphere.closed && sphere.materials.len() == 2, "the sphere beside it is capped");
+    let sphere = &r.drawn(1).unwrap();
+    assert!(sphere.closed && sphere.materials == 2, "the sphere beside it is capped");
     let img = r.render().expect("renders").0;
     assert!(mask(&img, |c| c.x > 0.1).iter().any(|&m| m), "the cut tube is drawn");
 }
@@ -369,7 +367,7 @@ fn without_a_cap_the_inside_shows() {
     let scene = format!("{TOP_VIEW}{CUT_SPHERE}");
     let capped = load(&scene, &[]);
     let open = load(&scene, &["sections.0.cap=false"]);
-    assert!(capped.frame().draws[0].closed && !open.frame().draws[0].closed, "cap = false leaves the solid open");
+    assert!(capped.drawn(0).unwrap().closed && !open.drawn(0).unwrap().closed, "cap = false leaves the solid open");
     assert!(is_green(pixel(&capped.render().expect("renders").0, 200, 200)), "capped: the cap shows");
     let inside = pixel(&open.render().expect("renders").0, 200, 200);
     assert!(inside.x > 0.3 && inside.y < 0.05, "uncapped: the inside of the sphere shows, got {inside}");
@@ -491,7 +489,7 @@ fn a_cut_scene_renders_the_same_on_one_thread_and_on_many() {
     let one = pool(1).install(|| Renderer::new(&scene).expect("scene loads"));
     let many = pool(3).install(|| Renderer::new(&scene).expect("scene loads"));
     assert!(one.warnings().is_empty(), "warnings: {:?}", one.warnings());
-    assert_eq!(one.frame().draws[0].mesh, many.frame().draws[0].mesh, "the cut mesh does not depend on the threads");
+    assert_eq!(one.drawn(0).unwrap().mesh, many.drawn(0).unwrap().mesh, "the cut mesh does not depend on the threads");
     let (a, b) = (render_with_threads(1, &one), render_with_threads(3, &many));
     let differing = a.pixels.iter().zip(&b.pixels).filter(|(x, y)| x != y).count();
     assert_eq!(differing, 0, "1 thread and 3 threads differ in {differing} bytes");

@@ -2,8 +2,8 @@
 //! rendered pixels against eq. 7 computed in closed form from the true
 //! surface normal (DESIGN.md §1), on orthographic views of spheres and planes.
 
-use chiaro::pipeline::RgbImage;
-use chiaro::render::Renderer;
+use chiaro::RgbImage;
+use chiaro::Renderer;
 use chiaro::scene::{parse_scene, SceneFormat};
 use glam::Vec3;
 use std::path::Path;

@@ -54,7 +54,7 @@ const LIT: u8 = 107;
 
 /// Σ over `rect` of the shadowed fraction (LIT − v) / (LIT − AMBIENT) per
 /// pixel, and its centroid.
-fn shadow_area(img: &chiaro::pipeline::RgbImage, [x0, y0, x1, y1]: [u32; 4]) -> (f64, f64, f64) {
+fn shadow_area(img: &chiaro::RgbImage, [x0, y0, x1, y1]: [u32; 4]) -> (f64, f64, f64) {
     let (mut area, mut cx, mut cy) = (0.0, 0.0, 0.0);
     for y in y0..y1 {
         for x in x0..x1 {
@@ -105,7 +105,7 @@ fn a_box_on_the_floor_touches_its_shadow() {
 
 /// Pixels that differ by more than one level between `a` and `b`, among
 /// those where `b` (rendered without shadows) is brighter than `floor`.
-fn acne(a: &chiaro::pipeline::RgbImage, b: &chiaro::pipeline::RgbImage, floor: u8) -> (usize, usize) {
+fn acne(a: &chiaro::RgbImage, b: &chiaro::RgbImage, floor: u8) -> (usize, usize) {
     let (mut bad, mut lit) = (0, 0);
     for (pa, pb) in a.pixels.chunks(3).zip(b.pixels.chunks(3)) {
         if pb[0] > floor {
@@ -264,7 +264,7 @@ fn shadow_maps_and_rays_agree_except_at_shadow_edges() {
     let map = render(&scene, &set);
     let ray = render(&scene, &[&set[..], &["shadows.method=\"ray\""]].concat());
     let (w, h) = (map.width as i64, map.height as i64);
-    let at = |img: &chiaro::pipeline::RgbImage, x: i64, y: i64| red(img, x.clamp(0, w - 1) as u32, y.clamp(0, h - 1) as u32) as i32;
+    let at = |img: &chiaro::RgbImage, x: i64, y: i64| red(img, x.clamp(0, w - 1) as u32, y.clamp(0, h - 1) as u32) as i32;
     let (mut differ, mut off_edge) = (0, 0);
     for y in 0..h {
         for x in 0..w {

@@ -3,8 +3,8 @@
 //! shading algorithm, with textures, Fresnel weights and a shadow-casting
 //! light; bad values are one-line errors.
 
-use chiaro::pipeline::RgbImage;
-use chiaro::render::Renderer;
+use chiaro::RgbImage;
+use chiaro::Renderer;
 use chiaro::scene::{parse_scene, SceneFormat};
 use std::path::Path;
 

@@ -6,8 +6,8 @@
 
 mod common;
 
-use chiaro::pipeline::RgbImage;
-use chiaro::render::Renderer;
+use chiaro::RgbImage;
+use chiaro::Renderer;
 use chiaro::scene::{parse_scene, SceneFormat};
 use common::{data, render};
 use glam::{Vec2, Vec3};

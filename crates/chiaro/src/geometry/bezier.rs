@@ -254,7 +254,7 @@ pub const MAX_PATCH_FILE_BYTES: u64 = 64 << 20;
 /// Reads a patch file (Newell or `.bpt`, see `parse_patches`).
 pub fn read_patches(path: &Path) -> Result<Vec<BezierPatch>> {
     let limit = crate::files::Limit { bytes: MAX_PATCH_FILE_BYTES, name: "MAX_PATCH_FILE_BYTES" };
-    let bytes = crate::files::read_limited(path, limit).map_err(|why| Error::file(path, why))?;
+    let bytes = crate::files::read_limited(path, limit).map_err(|r| r.at(path))?;
     let text = String::from_utf8(bytes)
         .map_err(|_| Error::file(path, "not a text patch file (invalid UTF-8)"))?;
     parse_patches(&text, path)

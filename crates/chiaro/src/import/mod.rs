@@ -97,7 +97,7 @@ pub(crate) const MODEL_FILE_LIMIT: Limit = Limit { bytes: MAX_FILE_BYTES, name: 
 
 /// Reads the whole model file at `path`, within `MAX_FILE_BYTES`.
 pub(crate) fn read_bytes(path: &Path) -> Result<Vec<u8>> {
-    read_limited(path, MODEL_FILE_LIMIT).map_err(|why| Error::file(path, why))
+    read_limited(path, MODEL_FILE_LIMIT).map_err(|r| r.at(path))
 }
 
 /// The error for a model with more than `MAX_TRIANGLES` triangles.

@@ -90,7 +90,7 @@ fn portable(name: &str) -> String {
 /// The text of a library, or why it cannot be read.
 fn read_text(path: &Path) -> Result<String, String> {
     let limit = crate::files::Limit { bytes: MAX_MTL_BYTES, name: "MAX_MTL_BYTES" };
-    let bytes = crate::files::read_limited(path, limit)?;
+    let bytes = crate::files::read_limited(path, limit).map_err(|r| r.to_string())?;
     Ok(String::from_utf8_lossy(&bytes).into_owned())
 }
 

@@ -33,7 +33,7 @@ const UV_NAMES: [(&str, &str); 4] =
 /// Reads the PLY file at `path`.
 pub(super) fn read_ply(path: &Path, warnings: &mut Vec<Warning>) -> Result<TriMesh> {
     let (file, file_len) =
-        crate::files::open_regular(path, super::MODEL_FILE_LIMIT).map_err(|why| Error::file(path, why))?;
+        crate::files::open_regular(path, super::MODEL_FILE_LIMIT).map_err(|r| r.at(path))?;
     let mut reader = Reader::new(BufReader::new(file));
     check_magic(path, &mut reader)?;
     let header = Parser::<Skip>::new().read_header(&mut reader).map_err(|e| ply_error(path, e))?;

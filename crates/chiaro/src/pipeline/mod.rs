@@ -25,6 +25,8 @@ pub mod edges;
 pub mod frame;
 pub mod overlay;
 pub mod raster;
+#[cfg(test)]
+mod raster_tests;
 pub mod resolve;
 pub mod samples;
 pub mod setup;

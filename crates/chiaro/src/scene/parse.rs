@@ -44,7 +44,7 @@ impl SceneFormat {
 pub fn load_scene(path: &Path, overrides: &[String]) -> Result<Scene> {
     let format = SceneFormat::from_path(path)?;
     let limit = crate::files::Limit { bytes: super::limits::MAX_SCENE_FILE_BYTES, name: "MAX_SCENE_FILE_BYTES" };
-    let bytes = crate::files::read_limited(path, limit).map_err(|why| Error::file(path, why))?;
+    let bytes = crate::files::read_limited(path, limit).map_err(|r| r.at(path))?;
     let text = String::from_utf8(bytes).map_err(|e| Error::file(path, format!("not UTF-8 text (byte {})", e.utf8_error().valid_up_to())))?;
     let base_dir = path.parent().unwrap_or(Path::new(""));
     parse_scene(&text, format, base_dir, &path.display().to_string(), overrides)

@@ -25,7 +25,7 @@ impl Texture {
     pub fn load(source: &TextureSource, space: ColorSpace) -> Result<Texture> {
         let base = match source {
             TextureSource::File(path) => {
-                let bytes = read_limited(path, TEXTURE_FILE_LIMIT).map_err(|why| Error::file(path, why))?;
+                let bytes = read_limited(path, TEXTURE_FILE_LIMIT).map_err(|r| r.at(path))?;
                 decode(path, &bytes, space)?
             }
             TextureSource::Embedded { name, bytes } => decode(Path::new(name), bytes, space)?,

@@ -3,8 +3,8 @@
 
 #![allow(dead_code)]
 
-use chiaro::pipeline::RgbImage;
-use chiaro::render::Renderer;
+use chiaro::RgbImage;
+use chiaro::Renderer;
 use chiaro::scene::{parse_scene, SceneFormat};
 use glam::Vec3;
 use std::path::{Path, PathBuf};

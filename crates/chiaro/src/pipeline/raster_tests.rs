@@ -2,10 +2,10 @@
 //! reference, the top-left rule, and meshes with shared edges cover every
 //! sample exactly once (no cracks, no double hits), for every sample pattern.
 
-use chiaro::pipeline::bin::{bin_triangles, TileGrid, TILE};
-use chiaro::pipeline::raster::{cover_samples, TileRect};
-use chiaro::pipeline::samples::{SamplePattern, SUBPIXEL};
-use chiaro::pipeline::setup::{project, setup_triangle, TriSetup, Viewport, NOT_CLIPPED};
+use super::bin::{bin_triangles, TileGrid, TILE};
+use super::raster::{cover_samples, TileRect};
+use super::samples::{SamplePattern, SUBPIXEL};
+use super::setup::{project, setup_triangle, TriSetup, Viewport, NOT_CLIPPED};
 use glam::Vec4;
 
 /// A power of two, so fixed-point positions survive the trip through clip space exactly.
