@@ -14,7 +14,8 @@ use crate::pipeline::samples::SUPPORTED_SAMPLES;
 use crate::output::LineDrawing;
 use crate::pipeline::overlay::{dash_lengths, hidden_line_color};
 use crate::pipeline::resolve::{clamp_sample, encode};
-use crate::pipeline::{render_frame, render_frame_with_lines, FrameStats, RgbImage};
+use crate::pipeline::passes::{PassSet, Passes};
+use crate::pipeline::{render_frame, render_frame_with_lines, render_frame_with_passes, FrameStats, RgbImage};
 use crate::scene::limits::{MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE_PX as MAX_IMAGE_EDGE};
 use crate::scene::{CameraSettings, HiddenEdges, Light, LineStyle, Material, Object, Scene, UvProjection};
 use crate::section;
@@ -109,6 +110,13 @@ impl Renderer {
     /// Renders one frame.
     pub fn render(&self) -> (RgbImage, FrameStats) {
         render_frame(&self.frame)
+    }
+
+    /// Renders one frame and the extra outputs `passes` asks for (linear
+    /// RGBA, depth, object and triangle ids, normals); the image is the one
+    /// `render` gives. Object ids index `Scene::objects` (one draw per object).
+    pub fn render_with_passes(&self, passes: PassSet) -> (RgbImage, Passes, FrameStats) {
+        render_frame_with_passes(&self.frame, passes)
     }
 
     /// Renders a line view (wireframe or hidden-line) as vector polylines.

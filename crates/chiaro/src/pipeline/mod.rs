@@ -9,7 +9,8 @@
 //!     then tested, then transparent fragments) → edge visibility (each
 //!     step against the ids and depth planes) → shade (eq. 7 once per
 //!     visible triangle and pixel) → composite (transparent fragments in
-//!     depth order) → resolve (AA) → encoding
+//!     depth order) → resolve (AA) → encoding; render passes, when asked,
+//!     from the visibility buffer before compositing and the resolved colour
 //!   → with edges, per tile again: overlay (anti-aliased lines) → encoding
 //!   → image
 //!
@@ -24,6 +25,7 @@ pub mod depth;
 pub mod edges;
 pub mod frame;
 pub mod overlay;
+pub mod passes;
 pub mod raster;
 pub mod resolve;
 pub mod samples;
@@ -40,6 +42,7 @@ use frame::{Frame, Target};
 use composite::composite_tile;
 use raster::{collect_fragments, rasterize_tested, rasterize_triangle, TileBuffers, TileRect};
 use edges::{prepare_edges, ScreenEdges};
+use passes::{PassSet, Passes, TilePasses};
 use overlay::{decide_visibility, draw_lines, line_paths, settle_short_runs, LineCoverage, LinePath};
 use crate::scene::LineStyle;
 use resolve::{encode, resolve_background, resolve_tile};
@@ -81,17 +84,24 @@ pub struct RgbImage {
 
 /// Renders one frame.
 pub fn render_frame(frame: &Frame) -> (RgbImage, FrameStats) {
-    let (image, _, stats) = render(frame, false);
+    let (image, _, _, stats) = render(frame, false, PassSet::NONE);
     (image, stats)
+}
+
+/// Renders one frame and the extra outputs `set` asks for.
+pub fn render_frame_with_passes(frame: &Frame, set: PassSet) -> (RgbImage, Passes, FrameStats) {
+    let (image, _, passes, stats) = render(frame, false, set);
+    (image, passes, stats)
 }
 
 /// Renders one frame, and the visible (and hidden) runs of its edges as
 /// polylines in pixels, for vector output.
 pub fn render_frame_with_lines(frame: &Frame) -> (RgbImage, Vec<LinePath>, FrameStats) {
-    render(frame, true)
+    let (image, paths, _, stats) = render(frame, true, PassSet::NONE);
+    (image, paths, stats)
 }
 
-fn render(frame: &Frame, with_paths: bool) -> (RgbImage, Vec<LinePath>, FrameStats) {
+fn render(frame: &Frame, with_paths: bool, set: PassSet) -> (RgbImage, Vec<LinePath>, Passes, FrameStats) {
     let start = Instant::now();
     let mut stats = FrameStats { triangles: frame.draws.iter().map(|d| d.mesh.triangles.len()).sum(), ..Default::default() };
     let shaded = frame.lines.style == LineStyle::Shaded;
@@ -109,20 +119,21 @@ fn render(frame: &Frame, with_paths: bool) -> (RgbImage, Vec<LinePath>, FrameSta
     let t_edges = Instant::now();
     let inputs = ShadeInputs { frame, shadows: &shadows, chunks: &chunks, verts: &verts };
     let edges_ref = edges.as_ref();
-    let (tiles, raster, shade) = match pattern.len() {
-        4 => render_tiles::<4>(&inputs, edges_ref, &grid, &pattern),
-        8 => render_tiles::<8>(&inputs, edges_ref, &grid, &pattern),
-        16 => render_tiles::<16>(&inputs, edges_ref, &grid, &pattern),
-        _ => render_tiles::<1>(&inputs, edges_ref, &grid, &pattern),
+    let (mut tiles, raster, shade) = match pattern.len() {
+        4 => render_tiles::<4>(&inputs, edges_ref, &grid, &pattern, set),
+        8 => render_tiles::<8>(&inputs, edges_ref, &grid, &pattern, set),
+        16 => render_tiles::<16>(&inputs, edges_ref, &grid, &pattern, set),
+        _ => render_tiles::<1>(&inputs, edges_ref, &grid, &pattern, set),
     };
     let t_tiles = Instant::now();
     if let Some(e) = edges.as_ref().filter(|e| e.test_visibility) {
         settle_short_runs(e);
     }
     let (pixels, paths) = match &edges {
-        Some(e) => (overlay_tiles(&frame.target, e, &grid, tiles), if with_paths { line_paths(e) } else { Vec::new() }),
+        Some(e) => (overlay_tiles(&frame.target, e, &grid, &mut tiles), if with_paths { line_paths(e) } else { Vec::new() }),
         None => (grid.place(tiles.iter().map(|t| t.rgb8.as_slice()), 3), Vec::new()),
     };
+    let passes = place_passes(set, &grid, &tiles);
     let end = Instant::now();
     stats.vertex_ms = ms(t_vertex - t_shadows);
     stats.setup_ms = ms(t_setup - t_vertex);
@@ -131,7 +142,20 @@ fn render(frame: &Frame, with_paths: bool) -> (RgbImage, Vec<LinePath>, FrameSta
     stats.shade_cpu_ms = ms(shade);
     stats.edges_ms = ms(t_edges - t_setup) + ms(end - t_tiles);
     stats.total_ms = ms(end - start);
-    (RgbImage { width: grid.width, height: grid.height, pixels }, paths, stats)
+    (RgbImage { width: grid.width, height: grid.height, pixels }, paths, passes, stats)
+}
+
+/// The whole image's passes from the tiles' (the ones `set` asks for).
+fn place_passes(set: PassSet, grid: &TileGrid, tiles: &[TilePixels]) -> Passes {
+    let of: Vec<&TilePasses> = tiles.iter().filter_map(|t| t.passes.as_ref()).collect();
+    Passes {
+        width: grid.width,
+        height: grid.height,
+        rgba: set.rgba.then(|| grid.place(of.iter().map(|p| p.rgba.as_slice()), 1)),
+        depth: set.depth.then(|| grid.place(of.iter().map(|p| p.depth.as_slice()), 1)),
+        ids: set.ids.then(|| grid.place(of.iter().map(|p| p.ids.as_slice()), 1)),
+        normal: set.normal.then(|| grid.place(of.iter().map(|p| p.normal.as_slice()), 1)),
+    }
 }
 
 fn ms(d: Duration) -> f64 {
@@ -157,6 +181,8 @@ fn assemble_frame(frame: &Frame, verts: &[DrawVertices], pattern: &SamplePattern
 struct TilePixels {
     rgb8: Vec<u8>,
     linear: Vec<f32>,
+    /// The tile's render passes, when any is asked for.
+    passes: Option<TilePasses>,
 }
 
 /// Rasterises, shades and resolves tile `t` (deciding the visibility of the
@@ -171,6 +197,7 @@ fn render_tile<const N: usize>(
     t: usize,
     offsets: &[(i32, i32); N],
     buf: &mut TileBuffers,
+    set: PassSet,
 ) -> (TilePixels, Duration, Duration) {
     let [x0, y0, x1, y1] = grid.rect(t);
     let rect = TileRect { x0, y0, x1, y1, pitch: TILE };
@@ -181,6 +208,7 @@ fn render_tile<const N: usize>(
         decide_visibility::<N>(inputs, e, t, &rect, buf);
     }
     let rastered = Instant::now();
+    let mut passes = set.any().then(|| TilePasses::gather::<N>(inputs, set, &rect, offsets, buf));
     let target = &inputs.frame.target;
     if inputs.frame.lines.style == LineStyle::Shaded {
         shade_tile::<N>(inputs, &rect, offsets, buf);
@@ -190,11 +218,14 @@ fn render_tile<const N: usize>(
         resolve_background(target, &rect, buf);
     }
     let pixels = if edges.is_some() {
-        TilePixels { linear: buf.resolved.clone(), ..Default::default() }
+        TilePixels { linear: buf.resolved.clone(), passes, ..Default::default() }
     } else {
         let mut rgb8 = vec![0u8; buf.resolved.len()];
         encode(&buf.resolved, target.output, &mut rgb8);
-        TilePixels { rgb8, ..Default::default() }
+        if let Some(p) = &mut passes {
+            p.set_colour(&buf.resolved);
+        }
+        TilePixels { rgb8, passes, ..Default::default() }
     };
     (pixels, rastered - start, rastered.elapsed())
 }
@@ -234,11 +265,12 @@ fn render_tiles<const N: usize>(
     edges: Option<&ScreenEdges>,
     grid: &TileGrid,
     pattern: &SamplePattern,
+    set: PassSet,
 ) -> (Vec<TilePixels>, Duration, Duration) {
     let offsets: [(i32, i32); N] = pattern.offsets[..N].try_into().expect("pattern has N samples");
     let tiles: Vec<(TilePixels, Duration, Duration)> = (0..grid.count())
         .into_par_iter()
-        .map_init(|| TileBuffers::new(TILE, N), |buf, t| render_tile::<N>(inputs, edges, grid, t, &offsets, buf))
+        .map_init(|| TileBuffers::new(TILE, N), |buf, t| render_tile::<N>(inputs, edges, grid, t, &offsets, buf, set))
         .collect();
     let (mut raster, mut shade) = (Duration::ZERO, Duration::ZERO);
     for (_, r, s) in &tiles {
@@ -249,7 +281,7 @@ fn render_tiles<const N: usize>(
 }
 
 /// Draws the edges over every tile in parallel, encodes, and assembles the image.
-fn overlay_tiles(target: &Target, edges: &ScreenEdges, grid: &TileGrid, mut tiles: Vec<TilePixels>) -> Vec<u8> {
+fn overlay_tiles(target: &Target, edges: &ScreenEdges, grid: &TileGrid, tiles: &mut [TilePixels]) -> Vec<u8> {
     let background = resolve::clamp_sample(target.background);
     tiles.par_iter_mut().enumerate().for_each_init(
         || LineCoverage::new(TILE),
@@ -259,6 +291,9 @@ fn overlay_tiles(target: &Target, edges: &ScreenEdges, grid: &TileGrid, mut tile
             draw_lines(edges, t, &rect, background, &mut tile.linear, cov);
             tile.rgb8 = vec![0u8; tile.linear.len()];
             encode(&tile.linear, target.output, &mut tile.rgb8);
+            if let Some(p) = &mut tile.passes {
+                p.set_colour(&tile.linear);
+            }
         },
     );
     grid.place(tiles.iter().map(|t| t.rgb8.as_slice()), 3)
