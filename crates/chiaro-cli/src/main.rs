@@ -14,7 +14,8 @@ mod stop;
 mod sweep;
 mod turntable;
 
-use chiaro::output::{write_png, write_svg};
+use chiaro::output::{write_passes, write_png, write_svg};
+use chiaro::pipeline::passes::PassSet;
 use chiaro::pipeline::FrameStats;
 use chiaro::render::Renderer;
 use chiaro::scene::{demo_scene, load_scene, Scene};
@@ -39,6 +40,10 @@ enum Command {
         /// The file to write: a PNG image, or an SVG drawing of a line view.
         #[arg(short, long, default_value = "out.png")]
         output: PathBuf,
+        /// Extra outputs beside the PNG: rgba, depth, id, normal (comma-separated;
+        /// out.png → out.rgba.exr, out.depth.tiff, out.id.png + out.triangle.tiff, out.normal.exr).
+        #[arg(long = "pass", value_name = "PASSES")]
+        passes: Option<String>,
     },
     /// Print what a model file holds: counts, bounds, attributes, defects.
     Info {
@@ -175,6 +180,7 @@ fn main() -> ExitCode {
     let command = cli.command.unwrap_or(Command::Render {
         scene: SceneArgs { scene: None, width: None, height: None, overrides: Vec::new(), threads: None },
         output: PathBuf::from("out.png"),
+        passes: None,
     });
     match run(command) {
         Ok(()) => ExitCode::SUCCESS,
@@ -191,9 +197,10 @@ fn main() -> ExitCode {
 
 fn run(command: Command) -> Result<(), Stop> {
     match command {
-        Command::Render { scene, output } => {
+        Command::Render { scene, output, passes } => {
             stop::catch_ctrl_c();
-            with_threads(scene.threads, || render(&scene, &output))
+            let passes = passes.as_deref().map_or(Ok(PassSet::NONE), PassSet::parse)?;
+            with_threads(scene.threads, || render(&scene, &output, passes))
         }
         Command::Info { model } => {
             let (mesh, warnings) = chiaro::import::load_mesh_with_warnings(&model)?;
@@ -231,17 +238,28 @@ fn with_threads(threads: Option<usize>, f: impl FnOnce() -> Result<(), Stop> + S
     }
 }
 
-fn render(args: &SceneArgs, output: &Path) -> Result<(), Stop> {
+fn render(args: &SceneArgs, output: &Path, passes: PassSet) -> Result<(), Stop> {
+    let is_svg = output.extension().is_some_and(|e| e.eq_ignore_ascii_case("svg"));
+    if is_svg && passes.any() {
+        return Err(chiaro::Error::invalid("--pass: render passes are written beside a PNG image, not an SVG drawing").into());
+    }
     let scene = args.load()?;
     let renderer = Renderer::new(&scene)?;
     for w in renderer.warnings() {
         eprintln!("chiaro: warning: {w}");
     }
-    let is_svg = output.extension().is_some_and(|e| e.eq_ignore_ascii_case("svg"));
     let stats = if is_svg {
         let (drawing, stats) = renderer.render_drawing()?;
         stop::check()?;
         write_svg(&drawing, output)?;
+        stats
+    } else if passes.any() {
+        let (image, extra, stats) = renderer.render_with_passes(passes);
+        stop::check()?;
+        let png = output::pending_png(output)?;
+        output::write_png_into(&png, &image)?;
+        write_passes(&extra, output)?;
+        png.commit()?;
         stats
     } else {
         let (image, stats) = renderer.render();

@@ -1,11 +1,15 @@
 //! Output: consumes a rendered `RgbImage` or a line drawing; produces a PNG
 //! or SVG file, written to a temporary file beside the target and renamed
 //! into place (`PendingFile`, also for the command's other files), so a
-//! failure never leaves a half-written file.
+//! failure never leaves a half-written file. Render passes go beside the
+//! image: float ones as OpenEXR or 32-bit float TIFF, ids as a 16-bit PNG
+//! and a 32-bit integer TIFF (`write_passes`).
 
 use crate::pipeline::overlay::LinePath;
+use crate::pipeline::passes::{PixelId, Passes};
 use crate::pipeline::RgbImage;
 use crate::{Error, Result};
+use image::codecs::openexr::OpenExrEncoder;
 use image::codecs::png::{CompressionType, FilterType, PngEncoder};
 use image::{ExtendedColorType, ImageEncoder};
 use std::fs::File;
@@ -89,6 +93,80 @@ pub fn encode_png(image: &RgbImage, out: &mut impl Write, path: &Path) -> Result
     PngEncoder::new_with_quality(out, CompressionType::Fast, FilterType::Adaptive)
         .write_image(&image.pixels, image.width, image.height, ExtendedColorType::Rgb8)
         .map_err(|e| Error::file(path, format!("cannot encode PNG: {e}")))
+}
+
+/// The id PNG's value where no object is seen; object indices must be below it.
+pub const NO_OBJECT_16: u16 = u16::MAX;
+
+/// Writes the passes of `passes` beside the image `image_path` (out.png →
+/// out.rgba.exr, out.depth.tiff, out.id.png, out.triangle.tiff,
+/// out.normal.exr): every file is encoded first and all are renamed into
+/// place at the end, so a failure leaves none. Returns the paths written.
+pub fn write_passes(passes: &Passes, image_path: &Path) -> Result<Vec<PathBuf>> {
+    let (w, h) = (passes.width, passes.height);
+    let beside = |suffix: &str| image_path.with_extension(suffix);
+    let mut files = Vec::new();
+    if let Some(rgba) = &passes.rgba {
+        files.push(write_pending(&beside("rgba.exr"), |out, path| write_exr(out, path, w, h, rgba.as_flattened(), ExtendedColorType::Rgba32F))?);
+    }
+    if let Some(depth) = &passes.depth {
+        files.push(write_pending(&beside("depth.tiff"), |out, path| {
+            tiff_result(path, tiff::encoder::TiffEncoder::new(out).and_then(|mut e| e.write_image::<tiff::encoder::colortype::Gray32Float>(w, h, depth)))
+        })?);
+    }
+    if let Some(ids) = &passes.ids {
+        let objects = object_ids_16(ids).map_err(|m| Error::file(&beside("id.png"), m))?;
+        let bytes: Vec<u8> = objects.iter().flat_map(|v| v.to_ne_bytes()).collect();
+        files.push(write_pending(&beside("id.png"), |out, path| {
+            PngEncoder::new_with_quality(out, CompressionType::Fast, FilterType::Adaptive)
+                .write_image(&bytes, w, h, ExtendedColorType::L16)
+                .map_err(|e| Error::file(path, format!("cannot encode PNG: {e}")))
+        })?);
+        let triangles: Vec<u32> = ids.iter().map(|id| id.triangle).collect();
+        files.push(write_pending(&beside("triangle.tiff"), |out, path| {
+            tiff_result(path, tiff::encoder::TiffEncoder::new(out).and_then(|mut e| e.write_image::<tiff::encoder::colortype::Gray32>(w, h, &triangles)))
+        })?);
+    }
+    if let Some(normal) = &passes.normal {
+        files.push(write_pending(&beside("normal.exr"), |out, path| write_exr(out, path, w, h, normal.as_flattened(), ExtendedColorType::Rgb32F))?);
+    }
+    let paths = files.iter().map(|f| f.path().to_path_buf()).collect();
+    for f in files {
+        f.commit()?;
+    }
+    Ok(paths)
+}
+
+/// Object indices as 16-bit values, `NO_OBJECT_16` where no object is seen;
+/// an error when an index does not fit.
+fn object_ids_16(ids: &[PixelId]) -> std::result::Result<Vec<u16>, String> {
+    ids.iter()
+        .map(|id| match id.object {
+            u32::MAX => Ok(NO_OBJECT_16),
+            o if o < NO_OBJECT_16 as u32 => Ok(o as u16),
+            o => Err(format!("cannot write: object {o} does not fit the 16-bit id image (at most {} objects)", NO_OBJECT_16)),
+        })
+        .collect()
+}
+
+/// Encodes float channels (`color`: Rgb32F or Rgba32F) as OpenEXR.
+fn write_exr(out: &mut BufWriter<File>, path: &Path, w: u32, h: u32, values: &[f32], color: ExtendedColorType) -> Result<()> {
+    let bytes: Vec<u8> = values.iter().flat_map(|v| v.to_ne_bytes()).collect();
+    OpenExrEncoder::new(out).write_image(&bytes, w, h, color).map_err(|e| Error::file(path, format!("cannot encode OpenEXR: {e}")))
+}
+
+fn tiff_result(path: &Path, r: tiff::TiffResult<()>) -> Result<()> {
+    r.map_err(|e| Error::file(path, format!("cannot encode TIFF: {e}")))
+}
+
+/// `path` encoded by `encode` into a pending file, flushed, not yet committed.
+fn write_pending(path: &Path, encode: impl FnOnce(&mut BufWriter<File>, &Path) -> Result<()>) -> Result<PendingFile> {
+    let file = PendingFile::create(path)?;
+    let mut out = file.writer()?;
+    encode(&mut out, path)?;
+    out.flush().map_err(|e| Error::file(path, format!("cannot write: {e}")))?;
+    drop(out);
+    Ok(file)
 }
 
 /// A file being written: a temporary file beside `path` that `commit`
