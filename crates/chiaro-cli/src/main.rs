@@ -15,10 +15,9 @@ mod stop;
 mod sweep;
 mod turntable;
 
-use chiaro::output::{write_png, write_svg};
-use chiaro::FrameStats;
-use chiaro::Renderer;
+use chiaro::output::{write_passes, write_png, write_svg};
 use chiaro::scene::{demo_scene, load_scene, parse_scene, Scene, SceneFormat};
+use chiaro::{FrameStats, PassSet, Renderer};
 use clap::{Args, Parser, Subcommand};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -40,6 +39,10 @@ enum Command {
         /// The file to write: a PNG image, or an SVG drawing of a line view.
         #[arg(short, long, default_value = "out.png")]
         output: PathBuf,
+        /// Extra outputs beside the PNG: rgba, depth, id, normal (comma-separated;
+        /// out.png → out.rgba.exr, out.depth.tiff, out.id.png + out.triangle.tiff, out.normal.exr).
+        #[arg(long = "pass", value_name = "PASSES")]
+        passes: Option<String>,
     },
     /// Print what a model file holds: counts, bounds, attributes, defects.
     Info {
@@ -226,6 +229,7 @@ fn main() -> ExitCode {
     let command = cli.command.unwrap_or(Command::Render {
         scene: SceneArgs::default(),
         output: PathBuf::from("out.png"),
+        passes: None,
     });
     match run(command) {
         Ok(()) => ExitCode::SUCCESS,
@@ -248,9 +252,10 @@ fn run(mut command: Command) -> Result<(), Stop> {
         }
     }
     match command {
-        Command::Render { scene, output } => {
+        Command::Render { scene, output, passes } => {
             stop::catch_ctrl_c();
-            with_threads(scene.threads, || render(&scene, &output))
+            let passes = passes.as_deref().map_or(Ok(PassSet::NONE), PassSet::parse)?;
+            with_threads(scene.threads, || render(&scene, &output, passes))
         }
         Command::Info { model } => {
             let (mesh, warnings) = chiaro::import::load_mesh_with_warnings(&model)?;
@@ -287,18 +292,29 @@ fn with_threads(threads: Option<u16>, f: impl FnOnce() -> Result<(), Stop> + Sen
     }
 }
 
-fn render(args: &SceneArgs, output: &Path) -> Result<(), Stop> {
+fn render(args: &SceneArgs, output: &Path, passes: PassSet) -> Result<(), Stop> {
+    let is_svg = output.extension().is_some_and(|e| e.eq_ignore_ascii_case("svg"));
+    if is_svg && passes.any() {
+        return Err(chiaro::Error::invalid("--pass: render passes are written beside a PNG image, not an SVG drawing").into());
+    }
     let scene = args.load()?;
     let mut renderer = Renderer::new(&scene)?;
     renderer.set_cancel_token(stop::token().clone());
     for w in renderer.warnings() {
         eprintln!("chiaro: warning: {w}");
     }
-    let is_svg = output.extension().is_some_and(|e| e.eq_ignore_ascii_case("svg"));
     let stats = if is_svg {
         let (drawing, stats) = renderer.render_drawing()?;
         stop::check()?;
         write_svg(&drawing, output)?;
+        stats
+    } else if passes.any() {
+        let (image, extra, stats) = renderer.render_with_passes(passes)?;
+        stop::check()?;
+        let png = output::pending_png(output)?;
+        output::write_png_into(&png, &image)?;
+        write_passes(&extra, output)?;
+        png.commit()?;
         stats
     } else {
         let (image, stats) = renderer.render()?;

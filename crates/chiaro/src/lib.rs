@@ -21,6 +21,7 @@ pub mod texture;
 pub use camera::Bounds;
 pub use cancel::CancelToken;
 pub use error::{Error, Result};
+pub use pipeline::passes::{PassSet, Passes, PixelId};
 pub use pipeline::{FrameStats, RgbImage};
 pub use render::{DrawnObject, Renderer, MAX_SCENE_TRIANGLES, MAX_THREADS};
 pub use scene::{demo_scene, load_scene, parse_scene, Scene, SceneFormat};

@@ -16,8 +16,9 @@ use crate::output::LineDrawing;
 use crate::pipeline::frame::{Draw, Frame, Layer, Target};
 use crate::pipeline::overlay::{dash_lengths, hidden_line_color};
 use crate::pipeline::resolve::{clamp_sample, encode};
+use crate::pipeline::passes::{PassSet, Passes};
 use crate::pipeline::samples::SUPPORTED_SAMPLES;
-use crate::pipeline::{render_frame, render_frame_with_lines, FrameStats, RgbImage};
+use crate::pipeline::{render_frame, render_frame_with_lines, render_frame_with_passes, FrameStats, RgbImage};
 use crate::scene::limits::{MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE_PX as MAX_IMAGE_EDGE};
 use crate::scene::{CameraSettings, HiddenEdges, Light, LineStyle, Scene};
 use crate::shadow::{ShadowCache, ShadowWork, Shadows};
@@ -198,6 +199,28 @@ impl Renderer {
             let (image, stats) = render_frame(&self.frame, &shadows, &self.cancel)?;
             Ok((image, with_shadow_stats(stats, shadow_ms, work)))
         })
+    }
+
+    /// Renders one frame and the extra outputs `passes` asks for (linear
+    /// RGBA, depth, object and triangle ids, normals); the image is the one
+    /// `render` gives. Object ids index `Scene::objects`.
+    pub fn render_with_passes(&self, passes: PassSet) -> Result<(RgbImage, Passes, FrameStats)> {
+        self.in_pool(|| {
+            let start = Instant::now();
+            let (shadows, work) = self.shadows()?;
+            let shadow_ms = start.elapsed().as_secs_f64() * 1e3;
+            let (image, mut extra, stats) = render_frame_with_passes(&self.frame, &shadows, &self.cancel, passes)?;
+            self.draw_ids_to_object_ids(&mut extra);
+            Ok((image, extra, with_shadow_stats(stats, shadow_ms, work)))
+        })
+    }
+
+    /// The id pass names draws (the visible objects in order); users know objects.
+    fn draw_ids_to_object_ids(&self, passes: &mut Passes) {
+        let objects: Vec<u32> = (0..self.hidden.len()).filter(|&i| self.hidden[i].is_none()).map(|i| i as u32).collect();
+        for id in passes.ids.iter_mut().flatten().filter(|id| id.object != u32::MAX) {
+            id.object = objects[id.object as usize];
+        }
     }
 
     /// Renders a line view (wireframe or hidden-line) as vector polylines.

@@ -9,7 +9,8 @@
 //!     then tested, then transparent fragments) → edge visibility (each
 //!     step against the ids and depth planes) → shade (eq. 7 once per
 //!     visible triangle and pixel) → composite (transparent fragments in
-//!     depth order) → resolve (AA) → encoding
+//!     depth order) → resolve (AA) → encoding; render passes, when asked,
+//!     from the visibility buffer before compositing and the resolved colour
 //!   → with edges, per tile again: overlay (anti-aliased lines) → encoding
 //!   → image
 //!
@@ -24,6 +25,7 @@ pub mod depth;
 pub mod edges;
 pub mod frame;
 pub mod overlay;
+pub mod passes;
 pub mod raster;
 #[cfg(test)]
 mod raster_tests;
@@ -44,6 +46,7 @@ use frame::{Frame, Target};
 use composite::composite_tile;
 use raster::{collect_fragments, rasterize_tested, rasterize_triangle, TileBuffers, TileRect};
 use edges::{prepare_edges, ScreenEdges};
+use passes::{PassSet, Passes, TilePasses};
 use overlay::{decide_visibility, draw_lines, line_paths, settle_short_runs, LineCoverage, LinePath};
 use crate::scene::LineStyle;
 use resolve::{encode, resolve_background, resolve_tile};
@@ -90,17 +93,30 @@ pub struct RgbImage {
 /// Renders one frame with the lights' `shadows`; fails with
 /// `Error::Cancelled` when `cancel` is set before the frame is done.
 pub fn render_frame(frame: &Frame, shadows: &Shadows, cancel: &CancelToken) -> Result<(RgbImage, FrameStats)> {
-    let (image, _, stats) = render(frame, shadows, cancel, false)?;
+    let (image, _, _, stats) = render(frame, shadows, cancel, false, PassSet::NONE)?;
     Ok((image, stats))
+}
+
+/// Renders one frame and the extra outputs `set` asks for.
+pub fn render_frame_with_passes(frame: &Frame, shadows: &Shadows, cancel: &CancelToken, set: PassSet) -> Result<(RgbImage, Passes, FrameStats)> {
+    let (image, _, passes, stats) = render(frame, shadows, cancel, false, set)?;
+    Ok((image, passes, stats))
 }
 
 /// Renders one frame, and the visible (and hidden) runs of its edges as
 /// polylines in pixels, for vector output.
 pub fn render_frame_with_lines(frame: &Frame, shadows: &Shadows, cancel: &CancelToken) -> Result<(RgbImage, Vec<LinePath>, FrameStats)> {
-    render(frame, shadows, cancel, true)
+    let (image, paths, _, stats) = render(frame, shadows, cancel, true, PassSet::NONE)?;
+    Ok((image, paths, stats))
 }
 
-fn render(frame: &Frame, shadows: &Shadows, cancel: &CancelToken, with_paths: bool) -> Result<(RgbImage, Vec<LinePath>, FrameStats)> {
+fn render(
+    frame: &Frame,
+    shadows: &Shadows,
+    cancel: &CancelToken,
+    with_paths: bool,
+    set: PassSet,
+) -> Result<(RgbImage, Vec<LinePath>, Passes, FrameStats)> {
     cancel.check()?;
     let start = Instant::now();
     let mut stats = FrameStats { triangles: frame.draws.iter().map(|d| d.mesh.triangles.len()).sum(), ..Default::default() };
@@ -116,11 +132,11 @@ fn render(frame: &Frame, shadows: &Shadows, cancel: &CancelToken, with_paths: bo
     cancel.check()?;
     let inputs = ShadeInputs { frame, shadows, chunks: &chunks, verts: &verts };
     let edges_ref = edges.as_ref();
-    let (tiles, raster, shade) = match pattern.len() {
-        4 => render_tiles::<4>(&inputs, edges_ref, &grid, &pattern, cancel),
-        8 => render_tiles::<8>(&inputs, edges_ref, &grid, &pattern, cancel),
-        16 => render_tiles::<16>(&inputs, edges_ref, &grid, &pattern, cancel),
-        _ => render_tiles::<1>(&inputs, edges_ref, &grid, &pattern, cancel),
+    let (mut tiles, raster, shade) = match pattern.len() {
+        4 => render_tiles::<4>(&inputs, edges_ref, &grid, &pattern, set, cancel),
+        8 => render_tiles::<8>(&inputs, edges_ref, &grid, &pattern, set, cancel),
+        16 => render_tiles::<16>(&inputs, edges_ref, &grid, &pattern, set, cancel),
+        _ => render_tiles::<1>(&inputs, edges_ref, &grid, &pattern, set, cancel),
     }
     .ok_or(Error::Cancelled)?;
     let t_tiles = Instant::now();
@@ -128,9 +144,10 @@ fn render(frame: &Frame, shadows: &Shadows, cancel: &CancelToken, with_paths: bo
         settle_short_runs(e);
     }
     let (pixels, paths) = match &edges {
-        Some(e) => (overlay_tiles(&frame.target, e, &grid, tiles), if with_paths { line_paths(e) } else { Vec::new() }),
+        Some(e) => (overlay_tiles(&frame.target, e, &grid, &mut tiles), if with_paths { line_paths(e) } else { Vec::new() }),
         None => (grid.place(tiles.iter().map(|t| t.rgb8.as_slice()), 3), Vec::new()),
     };
+    let passes = place_passes(set, &grid, &tiles);
     let end = Instant::now();
     stats.vertex_ms = ms(t_vertex - start);
     stats.setup_ms = ms(t_setup - t_vertex);
@@ -139,7 +156,20 @@ fn render(frame: &Frame, shadows: &Shadows, cancel: &CancelToken, with_paths: bo
     stats.shade_cpu_ms = ms(shade);
     stats.edges_ms = ms(t_edges - t_setup) + ms(end - t_tiles);
     stats.total_ms = ms(end - start);
-    Ok((RgbImage { width: grid.width, height: grid.height, pixels }, paths, stats))
+    Ok((RgbImage { width: grid.width, height: grid.height, pixels }, paths, passes, stats))
+}
+
+/// The whole image's passes from the tiles' (the ones `set` asks for).
+fn place_passes(set: PassSet, grid: &TileGrid, tiles: &[TilePixels]) -> Passes {
+    let of: Vec<&TilePasses> = tiles.iter().filter_map(|t| t.passes.as_ref()).collect();
+    Passes {
+        width: grid.width,
+        height: grid.height,
+        rgba: set.rgba.then(|| grid.place(of.iter().map(|p| p.rgba.as_slice()), 1)),
+        depth: set.depth.then(|| grid.place(of.iter().map(|p| p.depth.as_slice()), 1)),
+        ids: set.ids.then(|| grid.place(of.iter().map(|p| p.ids.as_slice()), 1)),
+        normal: set.normal.then(|| grid.place(of.iter().map(|p| p.normal.as_slice()), 1)),
+    }
 }
 
 fn ms(d: Duration) -> f64 {
@@ -165,6 +195,8 @@ fn assemble_frame(frame: &Frame, verts: &[DrawVertices], pattern: &SamplePattern
 struct TilePixels {
     rgb8: Vec<u8>,
     linear: Vec<f32>,
+    /// The tile's render passes, when any is asked for.
+    passes: Option<TilePasses>,
 }
 
 /// Rasterises, shades and resolves tile `t` (deciding the visibility of the
@@ -179,6 +211,7 @@ fn render_tile<const N: usize>(
     t: usize,
     offsets: &[(i32, i32); N],
     buf: &mut TileBuffers,
+    set: PassSet,
 ) -> (TilePixels, Duration, Duration) {
     let [x0, y0, x1, y1] = grid.rect(t);
     let rect = TileRect { x0, y0, x1, y1, pitch: TILE };
@@ -189,6 +222,7 @@ fn render_tile<const N: usize>(
         decide_visibility::<N>(inputs, e, t, &rect, buf);
     }
     let rastered = Instant::now();
+    let mut passes = set.any().then(|| TilePasses::gather::<N>(inputs, set, &rect, offsets, buf));
     let target = &inputs.frame.target;
     if inputs.frame.lines.style == LineStyle::Shaded {
         shade_tile::<N>(inputs, &rect, offsets, buf);
@@ -198,11 +232,14 @@ fn render_tile<const N: usize>(
         resolve_background(target, &rect, buf);
     }
     let pixels = if edges.is_some() {
-        TilePixels { linear: buf.resolved.clone(), ..Default::default() }
+        TilePixels { linear: buf.resolved.clone(), passes, ..Default::default() }
     } else {
         let mut rgb8 = vec![0u8; buf.resolved.len()];
         encode(&buf.resolved, target.output, &mut rgb8);
-        TilePixels { rgb8, ..Default::default() }
+        if let Some(p) = &mut passes {
+            p.set_colour(&buf.resolved);
+        }
+        TilePixels { rgb8, passes, ..Default::default() }
     };
     (pixels, rastered - start, rastered.elapsed())
 }
@@ -243,6 +280,7 @@ fn render_tiles<const N: usize>(
     edges: Option<&ScreenEdges>,
     grid: &TileGrid,
     pattern: &SamplePattern,
+    set: PassSet,
     cancel: &CancelToken,
 ) -> Option<(Vec<TilePixels>, Duration, Duration)> {
     let offsets: [(i32, i32); N] = pattern.offsets[..N].try_into().expect("pattern has N samples");
@@ -250,7 +288,7 @@ fn render_tiles<const N: usize>(
         .into_par_iter()
         .map_init(
             || TileBuffers::new(TILE, N),
-            |buf, t| (!cancel.is_cancelled()).then(|| render_tile::<N>(inputs, edges, grid, t, &offsets, buf)),
+            |buf, t| (!cancel.is_cancelled()).then(|| render_tile::<N>(inputs, edges, grid, t, &offsets, buf, set)),
         )
         .collect::<Option<_>>()?;
     let (mut raster, mut shade) = (Duration::ZERO, Duration::ZERO);
@@ -262,7 +300,7 @@ fn render_tiles<const N: usize>(
 }
 
 /// Draws the edges over every tile in parallel, encodes, and assembles the image.
-fn overlay_tiles(target: &Target, edges: &ScreenEdges, grid: &TileGrid, mut tiles: Vec<TilePixels>) -> Vec<u8> {
+fn overlay_tiles(target: &Target, edges: &ScreenEdges, grid: &TileGrid, tiles: &mut [TilePixels]) -> Vec<u8> {
     let background = resolve::clamp_sample(target.background);
     tiles.par_iter_mut().enumerate().for_each_init(
         || LineCoverage::new(TILE),
@@ -272,6 +310,9 @@ fn overlay_tiles(target: &Target, edges: &ScreenEdges, grid: &TileGrid, mut tile
             draw_lines(edges, t, &rect, background, &mut tile.linear, cov);
             tile.rgb8 = vec![0u8; tile.linear.len()];
             encode(&tile.linear, target.output, &mut tile.rgb8);
+            if let Some(p) = &mut tile.passes {
+                p.set_colour(&tile.linear);
+            }
         },
     );
     grid.place(tiles.iter().map(|t| t.rgb8.as_slice()), 3)
