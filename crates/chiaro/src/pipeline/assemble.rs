@@ -1,8 +1,9 @@
 //! Primitive assembly: consumes a draw's triangles and their vertex-stage
 //! output; produces `SetupChunk`s — triangles culled against the view,
 //! clipped where they cross the near plane or the guard band, set up and
-//! binned into tiles. Chunks have a fixed size, so the result is the same
-//! for any number of threads.
+//! binned into tiles. Chunks have a fixed size (a chunk may hold several
+//! small draws), so the result is the same for any number of threads and
+//! the number of chunks follows the triangles, not the draws.
 
 use super::bin::{bin_triangles, TileBins, TileGrid};
 use super::clip::{clip_triangle, ClipPlanes};
@@ -23,28 +24,43 @@ pub struct SetupChunk {
     pub bins: TileBins,
 }
 
-/// Which triangles one chunk covers.
+/// Which triangles of one draw a chunk covers.
 #[derive(Clone, Copy, Debug)]
 pub struct ChunkRange {
+    /// The chunk: the frame's triangles, all draws in order, cut every TRI_CHUNK.
+    pub chunk: u32,
     pub draw: u32,
     pub first: u32,
     pub end: u32,
 }
 
 /// Cuts the draws, whose triangle counts `counts` gives in order, into
-/// fixed chunks of at most TRI_CHUNK triangles.
+/// chunks of TRI_CHUNK consecutive triangles of the whole frame (a chunk
+/// may span several small draws), as one range per draw and chunk, in order.
+/// So there are ⌈total / TRI_CHUNK⌉ chunks, however the triangles are grouped.
 pub fn chunk_ranges(counts: impl Iterator<Item = usize>) -> Vec<ChunkRange> {
     let mut ranges = Vec::new();
+    let mut before = 0;
     for (d, n) in counts.enumerate() {
-        for first in (0..n).step_by(TRI_CHUNK) {
-            ranges.push(ChunkRange { draw: d as u32, first: first as u32, end: (first + TRI_CHUNK).min(n) as u32 });
+        let mut first = 0;
+        while first < n {
+            let at = before + first;
+            let end = (first + TRI_CHUNK - at % TRI_CHUNK).min(n);
+            ranges.push(ChunkRange { chunk: (at / TRI_CHUNK) as u32, draw: d as u32, first: first as u32, end: end as u32 });
+            first = end;
         }
+        before += n;
     }
     ranges
 }
 
-/// Culls, clips, sets up and bins the triangles of `range`; `layer(t)` is
-/// the `frame::Layer` of triangle t.
+/// The ranges of each chunk, chunk by chunk.
+pub fn chunk_groups(ranges: &[ChunkRange]) -> impl Iterator<Item = &[ChunkRange]> {
+    ranges.chunk_by(|a, b| a.chunk == b.chunk)
+}
+
+/// Culls, clips, sets up and bins the triangles of `range` as a chunk of
+/// their own; `layer(t)` is the `frame::Layer` of triangle t.
 pub fn assemble_chunk(
     range: ChunkRange,
     triangles: &[[u32; 3]],
@@ -53,8 +69,23 @@ pub fn assemble_chunk(
     grid: &TileGrid,
     layer: impl Fn(usize) -> u8,
 ) -> SetupChunk {
-    let planes = ClipPlanes::for_viewport(vp.width, vp.height);
     let mut chunk = SetupChunk::default();
+    assemble_range(range, triangles, verts, vp, layer, &mut chunk);
+    chunk.bins = bin_triangles(&chunk.tris, grid);
+    chunk
+}
+
+/// Culls, clips and sets up the triangles of `range` into `chunk` (not yet
+/// binned); `layer(t)` is the `frame::Layer` of triangle t.
+pub fn assemble_range(
+    range: ChunkRange,
+    triangles: &[[u32; 3]],
+    verts: &DrawVertices,
+    vp: &Viewport,
+    layer: impl Fn(usize) -> u8,
+    chunk: &mut SetupChunk,
+) {
+    let planes = ClipPlanes::for_viewport(vp.width, vp.height);
     for t in range.first..range.end {
         let [i0, i1, i2] = triangles[t as usize].map(|i| i as usize);
         let codes = [verts.outcode[i0], verts.outcode[i1], verts.outcode[i2]];
@@ -68,15 +99,13 @@ pub fn assemble_chunk(
             chunk.tris.extend(setup_triangle(&screen, vp, range.draw, t, NOT_CLIPPED));
         } else {
             let clip = [verts.clip[i0], verts.clip[i1], verts.clip[i2]];
-            assemble_clipped(&clip, &planes, vp, range.draw, t, &mut chunk);
+            assemble_clipped(&clip, &planes, vp, range.draw, t, chunk);
         }
         let l = layer(t as usize);
         for piece in &mut chunk.tris[first_piece..] {
             piece.layer = l;
         }
     }
-    chunk.bins = bin_triangles(&chunk.tris, grid);
-    chunk
 }
 
 /// Clips a triangle and sets up the fan of its polygon.

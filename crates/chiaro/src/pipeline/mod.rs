@@ -33,8 +33,8 @@ pub mod surface;
 pub mod sample_test;
 pub mod vertex;
 
-use assemble::{assemble_chunk, chunk_ranges, SetupChunk};
-use bin::{TileGrid, TILE};
+use assemble::{assemble_range, chunk_groups, chunk_ranges, ChunkRange, SetupChunk};
+use bin::{bin_triangles, TileGrid, TILE};
 use crate::shadow::Shadows;
 use frame::{Frame, Target};
 use composite::composite_tile;
@@ -138,16 +138,23 @@ fn ms(d: Duration) -> f64 {
     d.as_secs_f64() * 1e3
 }
 
-/// Cuts every draw into fixed chunks of triangles and assembles them in parallel.
+/// Cuts the frame's triangles into fixed chunks (a chunk may span several
+/// draws) and assembles them in parallel.
 fn assemble_frame(frame: &Frame, verts: &[DrawVertices], pattern: &SamplePattern, grid: &TileGrid) -> Vec<SetupChunk> {
     let ranges = chunk_ranges(frame.draws.iter().map(|d| d.mesh.triangles.len()));
+    let groups: Vec<&[ChunkRange]> = chunk_groups(&ranges).collect();
     let base = Viewport::new(frame.target.width, frame.target.height, pattern);
-    ranges
+    groups
         .par_iter()
-        .map(|r| {
-            let draw = &frame.draws[r.draw as usize];
-            let vp = Viewport { cull_backfaces: draw.cull_backfaces, flips_winding: draw.flips_winding, ..base };
-            assemble_chunk(*r, &draw.mesh.triangles, &verts[r.draw as usize], &vp, grid, |t| draw.layer_of_triangle(t) as u8)
+        .map(|group| {
+            let mut chunk = SetupChunk::default();
+            for r in *group {
+                let draw = &frame.draws[r.draw as usize];
+                let vp = Viewport { cull_backfaces: draw.cull_backfaces, flips_winding: draw.flips_winding, ..base };
+                assemble_range(*r, &draw.mesh.triangles, &verts[r.draw as usize], &vp, |t| draw.layer_of_triangle(t) as u8, &mut chunk);
+            }
+            chunk.bins = bin_triangles(&chunk.tris, grid);
+            chunk
         })
         .collect()
 }

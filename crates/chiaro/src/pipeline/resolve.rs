@@ -33,7 +33,7 @@ pub fn resolve_tile<const N: usize>(target: &Target, rect: &TileRect, buf: &mut 
                 sum += if ids[s] == NO_TRIANGLE {
                     background
                 } else if N == 1 || ids[s] == COMPOSITED {
-                    clamp_sample(buf.colors[base])
+                    clamp_sample(buf.colors[base + s])
                 } else {
                     let first = ids.iter().position(|&i| i == ids[s]).unwrap_or(s);
                     clamp_sample(buf.colors[base + first])

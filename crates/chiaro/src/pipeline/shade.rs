@@ -8,9 +8,11 @@
 //! shadow-casting light kept apart so that its visibility, found per sample,
 //! can scale it.
 
-use super::assemble::SetupChunk;
+use super::assemble::{SetupChunk, TRI_CHUNK};
 use super::frame::{Draw, Frame};
-use super::raster::{TileBuffers, TileRect, NO_TRIANGLE};
+use super::clip::MAX_CLIPPED;
+use super::raster::{TileBuffers, TileRect, COMPOSITED, NO_TRIANGLE};
+use crate::render::MAX_SCENE_TRIANGLES;
 use super::samples::SUBPIXEL;
 use super::setup::{TriSetup, NOT_CLIPPED};
 use super::vertex::DrawVertices;
@@ -22,9 +24,18 @@ use crate::shadow::{ShadowPoint, Shadows};
 use super::surface::SurfaceMaps;
 use glam::{Vec2, Vec3, Vec4};
 
+/// The most chunks a frame has: its at most MAX_SCENE_TRIANGLES triangles
+/// cut every TRI_CHUNK, whatever the draws (`assemble::chunk_ranges`).
+pub const MAX_CHUNKS: usize = MAX_SCENE_TRIANGLES.div_ceil(TRI_CHUNK);
+
+// Every id of such a frame (chunk < MAX_CHUNKS, piece index below
+// (MAX_CLIPPED − 2)·TRI_CHUNK) is below 0xffff_0000, clear of NO_TRIANGLE and COMPOSITED.
+const _: () = assert!(MAX_CHUNKS < 0xffff && (MAX_CLIPPED - 2) * TRI_CHUNK <= 0x1_0000 && COMPOSITED >= 0xffff_0000);
+
 /// Where to find a triangle id's setup: chunk (high 16 bits), index (low 16).
 #[inline]
 pub fn triangle_id(chunk: usize, index: usize) -> u32 {
+    debug_assert!(chunk < 0xffff && index < 0x1_0000, "triangle id out of range: chunk {chunk}, index {index}");
     ((chunk as u32) << 16) | index as u32
 }
 
@@ -344,7 +355,8 @@ impl TriangleCache {
         }
         match draw.shading {
             Shading::Flat => {
-                let centroid = (self.p[0] + self.p[1] + self.p[2]) / 3.0;
+                // The centroid of the whole triangle, not of a clipped piece.
+                let centroid = corners.iter().map(|&c| verts.p_world[c]).sum::<Vec3>() / 3.0;
                 let m = &draw.materials[material];
                 let v = frame.camera.to_viewer(centroid);
                 self.flat.resize(self.groups, Terms::default());
