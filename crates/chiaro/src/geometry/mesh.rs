@@ -81,6 +81,8 @@ pub struct TriMesh {
     pub normals: Vec<Vec3>,
     /// Per-vertex texture coordinates: empty, or one per position.
     pub uvs: Vec<Vec2>,
+    /// Per-vertex linear RGB colours (empty: none); they replace the material colour C.
+    pub colors: Vec<Vec3>,
     /// Counter-clockwise (seen from outside) vertex indices.
     pub triangles: Vec<[u32; 3]>,
     /// Per-triangle index into `materials`: empty (all 0), or one per triangle.

@@ -91,6 +91,7 @@ pub fn compute_normals_by_sheet(
 /// Every triangle gets its own three vertices carrying its unit face normal.
 fn flat_normals(mesh: &TriMesh) -> TriMesh {
     let has_uvs = mesh.uvs.len() == mesh.positions.len() && !mesh.uvs.is_empty();
+    let has_colors = mesh.colors.len() == mesh.positions.len() && !mesh.colors.is_empty();
     let mut out = TriMesh {
         triangle_materials: mesh.triangle_materials.clone(),
         materials: mesh.materials.clone(),
@@ -104,6 +105,9 @@ fn flat_normals(mesh: &TriMesh) -> TriMesh {
             out.normals.push(n);
             if has_uvs {
                 out.uvs.push(mesh.uvs[v as usize]);
+            }
+            if has_colors {
+                out.colors.push(mesh.colors[v as usize]);
             }
         }
         out.triangles.push([base, base + 1, base + 2]);
@@ -274,6 +278,7 @@ fn crease_corner_normal(
 /// output vertex per distinct (input vertex, normal) pair, in corner order.
 fn split_vertices(mesh: &TriMesh, corner_normals: &[Vec3]) -> TriMesh {
     let has_uvs = mesh.uvs.len() == mesh.positions.len() && !mesh.uvs.is_empty();
+    let has_colors = mesh.colors.len() == mesh.positions.len() && !mesh.colors.is_empty();
     let mut out = TriMesh {
         triangle_materials: mesh.triangle_materials.clone(),
         materials: mesh.materials.clone(),
@@ -301,6 +306,9 @@ fn split_vertices(mesh: &TriMesh, corner_normals: &[Vec3]) -> TriMesh {
                 out.normals.push(n);
                 if has_uvs {
                     out.uvs.push(mesh.uvs[v as usize]);
+                }
+                if has_colors {
+                    out.colors.push(mesh.colors[v as usize]);
                 }
                 next_copy.push(NO_VERTEX);
                 match last {

@@ -196,6 +196,7 @@ fn append_placed(path: &Path, out: &mut TriMesh, piece: &TriMesh, world: &Affine
         positions: piece.positions.iter().map(|&p| world.transform_point3(p)).collect(),
         normals: piece.normals.iter().map(|&n| normal * n).collect(),
         uvs: piece.uvs.clone(),
+        colors: piece.colors.clone(),
         triangles: piece
             .triangles
             .iter()

@@ -165,6 +165,9 @@ fn split_vertices_by_material(mesh: &TriMesh) -> (TriMesh, Vec<u32>) {
                 if !mesh.uvs.is_empty() {
                     out.uvs.push(mesh.uvs[v as usize]);
                 }
+                if !mesh.colors.is_empty() {
+                    out.colors.push(mesh.colors[v as usize]);
+                }
                 vertex_materials.push(m);
                 (out.positions.len() - 1) as u32
             })

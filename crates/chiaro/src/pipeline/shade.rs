@@ -211,7 +211,7 @@ fn is_phong_span(inputs: &ShadeInputs, ids: &[u32], tri: &mut TriangleCache, ori
     if tri.id != id {
         tri.load(inputs, id, origin);
     }
-    tri.shading == Shading::Phong && !tri.textured
+    tri.shading == Shading::Phong && !tri.textured && !tri.coloured
 }
 
 /// Phong for LANES pixels side by side on one triangle, starting at sample
@@ -262,6 +262,10 @@ pub struct TriangleCache {
     /// Gouraud: the groups at each setup vertex, vertex-major.
     gouraud: Vec<Terms>,
     textured: bool,
+    /// The mesh has vertex colours: they multiply C like a texel.
+    coloured: bool,
+    /// Phong: the vertex colours in setup order; flat: their mean in [0].
+    color: [Vec3; 3],
     /// Texture coordinates (transformed by the material's UV transform).
     uv: [Vec2; 3],
     /// World tangent frames, where the material perturbs the normal.
@@ -292,6 +296,8 @@ impl TriangleCache {
             flat: Vec::new(),
             gouraud: Vec::new(),
             textured: false,
+            coloured: false,
+            color: [Vec3::ONE; 3],
             uv: [Vec2::ZERO; 3],
             tangent: [Vec4::ZERO; 3],
             side: 1.0,
@@ -329,6 +335,14 @@ impl TriangleCache {
         let side = if tri.back_facing { -1.0 } else { 1.0 };
         self.side = side;
         self.n = gather(&verts.n_world).map(|n| side * n);
+        let colors = &draw.mesh.colors;
+        let coloured = !colors.is_empty() && colors.len() == draw.mesh.positions.len();
+        self.coloured = coloured;
+        // Gouraud: each vertex's colour scales its own terms (below).
+        let color_of = |c: usize| if coloured { colors[corners[c]] } else { Vec3::ONE };
+        if coloured && draw.shading == Shading::Phong {
+            self.color = gather(colors);
+        }
         if let Some(maps) = draw.maps_of(material) {
             self.textured = true;
             let uvs = &draw.mesh.uvs;
@@ -357,6 +371,7 @@ impl TriangleCache {
             Shading::Flat => {
                 // The centroid of the whole triangle, not of a clipped piece.
                 let centroid = corners.iter().map(|&c| verts.p_world[c]).sum::<Vec3>() / 3.0;
+                self.color[0] = (0..3).map(color_of).sum::<Vec3>() / 3.0;
                 let m = &draw.materials[material];
                 let v = frame.camera.to_viewer(centroid);
                 self.flat.resize(self.groups, Terms::default());
@@ -368,7 +383,10 @@ impl TriangleCache {
                 self.gouraud.clear();
                 for k in 0..3 {
                     for j in 0..g {
-                        let at = |c: usize| terms[corners[c] * g + j];
+                        let at = |c: usize| {
+                            let t = terms[corners[c] * g + j];
+                            Terms { diffuse: t.diffuse * color_of(c), specular: t.specular }
+                        };
                         let t = match clipped {
                             None => at(tri.corner[k] as usize),
                             Some(rows) => {
@@ -445,6 +463,7 @@ impl TriangleCache {
             let (t, a) = m.albedo_alpha(uv, dx, dy);
             (t, m.blend(a))
         });
+        let albedo = albedo * self.vertex_color(b);
         // Shadow rays leave smooth surfaces from the surface the vertex normals describe.
         let origin = if inputs.shadows.casts_rays() && self.shading != Shading::Flat { terminator_point(p, b, self.p, self.n) } else { p };
         let lit = match self.shading {
@@ -477,6 +496,19 @@ impl TriangleCache {
             }
         };
         (lit, alpha)
+    }
+
+    /// The vertex colours' factor of C at barycentrics `b`: interpolated
+    /// (Phong), their mean (flat), or 1 (none, or Gouraud, whose vertex
+    /// terms carry them).
+    #[inline(always)]
+    fn vertex_color(&self, b: Vec3) -> Vec3 {
+        match self.shading {
+            _ if !self.coloured => Vec3::ONE,
+            Shading::Phong => b.x * self.color[0] + b.y * self.color[1] + b.z * self.color[2],
+            Shading::Flat => self.color[0],
+            Shading::Gouraud => Vec3::ONE,
+        }
     }
 
     /// I = group 0 + Σ_j vis_j · group (1 + j), each group T·diffuse + specular.
@@ -513,4 +545,83 @@ fn seen_face_normal(draw: &Draw, verts: &DrawVertices, tri: &TriSetup, corners: 
     let outward = if draw.flips_winding { -1.0 } else { 1.0 };
     let side = if tri.back_facing { -outward } else { outward };
     side * (p1 - p0).cross(p2 - p0).normalize_or_zero()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::frame::Frame;
+    use super::super::render_frame;
+    use crate::render::Renderer;
+    use crate::scene::{parse_scene, SceneFormat};
+    use glam::Vec3;
+    use std::sync::Arc;
+
+    /// A plane 51/32 wide seen straight down (orthographic, 2 units in 64
+    /// pixels, so each triangle's centroid (±51/192) is a pixel centre),
+    /// lit by an ambient and a directional light; material colour 1.
+    const PLANE: &str = r#"
+[image]
+width = 64
+height = 64
+background = [0, 0, 0]
+[camera]
+eye = [0, 10, 0]
+target = [0, 0, 0]
+up = [0, 0, -1]
+projection = "orthographic"
+view_height = 2
+near = 1
+far = 20
+[[lights]]
+type = "ambient"
+intensity = [0.3, 0.3, 0.3]
+[[lights]]
+type = "directional"
+direction = [-1, -2, -1]
+intensity = [0.8, 0.8, 0.8]
+[materials.m]
+color = [1, 1, 1]
+ka = 0.5
+kd = 0.7
+ks = 0
+[[objects]]
+shape = "plane"
+size = [1.59375, 1.59375]
+material = "m"
+normals = "exact"
+"#;
+
+    /// Vertex colours replace C of eq. 7: at the centroid of each of the
+    /// plane's triangles, under flat, Gouraud and Phong alike, the pixel is
+    /// I = Ia·Ka·C + IL·Kd·C·(n·l) with C the mean of its three colours.
+    #[test]
+    fn vertex_colours_are_c_of_eq_7() {
+        let colors = [Vec3::new(0.9, 0.1, 0.2), Vec3::new(0.2, 0.8, 0.1), Vec3::new(0.1, 0.3, 0.9), Vec3::new(0.7, 0.6, 0.1)];
+        let l = Vec3::new(1.0, 2.0, 1.0).normalize();
+        for shading in ["flat", "gouraud", "phong"] {
+            let scene = parse_scene(PLANE, SceneFormat::Toml, std::path::Path::new("."), "plane", &[format!("objects.0.shading=\"{shading}\"")])
+                .expect("scene parses");
+            let renderer = Renderer::new(&scene).expect("scene loads");
+            let f = renderer.frame();
+            let mut draws = f.draws.clone();
+            let mut mesh = (*draws[0].mesh).clone();
+            assert_eq!(mesh.positions.len(), 4, "the plane has four vertices");
+            mesh.colors = colors.to_vec();
+            draws[0].mesh = Arc::new(mesh.clone());
+            let frame = Frame { target: f.target, camera: f.camera.clone(), lights: f.lights.clone(), draws, shadow_settings: f.shadow_settings, lines: f.lines, bounds: f.bounds };
+            let (img, _) = render_frame(&frame);
+            for tri in &mesh.triangles {
+                let centroid = tri.iter().map(|&v| mesh.positions[v as usize]).sum::<Vec3>() / 3.0;
+                let c = tri.iter().map(|&v| colors[v as usize]).sum::<Vec3>() / 3.0;
+                let want = 0.3 * 0.5 * c + 0.8 * 0.7 * c * Vec3::Y.dot(l);
+                let (x, y) = (((centroid.x + 1.0) * 32.0) as u32, ((centroid.z + 1.0) * 32.0) as u32);
+                let i = ((y * img.width + x) * 3) as usize;
+                for k in 0..3 {
+                    let level = (255.0 * want[k] + 0.5).floor();
+                    let got = img.pixels[i + k] as f32;
+                    assert!((got - level).abs() <= 1.0, "{shading}, pixel ({x}, {y}), channel {k}: {got}, eq. 7 gives {level}");
+                }
+            }
+        }
+    }
 }

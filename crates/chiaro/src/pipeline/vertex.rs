@@ -115,7 +115,8 @@ fn light_vertices(frame: &Frame, draw: &Draw, out: &mut DrawVertices) {
     out.terms_front = vec![Terms::default(); n * g];
     out.terms_back = vec![Terms::default(); n * g];
     let (p_world, n_world) = (&out.p_world, &out.n_world);
-    let lanes_fit = g == 1 && !draw.textured();
+    // The lanes give the whole intensity, not its terms apart: not where a texel or vertex colour scales the diffuse part.
+    let lanes_fit = g == 1 && !draw.textured() && draw.mesh.colors.is_empty();
     out.terms_front
         .par_chunks_mut(VERTEX_CHUNK * g)
         .zip(out.terms_back.par_chunks_mut(VERTEX_CHUNK * g))

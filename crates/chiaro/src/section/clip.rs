@@ -67,6 +67,10 @@ impl Vertices {
             let uv = out.uvs[ia].lerp(out.uvs[ib], t);
             out.uvs.push(uv);
         }
+        if !out.colors.is_empty() {
+            let c = out.colors[ia].lerp(out.colors[ib], t);
+            out.colors.push(c);
+        }
         let v = (out.positions.len() - 1) as u32;
         self.made.insert(key, v);
         v
@@ -84,6 +88,7 @@ pub fn clip_mesh(mesh: &TriMesh, planes: &[Plane]) -> TriMesh {
         positions: mesh.positions.clone(),
         normals: mesh.normals.clone(),
         uvs: mesh.uvs.clone(),
+        colors: mesh.colors.clone(),
         materials: mesh.materials.clone(),
         ..TriMesh::default()
     };
@@ -145,6 +150,7 @@ impl Vertices {
         keep_used(&mut out.positions, &new_id);
         keep_used(&mut out.normals, &new_id);
         keep_used(&mut out.uvs, &new_id);
+        keep_used(&mut out.colors, &new_id);
         for tri in &mut out.triangles {
             *tri = tri.map(|i| new_id[i as usize]);
         }
