@@ -46,11 +46,6 @@ impl F32x8 {
     }
 
     #[inline(always)]
-    pub fn min(self, o: F32x8) -> F32x8 {
-        F32x8(lanewise!(self, |i| if self.0[i] < o.0[i] { self.0[i] } else { o.0[i] }))
-    }
-
-    #[inline(always)]
     pub fn sqrt(self) -> F32x8 {
         F32x8(lanewise!(self, |i| self.0[i].sqrt()))
     }
@@ -229,7 +224,7 @@ mod tests {
             let lanes = F32x8::splat(x);
             let log_err = (lanes.log2().0[0] - x.log2()).abs();
             let exp_err = ((F32x8::splat(-x * 30.0).exp2().0[0] - (-x * 30.0).exp2()) / (-x * 30.0).exp2()).abs();
-            let pow_err = (lanes.min(F32x8::ONE).powf(40.0).0[0] - x.min(1.0).powf(40.0)).abs();
+            let pow_err = (F32x8::splat(x.min(1.0)).powf(40.0).0[0] - x.min(1.0).powf(40.0)).abs();
             worst_log = worst_log.max(log_err);
             worst_exp = worst_exp.max(exp_err);
             worst_pow = worst_pow.max(pow_err);

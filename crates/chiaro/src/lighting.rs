@@ -149,18 +149,6 @@ impl ShadeMaterial {
     }
 }
 
-/// Eq. 7 at a point with unit normal `n` and unit vector `v` to the viewer:
-/// I = Ia·Ka·C + Σ_L IL·[Kd·C·max(0, n·l) + W·S·max(0, r·v)^n],
-/// r = 2(n·l)n − l; the specular term is 0 where n·l ≤ 0.
-#[inline]
-pub fn illuminate(p: Vec3, n: Vec3, v: Vec3, m: &ShadeMaterial, lights: &LightSet) -> Vec3 {
-    let mut intensity = lights.ambient * m.ambient;
-    for light in &lights.sources {
-        intensity += source_terms(light, p, n, v, m).combine(Vec3::ONE);
-    }
-    intensity
-}
-
 /// Eq. 7 in groups: `out[0]` holds Ia·Ka·C and every source that casts no
 /// shadow, `out[1 + j]` the j-th shadow-casting source — or, when
 /// `out.len() == 1`, everything is in `out[0]`.
@@ -195,7 +183,7 @@ fn source_terms(light: &SourceLight, p: Vec3, n: Vec3, v: Vec3, m: &ShadeMateria
 }
 
 /// Eq. 7 for eight points at once, with one material: the same formula as
-/// `illuminate`, lane by lane, with the texel colour T (`albedo`) in place
+/// `source_terms`, lane by lane, with the texel colour T (`albedo`) in place
 /// of C's share and each shadow-casting source j scaled by its visibility
 /// `vis[j]` (all 1 when `vis` is empty):
 /// I = T·Ia·Ka + Σ_L vis_L·IL·[T·Kd·max(0, n·l) + W·S·max(0, r·v)^n].

@@ -15,10 +15,8 @@ use super::vertex::{transform_vertices, DrawVertices};
 use glam::Mat4;
 use rayon::prelude::*;
 
-/// A width × height depth map, rows top to bottom.
+/// A depth map of the size it was rendered at, rows top to bottom.
 pub struct DepthMap {
-    pub width: u32,
-    pub height: u32,
     pub depth: Vec<f32>,
 }
 
@@ -40,7 +38,7 @@ pub fn render_depth(casters: &[&Draw], clip_from_world: Mat4, width: u32, height
     let offsets: [(i32, i32); 1] = [pattern.offsets[0]];
     let tiles: Vec<Vec<f32>> =
         (0..grid.count()).into_par_iter().map(|t| depth_tile(casters, &chunks, &grid, t, &offsets)).collect();
-    DepthMap { width, height, depth: grid.place(tiles.iter().map(Vec::as_slice), 1) }
+    DepthMap { depth: grid.place(tiles.iter().map(Vec::as_slice), 1) }
 }
 
 /// The depth of tile `t`: the greatest (nearest) depth per texel. Compiled

@@ -43,10 +43,6 @@ impl SamplePattern {
         self.offsets.len()
     }
 
-    pub fn is_empty(&self) -> bool {
-        self.offsets.is_empty()
-    }
-
     /// Smallest and largest offset along x and y: ((min_x, max_x), (min_y, max_y)).
     pub fn extent(&self) -> ((i32, i32), (i32, i32)) {
         let xs = self.offsets.iter().map(|o| o.0);

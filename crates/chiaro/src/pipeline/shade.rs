@@ -8,9 +8,11 @@
 //! shadow-casting light kept apart so that its visibility, found per sample,
 //! can scale it.
 
-use super::assemble::SetupChunk;
+use super::assemble::{SetupChunk, TRI_CHUNK};
 use super::frame::{Draw, Frame};
-use super::raster::{TileBuffers, TileRect, NO_TRIANGLE};
+use super::clip::MAX_CLIPPED;
+use super::raster::{TileBuffers, TileRect, COMPOSITED, NO_TRIANGLE};
+use crate::render::MAX_SCENE_TRIANGLES;
 use super::samples::SUBPIXEL;
 use super::setup::{TriSetup, NOT_CLIPPED};
 use super::vertex::DrawVertices;
@@ -22,9 +24,18 @@ use crate::shadow::{ShadowPoint, Shadows};
 use super::surface::SurfaceMaps;
 use glam::{Vec2, Vec3, Vec4};
 
+/// The most chunks a frame has: its at most MAX_SCENE_TRIANGLES triangles
+/// cut every TRI_CHUNK, whatever the draws (`assemble::chunk_ranges`).
+pub const MAX_CHUNKS: usize = MAX_SCENE_TRIANGLES.div_ceil(TRI_CHUNK);
+
+// Every id of such a frame (chunk < MAX_CHUNKS, piece index below
+// (MAX_CLIPPED − 2)·TRI_CHUNK) is below 0xffff_0000, clear of NO_TRIANGLE and COMPOSITED.
+const _: () = assert!(MAX_CHUNKS < 0xffff && (MAX_CLIPPED - 2) * TRI_CHUNK <= 0x1_0000 && COMPOSITED >= 0xffff_0000);
+
 /// Where to find a triangle id's setup: chunk (high 16 bits), index (low 16).
 #[inline]
 pub fn triangle_id(chunk: usize, index: usize) -> u32 {
+    debug_assert!(chunk < 0xffff && index < 0x1_0000, "triangle id out of range: chunk {chunk}, index {index}");
     ((chunk as u32) << 16) | index as u32
 }
 
@@ -200,7 +211,7 @@ fn is_phong_span(inputs: &ShadeInputs, ids: &[u32], tri: &mut TriangleCache, ori
     if tri.id != id {
         tri.load(inputs, id, origin);
     }
-    tri.shading == Shading::Phong && !tri.textured
+    tri.shading == Shading::Phong && !tri.textured && !tri.coloured
 }
 
 /// Phong for LANES pixels side by side on one triangle, starting at sample
@@ -251,6 +262,10 @@ pub struct TriangleCache {
     /// Gouraud: the groups at each setup vertex, vertex-major.
     gouraud: Vec<Terms>,
     textured: bool,
+    /// The mesh has vertex colours: they multiply C like a texel.
+    coloured: bool,
+    /// Phong: the vertex colours in setup order; flat: their mean in [0].
+    color: [Vec3; 3],
     /// Texture coordinates (transformed by the material's UV transform).
     uv: [Vec2; 3],
     /// World tangent frames, where the material perturbs the normal.
@@ -281,6 +296,8 @@ impl TriangleCache {
             flat: Vec::new(),
             gouraud: Vec::new(),
             textured: false,
+            coloured: false,
+            color: [Vec3::ONE; 3],
             uv: [Vec2::ZERO; 3],
             tangent: [Vec4::ZERO; 3],
             side: 1.0,
@@ -318,6 +335,14 @@ impl TriangleCache {
         let side = if tri.back_facing { -1.0 } else { 1.0 };
         self.side = side;
         self.n = gather(&verts.n_world).map(|n| side * n);
+        let colors = &draw.mesh.colors;
+        let coloured = !colors.is_empty() && colors.len() == draw.mesh.positions.len();
+        self.coloured = coloured;
+        // Gouraud: each vertex's colour scales its own terms (below).
+        let color_of = |c: usize| if coloured { colors[corners[c]] } else { Vec3::ONE };
+        if coloured && draw.shading == Shading::Phong {
+            self.color = gather(colors);
+        }
         if let Some(maps) = draw.maps_of(material) {
             self.textured = true;
             let uvs = &draw.mesh.uvs;
@@ -344,7 +369,9 @@ impl TriangleCache {
         }
         match draw.shading {
             Shading::Flat => {
-                let centroid = (self.p[0] + self.p[1] + self.p[2]) / 3.0;
+                // The centroid of the whole triangle, not of a clipped piece.
+                let centroid = corners.iter().map(|&c| verts.p_world[c]).sum::<Vec3>() / 3.0;
+                self.color[0] = (0..3).map(color_of).sum::<Vec3>() / 3.0;
                 let m = &draw.materials[material];
                 let v = frame.camera.to_viewer(centroid);
                 self.flat.resize(self.groups, Terms::default());
@@ -356,7 +383,10 @@ impl TriangleCache {
                 self.gouraud.clear();
                 for k in 0..3 {
                     for j in 0..g {
-                        let at = |c: usize| terms[corners[c] * g + j];
+                        let at = |c: usize| {
+                            let t = terms[corners[c] * g + j];
+                            Terms { diffuse: t.diffuse * color_of(c), specular: t.specular }
+                        };
                         let t = match clipped {
                             None => at(tri.corner[k] as usize),
                             Some(rows) => {
@@ -433,6 +463,7 @@ impl TriangleCache {
             let (t, a) = m.albedo_alpha(uv, dx, dy);
             (t, m.blend(a))
         });
+        let albedo = albedo * self.vertex_color(b);
         // Shadow rays leave smooth surfaces from the surface the vertex normals describe.
         let origin = if inputs.shadows.casts_rays() && self.shading != Shading::Flat { terminator_point(p, b, self.p, self.n) } else { p };
         let lit = match self.shading {
@@ -465,6 +496,19 @@ impl TriangleCache {
             }
         };
         (lit, alpha)
+    }
+
+    /// The vertex colours' factor of C at barycentrics `b`: interpolated
+    /// (Phong), their mean (flat), or 1 (none, or Gouraud, whose vertex
+    /// terms carry them).
+    #[inline(always)]
+    fn vertex_color(&self, b: Vec3) -> Vec3 {
+        match self.shading {
+            _ if !self.coloured => Vec3::ONE,
+            Shading::Phong => b.x * self.color[0] + b.y * self.color[1] + b.z * self.color[2],
+            Shading::Flat => self.color[0],
+            Shading::Gouraud => Vec3::ONE,
+        }
     }
 
     /// I = group 0 + Σ_j vis_j · group (1 + j), each group T·diffuse + specular.

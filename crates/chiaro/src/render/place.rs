@@ -14,7 +14,7 @@ use crate::scene::{EdgeModes, Material, Object, Scene, UvProjection};
 use crate::section;
 use crate::texture::{project_uvs, tangent_frames};
 use crate::{Error, Result};
-use glam::Affine3A;
+use glam::{Affine3A, Vec3};
 use std::sync::Arc;
 
 /// What the renderer keeps of one object besides its draw.
@@ -58,10 +58,12 @@ pub(super) fn object_materials(
 ) -> Result<(Vec<Prepared>, UvProjection)> {
     let at = |key: &str| format!("{} objects.{index}{key}", scene.origin);
     let r = &scene.render;
+    // Vertex colours replace C, as a texture does: under them C counts as white.
+    let coloured = |m: &Material| if built.colors.is_empty() { m.clone() } else { Material { color: Vec3::ONE, ..m.clone() } };
     let (prepared, projection) = match &scene.objects[index].material {
         Some(name) => {
             let m = scene.materials.get(name).ok_or_else(|| Error::scene(at(".material"), format!("no material named `{name}`")))?;
-            (vec![prepare_scene_material(m, r, &at(".material"), textures)?], m.mapping.projection)
+            (vec![prepare_scene_material(&coloured(m), r, &at(".material"), textures)?], m.mapping.projection)
         }
         None if !built.materials.is_empty() => {
             let mut file_warnings = Vec::new();
@@ -69,7 +71,7 @@ pub(super) fn object_materials(
             warnings.extend(file_warnings.into_iter().map(|w| format!("{}: {w}", at(""))));
             (p, UvProjection::Mesh)
         }
-        None => (vec![prepare_scene_material(&Material::DEFAULT, r, &at(""), textures)?], UvProjection::Mesh),
+        None => (vec![prepare_scene_material(&coloured(&Material::DEFAULT), r, &at(""), textures)?], UvProjection::Mesh),
     };
     let textured = prepared.iter().any(|p| p.maps.is_some());
     // Meshes without UVs (STL, PLY) get a box projection unless one is chosen.

@@ -66,11 +66,6 @@ impl LightMap {
         LightMap { position: Some(position), faces, softness }
     }
 
-    /// Texels rendered, over all faces.
-    pub fn texels(&self) -> usize {
-        self.faces.iter().flatten().map(|f| f.depth.len()).sum()
-    }
-
     /// Fraction of the light reaching `p` (unit geometric normal `n` turned
     /// towards the light, `l` the unit vector to it): 1 lit, 0 in shadow.
     #[inline(always)]

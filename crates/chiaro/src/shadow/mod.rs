@@ -158,10 +158,6 @@ impl Shadows {
         self.occluders.is_some()
     }
 
-    pub fn is_empty(&self) -> bool {
-        self.lights.is_empty()
-    }
-
     /// The fraction of shadow-casting light `j` (`source`) that reaches `at`.
     #[inline(always)]
     pub fn visibility(&self, j: usize, source: &SourceLight, at: &ShadowPoint) -> f32 {
