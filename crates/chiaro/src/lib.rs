@@ -25,3 +25,8 @@ pub use pipeline::passes::{PassSet, Passes, PixelId};
 pub use pipeline::{FrameStats, RgbImage};
 pub use render::{DrawnObject, Renderer, MAX_SCENE_TRIANGLES, MAX_THREADS};
 pub use scene::{demo_scene, load_scene, parse_scene, Scene, SceneFormat};
+
+/// The README's Rust example, compiled and run by `cargo test` (doc tests).
+#[doc = include_str!("../../../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeExamples;
