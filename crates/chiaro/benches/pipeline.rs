@@ -17,7 +17,7 @@
 
 use chiaro::{FrameStats, Renderer};
 use chiaro::scene::{demo_scene, parse_scene, Scene, SceneFormat};
-use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
+use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 use std::path::{Path, PathBuf};
 
