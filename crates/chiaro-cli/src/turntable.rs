@@ -82,7 +82,7 @@ pub fn turntable(args: &SceneArgs, turn: &Turn, output: &Path) -> Result<(), Sto
         check()?;
         match turn.moving {
             Moving::Camera => renderer.set_camera(&cameras[k as usize])?,
-            Moving::Light => renderer.set_lights(&orbit_lights(&scene.lights, centre, turn.rotation(k))),
+            Moving::Light => renderer.set_lights(&orbit_lights(&scene.lights, centre, turn.rotation(k)))?,
         }
         frames.add(&renderer.render()?.0)?;
         progress.advance();

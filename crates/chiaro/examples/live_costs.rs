@@ -45,10 +45,10 @@ fn main() {
     rows.push(("camera", median_ms(|k, mark| { r.set_camera(&pick(k, &eyes.0, &eyes.1)).unwrap(); mark(); frame(&r); })));
     let mut moved = scene.lights.clone();
     if let Light::Point { position, .. } = &mut moved[1] { *position += Vec3::new(1.0, 0.0, 0.0) }
-    rows.push(("move the shadowing light", median_ms(|k, mark| { r.set_lights(&pick(k, &scene.lights, &moved)); mark(); frame(&r); })));
+    rows.push(("move the shadowing light", median_ms(|k, mark| { r.set_lights(&pick(k, &scene.lights, &moved)).expect("valid lights"); mark(); frame(&r); })));
     let mut dimmed = scene.lights.clone();
     if let Light::Point { intensity, .. } = &mut dimmed[1] { *intensity *= 0.5 }
-    rows.push(("light intensity", median_ms(|k, mark| { r.set_lights(&pick(k, &scene.lights, &dimmed)); mark(); frame(&r); })));
+    rows.push(("light intensity", median_ms(|k, mark| { r.set_lights(&pick(k, &scene.lights, &dimmed)).expect("valid lights"); mark(); frame(&r); })));
     let plastic = scene.materials["red_plastic"].clone();
     let blue = chiaro::scene::Material { color: Vec3::new(0.1, 0.3, 0.9), ks: 0.2, ..plastic.clone() };
     rows.push(("material colour, ks", median_ms(|k, mark| { r.set_material("red_plastic", &pick(k, &plastic, &blue)).unwrap(); mark(); frame(&r); })));
@@ -66,7 +66,7 @@ fn main() {
     })));
     let mut edged = scene.render.lines;
     edged.edges = EdgeModes::FEATURE;
-    rows.push(("feature edges on/off", median_ms(|k, mark| { r.set_lines(pick(k, &edged, &scene.render.lines)); mark(); frame(&r); })));
+    rows.push(("feature edges on/off", median_ms(|k, mark| { r.set_lines(pick(k, &edged, &scene.render.lines)).expect("valid lines"); mark(); frame(&r); })));
     let plane = |z: f32| SectionPlane {
         point: Vec3::new(0.0, 0.0, z),
         normal: Vec3::Z,
@@ -84,7 +84,7 @@ fn main() {
     rows.push(("render settings (x-ray)", median_ms(|k, mark| { r.set_render_settings(&pick(k, &xray, &scene.render)).unwrap(); mark(); frame(&r); })));
     let mut softer = scene.shadows;
     softer.softness = 3.0;
-    rows.push(("shadow settings (softness)", median_ms(|k, mark| { r.set_shadow_settings(pick(k, &softer, &scene.shadows)); mark(); frame(&r); })));
+    rows.push(("shadow settings (softness)", median_ms(|k, mark| { r.set_shadow_settings(pick(k, &softer, &scene.shadows)).expect("valid settings"); mark(); frame(&r); })));
     let mut other = scene.clone();
     other.camera.eye = Vec3::new(-2.0, 3.0, 8.0);
     other.materials.get_mut("gold").unwrap().color = Vec3::splat(0.6);

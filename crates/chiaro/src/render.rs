@@ -157,6 +157,7 @@ impl Renderer {
     /// Moves the camera: the geometry stays as it was built, and so do the
     /// shadow maps and the rays' BVH.
     pub fn set_camera(&mut self, settings: &CameraSettings) -> Result<()> {
+        self.check_change(|s| s.camera = settings.clone())?;
         let t = &self.frame.target;
         self.frame.camera = Camera::new(settings, t.width as f32 / t.height as f32, self.bounds)?;
         self.scene.camera = settings.clone();
@@ -166,9 +167,19 @@ impl Renderer {
 
     /// Replaces the lights (ambient, point, directional) of the scene; the
     /// shadow maps of lights that did not move are kept.
-    pub fn set_lights(&mut self, lights: &[Light]) {
+    pub fn set_lights(&mut self, lights: &[Light]) -> Result<()> {
+        self.check_change(|s| s.lights = lights.to_vec())?;
         self.frame.lights = LightSet::new(lights);
         self.scene.lights = lights.to_vec();
+        Ok(())
+    }
+
+    /// Fails, with the parser's own one-line reason, unless the scene with
+    /// `change` made to it passes `Scene::validate`; the renderer is untouched.
+    fn check_change(&self, change: impl FnOnce(&mut Scene)) -> Result<()> {
+        let mut scene = self.scene.clone();
+        change(&mut scene);
+        scene.validate()
     }
 
     /// `settings` as the camera sees them: with `fit`, the eye and target

@@ -74,13 +74,13 @@ fn moving_a_light_renders_only_its_map() {
     ];
     for (what, change, maps) in changes {
         change(&mut scene.lights);
-        r.set_lights(&scene.lights);
+        r.set_lights(&scene.lights).expect("valid lights");
         let stats = assert_as_fresh(&r, &scene, &before, what);
         assert_eq!(stats.shadow_maps_rendered, maps, "{what}: maps rendered");
         before = frame(&r).0;
     }
     scene.lights.remove(3);
-    r.set_lights(&scene.lights);
+    r.set_lights(&scene.lights).expect("valid lights");
     assert_eq!(assert_as_fresh(&r, &scene, &before, "remove a light").shadow_maps_rendered, 0);
 }
 
@@ -170,7 +170,7 @@ fn edges_and_line_styles_change_without_reloading() {
     let geometry = meshes(&r);
     let mut before = frame(&r).0;
     scene.render.lines.edges = EdgeModes::FEATURE.union(EdgeModes::SILHOUETTE);
-    r.set_lines(scene.render.lines);
+    r.set_lines(scene.render.lines).expect("valid lines");
     assert_as_fresh(&r, &scene, &before, "feature and silhouette edges");
     before = frame(&r).0;
     scene.objects[1].edges = Some(EdgeModes::ALL);
@@ -178,11 +178,11 @@ fn edges_and_line_styles_change_without_reloading() {
     assert_as_fresh(&r, &scene, &before, "every edge of the teapot");
     before = frame(&r).0;
     (scene.render.lines.style, scene.render.lines.width, scene.render.lines.color) = (LineStyle::HiddenLine, 2.0, Vec3::new(0.8, 0.1, 0.1));
-    r.set_lines(scene.render.lines);
+    r.set_lines(scene.render.lines).expect("valid lines");
     assert_as_fresh(&r, &scene, &before, "hidden-line view");
     before = frame(&r).0;
     scene.render.lines = demo(&[]).render.lines;
-    r.set_lines(scene.render.lines);
+    r.set_lines(scene.render.lines).expect("valid lines");
     assert_as_fresh(&r, &scene, &before, "edges off again");
     assert_eq!(meshes(&r), geometry, "the meshes are kept");
 }
@@ -237,7 +237,7 @@ fn render_and_shadow_settings_change_between_frames() {
     for (what, change) in changes {
         change(&mut scene);
         r.set_render_settings(&scene.render).expect("render settings");
-        r.set_shadow_settings(scene.shadows);
+        r.set_shadow_settings(scene.shadows).expect("valid settings");
         if what == "cull back faces" {
             // Culling hides nothing in this closed-solid scene: equal, as it should be.
             assert!(frame(&r).0 == fresh(&scene), "{what}");
@@ -280,4 +280,43 @@ fn update_applies_only_what_differs() {
     assert_as_fresh(&r, &more, &before, "an object added");
     let stats = frame(&r).1;
     assert_eq!(stats.shadow_maps_rendered, 0, "a second frame after the update reuses its map");
+}
+
+/// A live change is checked by the parser's own rules (`Scene::validate`):
+/// a bad value fails with the same one-line reason, and the renderer keeps
+/// showing what it showed.
+#[test]
+fn bad_live_changes_are_refused_with_the_parsers_reasons_and_change_nothing() {
+    let scene = demo(&[]);
+    let mut r = Renderer::new(&scene).expect("loads");
+    let (before, _) = frame(&r);
+    let mut lights = scene.lights.clone();
+    lights.push(Light::point(Vec3::new(f32::NAN, 1.0, 0.0), Vec3::ONE));
+    let mut bad_shadows = scene.shadows;
+    bad_shadows.resolution = 3;
+    let mut bad_lines = scene.render.lines;
+    bad_lines.width = 100.0;
+    let mut bad_camera = scene.camera.clone();
+    bad_camera.fov_y_deg = 180.0;
+    let errors = [
+        r.set_lights(&lights).expect_err("a NaN position"),
+        r.set_shadow_settings(bad_shadows).expect_err("3 texels"),
+        r.set_lines(bad_lines).expect_err("100 px lines"),
+        r.set_camera(&bad_camera).expect_err("fov 180"),
+        r.set_object_transform(1, Vec3::ZERO, Vec3::ZERO, Vec3::new(1.0, 0.0, 1.0)).expect_err("a zero scale"),
+    ];
+    for (e, (key, mutate)) in errors.iter().zip([
+        ("lights.3.position", Box::new(|s: &mut Scene| s.lights = lights.clone()) as Box<dyn Fn(&mut Scene)>),
+        ("shadows.resolution", Box::new(|s: &mut Scene| s.shadows = bad_shadows)),
+        ("render.edge_width", Box::new(|s: &mut Scene| s.render.lines = bad_lines)),
+        ("camera.fov", Box::new(|s: &mut Scene| s.camera = bad_camera.clone())),
+        ("objects.1.scale", Box::new(|s: &mut Scene| s.objects[1].scale = Vec3::new(1.0, 0.0, 1.0))),
+    ]) {
+        let mut changed = scene.clone();
+        mutate(&mut changed);
+        let expected = changed.validate().expect_err("validate refuses it too").to_string();
+        assert_eq!(e.to_string(), expected, "the setter and validate disagree");
+        assert!(expected.contains(key), "{expected} names {key}");
+    }
+    assert!(frame(&r).0 == before, "the refused changes left the picture as it was");
 }

@@ -92,9 +92,7 @@ impl Renderer {
     /// change, unless section planes cut it (then it is cut again).
     pub fn set_object_transform(&mut self, i: usize, position: Vec3, rotation_deg: Vec3, scale: Vec3) -> Result<()> {
         self.check_object(i)?;
-        if !(position.is_finite() && rotation_deg.is_finite() && scale.is_finite()) || scale.cmpeq(Vec3::ZERO).any() {
-            return Err(Error::invalid(format!("objects.{i}: a transform needs finite numbers and a scale without zeros")));
-        }
+        self.check_change(|s| (s.objects[i].position, s.objects[i].rotation_deg, s.objects[i].scale) = (position, rotation_deg, scale))?;
         let object = &mut self.scene.objects[i];
         let previous = (object.position, object.rotation_deg, object.scale);
         (object.position, object.rotation_deg, object.scale) = (position, rotation_deg, scale);
@@ -145,18 +143,21 @@ impl Renderer {
     }
 
     /// Edges and line views: style, kinds of edges, colour, width, angle.
-    pub fn set_lines(&mut self, lines: LineSettings) {
+    pub fn set_lines(&mut self, lines: LineSettings) -> Result<()> {
+        self.check_change(|s| s.render.lines = lines)?;
         self.scene.render.lines = lines;
         self.frame.lines = lines;
         for i in 0..self.objects.len() {
             let (placed, draw, scene) = self.object_mut(i);
             set_edges(placed, draw, scene.objects[i].edges.unwrap_or(lines.edges), None);
         }
+        Ok(())
     }
 
     /// Replaces the section planes: the objects whose cuts change are cut
     /// again from the meshes they were built with.
     pub fn set_sections(&mut self, sections: &[SectionPlane]) -> Result<()> {
+        self.check_change(|s| s.sections = sections.to_vec())?;
         let cutting = |list: &[SectionPlane], i: usize| -> Vec<SectionPlane> { list.iter().filter(|s| s.cuts(i)).cloned().collect() };
         let changed: Vec<usize> = (0..self.objects.len()).filter(|&i| cutting(&self.scene.sections, i) != cutting(sections, i)).collect();
         let previous = std::mem::replace(&mut self.scene.sections, sections.to_vec());
@@ -169,6 +170,7 @@ impl Renderer {
 
     /// `[render]`: default shading, culling, transparency, x-ray, terms, lines.
     pub fn set_render_settings(&mut self, settings: &RenderSettings) -> Result<()> {
+        self.check_change(|s| s.render = settings.clone())?;
         let previous = std::mem::replace(&mut self.scene.render, settings.clone());
         let p = &previous;
         let materials = (p.terms, p.xray, p.xray_opacity, p.transparency) != (settings.terms, settings.xray, settings.xray_opacity, settings.transparency);
@@ -184,20 +186,23 @@ impl Renderer {
             (0..self.objects.len()).for_each(|i| self.reshade(i));
         }
         if previous.lines != settings.lines {
-            self.set_lines(settings.lines);
+            self.set_lines(settings.lines)?;
         }
         self.cull_hidden_back_faces();
         Ok(())
     }
 
     /// `[shadows]`: method, map resolution and softness, ray samples.
-    pub fn set_shadow_settings(&mut self, settings: ShadowSettings) {
+    pub fn set_shadow_settings(&mut self, settings: ShadowSettings) -> Result<()> {
+        self.check_change(|s| s.shadows = settings)?;
         self.scene.shadows = settings;
         self.frame.shadow_settings = settings;
+        Ok(())
     }
 
     /// `[image]`: size, samples, background, encoding.
     pub fn set_image(&mut self, image: &ImageSettings) -> Result<()> {
+        self.check_change(|s| s.image = image.clone())?;
         let previous = std::mem::replace(&mut self.scene.image, image.clone());
         match target_of(&self.scene) {
             Ok(target) => {
@@ -226,10 +231,10 @@ impl Renderer {
             self.set_image(&scene.image)?;
         }
         if scene.shadows != self.scene.shadows {
-            self.set_shadow_settings(scene.shadows);
+            self.set_shadow_settings(scene.shadows)?;
         }
         if scene.lights != self.scene.lights {
-            self.set_lights(&scene.lights);
+            self.set_lights(&scene.lights)?;
         }
         if scene.render != self.scene.render {
             self.set_render_settings(&scene.render)?;
