@@ -5,58 +5,16 @@
 //! stderr naming the problem and the file or key, never a panic message, and
 //! no output file written or clobbered.
 
+mod common;
+
+use common::{repo, Scratch};
 use std::ffi::OsStr;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
 // ---------------------------------------------------------------- helpers
 
-/// A file of the repository (scenes, models).
-fn repo(relative: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..").join(relative)
-}
-
 fn model(relative: &str) -> PathBuf {
     repo("tests/data/models").join(relative)
-}
-
-/// A scratch folder that the binary runs in.
-struct Scratch(tempfile::TempDir);
-
-impl Scratch {
-    fn new() -> Scratch {
-        Scratch(tempfile::tempdir().expect("a temporary folder"))
-    }
-
-    fn path(&self, name: &str) -> PathBuf {
-        self.0.path().join(name)
-    }
-
-    fn write(&self, name: &str, bytes: impl AsRef<[u8]>) -> PathBuf {
-        let path = self.path(name);
-        std::fs::write(&path, bytes).expect("write a scratch file");
-        path
-    }
-
-    /// Runs `chiaro ARGS...` with this folder as the current directory.
-    fn run<S: AsRef<OsStr>>(&self, args: &[S]) -> Output {
-        Command::new(env!("CARGO_BIN_EXE_chiaro"))
-            .args(args)
-            .current_dir(self.0.path())
-            .env_remove("RUST_BACKTRACE")
-            .output()
-            .expect("the chiaro binary runs")
-    }
-
-    /// The names in the folder, sorted.
-    fn listing(&self) -> Vec<String> {
-        let mut names: Vec<String> = std::fs::read_dir(self.0.path())
-            .unwrap()
-            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-            .collect();
-        names.sort();
-        names
-    }
 }
 
 fn text(bytes: &[u8]) -> String {

@@ -5,9 +5,11 @@
 //! Phong's does not), `chiaro diff` gives the statistics computed by hand,
 //! and Ctrl-C leaves nothing behind.
 
-use std::ffi::OsStr;
+mod common;
+
+use common::Scratch;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Command;
 
 // ---------------------------------------------------------------- helpers
 
@@ -15,51 +17,6 @@ use std::process::{Command, Output};
 const PAD: u32 = 8;
 const HEADER: u32 = 28;
 const WHITE: [u8; 3] = [255, 255, 255];
-
-struct Scratch(tempfile::TempDir);
-
-impl Scratch {
-    fn new() -> Scratch {
-        Scratch(tempfile::tempdir().expect("a temporary folder"))
-    }
-
-    fn path(&self, name: &str) -> PathBuf {
-        self.0.path().join(name)
-    }
-
-    fn write(&self, name: &str, bytes: impl AsRef<[u8]>) -> PathBuf {
-        let path = self.path(name);
-        std::fs::write(&path, bytes).expect("write a scratch file");
-        path
-    }
-
-    fn command<S: AsRef<OsStr>>(&self, args: &[S]) -> Command {
-        let mut command = Command::new(env!("CARGO_BIN_EXE_chiaro"));
-        command.args(args).current_dir(self.0.path()).env_remove("RUST_BACKTRACE");
-        command
-    }
-
-    fn run<S: AsRef<OsStr>>(&self, args: &[S]) -> Output {
-        self.command(args).output().expect("the chiaro binary runs")
-    }
-
-    /// Every name in the folder and its subfolders, sorted.
-    fn listing(&self) -> Vec<String> {
-        fn walk(dir: &Path, prefix: &str, out: &mut Vec<String>) {
-            for entry in std::fs::read_dir(dir).unwrap().map(Result::unwrap) {
-                let name = format!("{prefix}{}", entry.file_name().to_string_lossy());
-                if entry.path().is_dir() {
-                    walk(&entry.path(), &format!("{name}/"), out);
-                }
-                out.push(name);
-            }
-        }
-        let mut names = Vec::new();
-        walk(self.0.path(), "", &mut names);
-        names.sort();
-        names
-    }
-}
 
 fn text(bytes: &[u8]) -> String {
     String::from_utf8_lossy(bytes).into_owned()

@@ -4,55 +4,27 @@
 //! what they say, on a model and on a scene file. Run as a user runs it: the
 //! built binary in a scratch folder holding small models.
 
+mod common;
+
 use chiaro::scene::{parse_scene, EdgeModes, Light, LineStyle, Scene, SceneFormat, Shading, Shape};
 use glam::Vec3;
+use common::{repo, Scratch};
 use std::ffi::OsStr;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::Path;
 
 // ---------------------------------------------------------------- helpers
 
-/// A file of the repository.
-fn repo(relative: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..").join(relative)
-}
-
-/// A scratch folder that the binary runs in.
-struct Scratch(tempfile::TempDir);
-
-impl Scratch {
-    /// A folder holding the small models `cube.obj`, `red.obj` (+ `red.mtl`),
-    /// `wedge.stl` (z up: its long side is along z) and `pyramid.ply`.
-    fn new() -> Scratch {
-        let dir = Scratch(tempfile::tempdir().expect("a temporary folder"));
-        dir.write("cube.obj", CUBE_OBJ);
-        dir.write("red.obj", format!("mtllib red.mtl\nusemtl red\n{CUBE_OBJ}"));
-        dir.write("red.mtl", "newmtl red\nKa 0.8 0.05 0.05\nKd 0.8 0.05 0.05\nKs 0 0 0\n");
-        dir.write("wedge.stl", WEDGE_STL);
-        dir.write("pyramid.ply", PYRAMID_PLY);
-        dir.write("ball.obj", ball_obj());
-        dir
-    }
-
-    fn path(&self, name: &str) -> PathBuf {
-        self.0.path().join(name)
-    }
-
-    fn write(&self, name: &str, bytes: impl AsRef<[u8]>) -> PathBuf {
-        let path = self.path(name);
-        std::fs::write(&path, bytes).expect("write a scratch file");
-        path
-    }
-
-    /// Runs `chiaro ARGS...` with this folder as the current directory.
-    fn run<S: AsRef<OsStr>>(&self, args: &[S]) -> Output {
-        Command::new(env!("CARGO_BIN_EXE_chiaro"))
-            .args(args)
-            .current_dir(self.0.path())
-            .env_remove("RUST_BACKTRACE")
-            .output()
-            .expect("the chiaro binary runs")
-    }
+/// A scratch folder holding the small models `cube.obj`, `red.obj` (+ `red.mtl`),
+/// `wedge.stl` (z up: its long side is along z), `pyramid.ply` and `ball.obj`.
+fn models() -> Scratch {
+    let dir = Scratch::new();
+    dir.write("cube.obj", CUBE_OBJ);
+    dir.write("red.obj", format!("mtllib red.mtl\nusemtl red\n{CUBE_OBJ}"));
+    dir.write("red.mtl", "newmtl red\nKa 0.8 0.05 0.05\nKd 0.8 0.05 0.05\nKs 0 0 0\n");
+    dir.write("wedge.stl", WEDGE_STL);
+    dir.write("pyramid.ply", PYRAMID_PLY);
+    dir.write("ball.obj", ball_obj());
+    dir
 }
 
 const CUBE_OBJ: &str = "v -1 -1 -1\nv 1 -1 -1\nv 1 1 -1\nv -1 1 -1\nv -1 -1 1\nv 1 -1 1\nv 1 1 1\nv -1 1 1\n\
@@ -206,7 +178,7 @@ fn differing(a: &image::RgbImage, b: &image::RgbImage) -> usize {
 
 #[test]
 fn an_obj_an_stl_a_ply_and_a_gltf_render_alone_filling_the_frame() {
-    let dir = Scratch::new();
+    let dir = models();
     let gltf = repo("tests/data/models/gltf/Box/Box.gltf");
     for model in ["cube.obj", "wedge.stl", "pyramid.ply", gltf.to_str().unwrap()] {
         let image = render(&dir, &[model], "out.png");
@@ -222,7 +194,7 @@ fn an_obj_an_stl_a_ply_and_a_gltf_render_alone_filling_the_frame() {
 
 #[test]
 fn the_extension_is_case_insensitive_and_an_unknown_one_is_named() {
-    let dir = Scratch::new();
+    let dir = models();
     std::fs::copy(dir.path("cube.obj"), dir.path("CUBE.OBJ")).unwrap();
     assert_eq!(differing(&render(&dir, &["CUBE.OBJ"], "a.png"), &render(&dir, &["cube.obj"], "b.png")), 0);
     dir.write("part.step", "ISO-10303-21;");
@@ -231,7 +203,7 @@ fn the_extension_is_case_insensitive_and_an_unknown_one_is_named() {
 
 #[test]
 fn the_printed_scene_renders_bit_for_bit_the_image_of_the_model() {
-    let dir = Scratch::new();
+    let dir = models();
     for flags in [&[][..], &["--ground", "--view", "front", "--shading", "gouraud"], &["--up", "z", "--style", "hidden-line"]] {
         let mut args = vec!["wedge.stl"];
         args.extend_from_slice(flags);
@@ -246,7 +218,7 @@ fn the_printed_scene_renders_bit_for_bit_the_image_of_the_model() {
 
 #[test]
 fn the_studio_is_a_camera_fitted_from_iso_a_key_a_fill_an_ambient_and_a_neutral_material() {
-    let dir = Scratch::new();
+    let dir = models();
     let (_, scene) = printed(&dir, "cube.obj", &[]);
     assert!(scene.camera.fit);
     let along = (scene.camera.eye - scene.camera.target).normalize();
@@ -261,7 +233,7 @@ fn the_studio_is_a_camera_fitted_from_iso_a_key_a_fill_an_ambient_and_a_neutral_
 
 #[test]
 fn a_model_with_its_own_materials_keeps_them() {
-    let dir = Scratch::new();
+    let dir = models();
     let (toml, scene) = printed(&dir, "red.obj", &[]);
     assert!(!toml.contains("[materials.studio]") && scene.objects[0].material.is_none(), "{toml}");
     let image = render(&dir, &["red.obj"], "red.png");
@@ -273,7 +245,7 @@ fn a_model_with_its_own_materials_keeps_them() {
 
 #[test]
 fn shading_style_edges_and_samples_go_into_the_printed_scene_and_change_the_image() {
-    let dir = Scratch::new();
+    let dir = models();
     let (_, scene) = printed(&dir, "pyramid.ply", &["--shading", "flat", "--samples", "16"]);
     assert_eq!((scene.render.shading, scene.image.samples), (Shading::Flat, 16));
     let (_, scene) = printed(&dir, "pyramid.ply", &["--style", "wireframe", "--edges", "feature,boundary"]);
@@ -289,7 +261,7 @@ fn shading_style_edges_and_samples_go_into_the_printed_scene_and_change_the_imag
 
 #[test]
 fn view_top_looks_down_minus_y_with_the_front_at_the_bottom_and_each_view_is_its_direction() {
-    let dir = Scratch::new();
+    let dir = models();
     let views = [
         ("top", Vec3::Y, Vec3::NEG_Z),
         ("bottom", Vec3::NEG_Y, Vec3::Z),
@@ -309,7 +281,7 @@ fn view_top_looks_down_minus_y_with_the_front_at_the_bottom_and_each_view_is_its
 
 #[test]
 fn ground_adds_a_floor_just_below_the_model_and_shadows_from_the_key_light() {
-    let dir = Scratch::new();
+    let dir = models();
     let (_, scene) = printed(&dir, "cube.obj", &["--ground"]);
     let Light::Directional { shadows, .. } = scene.lights[1] else { panic!("the key light is directional") };
     assert!(shadows);
@@ -332,7 +304,7 @@ fn ground_adds_a_floor_just_below_the_model_and_shadows_from_the_key_light() {
 
 #[test]
 fn up_z_stands_a_cad_model_up() {
-    let dir = Scratch::new();
+    let dir = models();
     let (_, scene) = printed(&dir, "wedge.stl", &["--up", "z", "--ground"]);
     assert_eq!(scene.objects[0].rotation_deg, Vec3::new(-90.0, 0.0, 0.0));
     // The wedge is 3 tall in z: upright its middle is at y = 1.5 and the floor at y = 0.
@@ -351,7 +323,7 @@ fn up_z_stands_a_cad_model_up() {
 
 #[test]
 fn bad_flag_values_are_one_line_naming_the_flag_and_its_values() {
-    let dir = Scratch::new();
+    let dir = models();
     for (flag, value, values) in [
         ("--shading", "smooth", "flat, gouraud, phong"),
         ("--style", "sketch", "shaded, wireframe, hidden-line"),
@@ -368,7 +340,7 @@ fn bad_flag_values_are_one_line_naming_the_flag_and_its_values() {
 
 #[test]
 fn on_a_scene_file_the_knobs_are_set_overrides_and_the_view_turns_the_camera() {
-    let dir = Scratch::new();
+    let dir = models();
     dir.write(
         "scene.toml",
         "[camera]\neye = [0.0, 0.0, 6.0]\ntarget = [0.0, 0.0, 0.0]\n\n[[lights]]\ntype = \"directional\"\ndirection = [-1.0, -2.0, -3.0]\n\n\
@@ -395,7 +367,7 @@ fn on_a_scene_file_the_knobs_are_set_overrides_and_the_view_turns_the_camera() {
 
 #[test]
 fn info_bench_sweep_and_turntable_take_a_model() {
-    let dir = Scratch::new();
+    let dir = models();
     assert!(succeed(&dir, &["info", "wedge.stl"]).contains("triangles       4"));
     let bench = succeed(&dir, &["bench", "pyramid.ply", "--frames", "1", "--json", "--width", "32", "--height", "24"]);
     let json: serde_json::Value = serde_json::from_str(&bench).expect("bench --json prints JSON");
