@@ -5,7 +5,7 @@
 //! Depth is reversed (near → 1, far → 0) so f32 depth keeps its precision far
 //! from the eye; the depth test keeps the greater value.
 
-use crate::lanes::Vec3x8;
+use crate::lanes::{Lane, V3};
 use crate::scene::{CameraSettings, Projection};
 use crate::{Error, Result};
 use glam::{Mat4, Vec3, Vec4};
@@ -95,21 +95,13 @@ impl Camera {
         })
     }
 
-    /// `to_viewer` for eight points at once.
+    /// Unit vector from `p_world` towards the viewer (constant for
+    /// orthographic), at one point or eight.
     #[inline(always)]
-    pub fn to_viewer_lanes(&self, p_world: Vec3x8) -> Vec3x8 {
+    pub fn to_viewer<L: Lane>(&self, p_world: V3<L>) -> V3<L> {
         match self.projection {
-            Projection::Perspective => (Vec3x8::splat(self.eye) - p_world).normalize_or_zero(),
-            Projection::Orthographic => Vec3x8::splat(-self.forward),
-        }
-    }
-
-    /// Unit vector from `p_world` towards the viewer (constant for orthographic).
-    #[inline]
-    pub fn to_viewer(&self, p_world: Vec3) -> Vec3 {
-        match self.projection {
-            Projection::Perspective => (self.eye - p_world).normalize_or_zero(),
-            Projection::Orthographic => -self.forward,
+            Projection::Perspective => (V3::splat(self.eye) - p_world).normalize_or_zero(),
+            Projection::Orthographic => V3::splat(-self.forward),
         }
     }
 }

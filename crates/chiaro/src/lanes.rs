@@ -1,7 +1,9 @@
 //! Lane types: eight f32 values processed together, so shading loops are
 //! written once, read like scalar maths, and compile to SIMD (the compiler
 //! vectorises these fixed-size loops; there are no intrinsics anywhere).
-//! `Vec3x8` is eight 3-vectors in structure-of-arrays form.
+//! `Lane` is what a formula needs of its numbers, implemented by `f32` and
+//! `F32x8`, so each formula is written once for one lane and for eight;
+//! `V3` is a 3-vector of either (`Vec3x8`: eight, structure-of-arrays).
 
 // Index loops over the lanes are the form the compiler vectorises.
 #![allow(clippy::needless_range_loop)]
@@ -140,39 +142,124 @@ impl AddAssign for F32x8 {
     }
 }
 
-/// Eight 3-vectors, one per lane.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Vec3x8 {
-    pub x: F32x8,
-    pub y: F32x8,
-    pub z: F32x8,
+/// What the shading formulas need of a number, so that each is written once
+/// and runs on one value (`f32`) or on eight lanes (`F32x8`).
+pub trait Lane: Copy + Default + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self> + Neg<Output = Self> {
+    fn splat(v: f32) -> Self;
+    fn max(self, o: Self) -> Self;
+    fn sqrt(self) -> Self;
+    /// Lane-wise: `a` where `self > 0`, else `b`.
+    fn where_positive(self, a: Self, b: Self) -> Self;
+    /// x^n where x > 0, and 0 where x ≤ 0.
+    fn pow_positive(self, n: f32) -> Self;
 }
 
-impl Vec3x8 {
+impl Lane for f32 {
     #[inline(always)]
-    pub fn splat(v: glam::Vec3) -> Vec3x8 {
-        Vec3x8 { x: F32x8::splat(v.x), y: F32x8::splat(v.y), z: F32x8::splat(v.z) }
+    fn splat(v: f32) -> f32 {
+        v
+    }
+    #[inline(always)]
+    fn max(self, o: f32) -> f32 {
+        if self > o { self } else { o }
+    }
+    #[inline(always)]
+    fn sqrt(self) -> f32 {
+        f32::sqrt(self)
+    }
+    #[inline(always)]
+    fn where_positive(self, a: f32, b: f32) -> f32 {
+        if self > 0.0 { a } else { b }
+    }
+    #[inline(always)]
+    fn pow_positive(self, n: f32) -> f32 {
+        if self > 0.0 { self.powf(n) } else { 0.0 }
+    }
+}
+
+impl Lane for F32x8 {
+    #[inline(always)]
+    fn splat(v: f32) -> F32x8 {
+        F32x8::splat(v)
+    }
+    #[inline(always)]
+    fn max(self, o: F32x8) -> F32x8 {
+        F32x8::max(self, o)
+    }
+    #[inline(always)]
+    fn sqrt(self) -> F32x8 {
+        F32x8::sqrt(self)
+    }
+    #[inline(always)]
+    fn where_positive(self, a: F32x8, b: F32x8) -> F32x8 {
+        F32x8::select(self.gt(F32x8::ZERO), a, b)
+    }
+    #[inline(always)]
+    fn pow_positive(self, n: f32) -> F32x8 {
+        self.powf(n)
+    }
+}
+
+/// A 3-vector of lanes: one vector (`V3<f32>`) or eight in
+/// structure-of-arrays form (`Vec3x8`).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct V3<L> {
+    pub x: L,
+    pub y: L,
+    pub z: L,
+}
+
+/// Eight 3-vectors, one per lane.
+pub type Vec3x8 = V3<F32x8>;
+
+impl<L: Lane> V3<L> {
+    /// `v` in every lane.
+    #[inline(always)]
+    pub fn splat(v: glam::Vec3) -> V3<L> {
+        V3 { x: L::splat(v.x), y: L::splat(v.y), z: L::splat(v.z) }
     }
 
     #[inline(always)]
-    pub fn dot(self, o: Vec3x8) -> F32x8 {
+    pub fn dot(self, o: V3<L>) -> L {
         self.x * o.x + self.y * o.y + self.z * o.z
     }
 
     #[inline(always)]
-    pub fn scale(self, s: F32x8) -> Vec3x8 {
-        Vec3x8 { x: self.x * s, y: self.y * s, z: self.z * s }
+    pub fn scale(self, s: L) -> V3<L> {
+        V3 { x: self.x * s, y: self.y * s, z: self.z * s }
     }
 
     /// v / |v|, and 0 where |v| = 0.
     #[inline(always)]
-    pub fn normalize_or_zero(self) -> Vec3x8 {
+    pub fn normalize_or_zero(self) -> V3<L> {
         let len2 = self.dot(self);
-        let nonzero = len2.gt(F32x8::ZERO);
-        let inv = F32x8::select(nonzero, F32x8::ONE / len2.sqrt(), F32x8::ZERO);
+        let inv = len2.where_positive(L::splat(1.0) / len2.sqrt(), L::splat(0.0));
         self.scale(inv)
     }
 
+    /// b0·a0 + b1·a1 + b2·a2: the value at barycentrics `b` of one given at
+    /// a triangle's three corners.
+    #[inline(always)]
+    pub fn blend(a: &[glam::Vec3; 3], b: [L; 3]) -> V3<L> {
+        V3::splat(a[0]).scale(b[0]) + V3::splat(a[1]).scale(b[1]) + V3::splat(a[2]).scale(b[2])
+    }
+}
+
+impl From<glam::Vec3> for V3<f32> {
+    #[inline(always)]
+    fn from(v: glam::Vec3) -> V3<f32> {
+        V3 { x: v.x, y: v.y, z: v.z }
+    }
+}
+
+impl From<V3<f32>> for glam::Vec3 {
+    #[inline(always)]
+    fn from(v: V3<f32>) -> glam::Vec3 {
+        glam::Vec3::new(v.x, v.y, v.z)
+    }
+}
+
+impl Vec3x8 {
     /// Lane `i` as a glam vector.
     #[inline(always)]
     pub fn lane(&self, i: usize) -> glam::Vec3 {
@@ -187,28 +274,36 @@ impl Vec3x8 {
     }
 }
 
-impl Add for Vec3x8 {
-    type Output = Vec3x8;
+impl<L: Lane> Add for V3<L> {
+    type Output = V3<L>;
     #[inline(always)]
-    fn add(self, o: Vec3x8) -> Vec3x8 {
-        Vec3x8 { x: self.x + o.x, y: self.y + o.y, z: self.z + o.z }
+    fn add(self, o: V3<L>) -> V3<L> {
+        V3 { x: self.x + o.x, y: self.y + o.y, z: self.z + o.z }
     }
 }
 
 /// Lane-wise product, component by component.
-impl Mul for Vec3x8 {
-    type Output = Vec3x8;
+impl<L: Lane> Mul for V3<L> {
+    type Output = V3<L>;
     #[inline(always)]
-    fn mul(self, o: Vec3x8) -> Vec3x8 {
-        Vec3x8 { x: self.x * o.x, y: self.y * o.y, z: self.z * o.z }
+    fn mul(self, o: V3<L>) -> V3<L> {
+        V3 { x: self.x * o.x, y: self.y * o.y, z: self.z * o.z }
     }
 }
 
-impl Sub for Vec3x8 {
-    type Output = Vec3x8;
+impl<L: Lane> Sub for V3<L> {
+    type Output = V3<L>;
     #[inline(always)]
-    fn sub(self, o: Vec3x8) -> Vec3x8 {
-        Vec3x8 { x: self.x - o.x, y: self.y - o.y, z: self.z - o.z }
+    fn sub(self, o: V3<L>) -> V3<L> {
+        V3 { x: self.x - o.x, y: self.y - o.y, z: self.z - o.z }
+    }
+}
+
+impl<L: Lane> Neg for V3<L> {
+    type Output = V3<L>;
+    #[inline(always)]
+    fn neg(self) -> V3<L> {
+        V3 { x: -self.x, y: -self.y, z: -self.z }
     }
 }
 

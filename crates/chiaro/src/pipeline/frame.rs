@@ -93,12 +93,6 @@ impl Draw {
         }
     }
 
-    /// Some material of the draw has a texture.
-    #[inline]
-    pub fn textured(&self) -> bool {
-        self.maps.iter().any(Option::is_some)
-    }
-
     /// The textures of material `m`, if it has any.
     #[inline]
     pub fn maps_of(&self, m: usize) -> Option<&SurfaceMaps> {

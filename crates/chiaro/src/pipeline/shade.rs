@@ -16,8 +16,8 @@ use crate::render::MAX_SCENE_TRIANGLES;
 use super::samples::SUBPIXEL;
 use super::setup::{TriSetup, NOT_CLIPPED};
 use super::vertex::DrawVertices;
-use crate::lanes::{F32x8, Vec3x8, LANES};
-use crate::lighting::{illuminate_lanes, illuminate_terms, Terms};
+use crate::lanes::{F32x8, Lane, Vec3x8, LANES, V3};
+use crate::lighting::{combine_groups, illuminate, Terms};
 use crate::scene::Shading;
 use crate::ray::terminator_point;
 use crate::shadow::{ShadowPoint, Shadows};
@@ -74,8 +74,8 @@ pub struct PhongBatch {
     albedo: Vec3x8,
     /// Where shadow rays start (`ShadowPoint::origin`).
     origin: Vec3x8,
-    /// Visibility of each shadow-casting light, per lane (reused).
-    vis: Vec<F32x8>,
+    /// Eq. 7's groups, per lane (reused).
+    terms: Vec<Terms<F32x8>>,
 }
 
 impl Default for PhongBatch {
@@ -95,7 +95,7 @@ impl PhongBatch {
             ng: Vec3x8::default(),
             albedo: Vec3x8::default(),
             origin: Vec3x8::default(),
-            vis: Vec::new(),
+            terms: Vec::new(),
         }
     }
 
@@ -123,7 +123,7 @@ impl PhongBatch {
             self.albedo.set_lane(i, self.albedo.lane(0));
             self.origin.set_lane(i, self.origin.lane(0));
         }
-        let lit = light_lanes(inputs, self.key, [self.p, self.n, self.ng, self.origin], &self.albedo, &mut self.vis);
+        let lit = light_lanes(inputs, self.key, [self.p, self.n, self.ng, self.origin], self.albedo, &mut self.terms);
         for i in 0..self.len {
             out[self.slots[i]] = lit.lane(i);
         }
@@ -132,30 +132,29 @@ impl PhongBatch {
 }
 
 /// Eq. 7 for eight samples of draw and material `key` at positions `p`
-/// with normals `n`, geometric normals `ng` and shadow-ray origins `origin`,
-/// with the visibility of every shadow-casting light found per lane when the
-/// draw receives shadows.
+/// with normals `n`, geometric normals `ng` and shadow-ray origins `origin`
+/// (`terms`: room for its groups), with the visibility of every
+/// shadow-casting light found per lane when the draw receives shadows.
 #[inline(always)]
-fn light_lanes(inputs: &ShadeInputs, key: (u32, u32), [p, n, ng, origin]: [Vec3x8; 4], albedo: &Vec3x8, vis: &mut Vec<F32x8>) -> Vec3x8 {
+fn light_lanes(inputs: &ShadeInputs, key: (u32, u32), [p, n, ng, origin]: [Vec3x8; 4], albedo: Vec3x8, terms: &mut Vec<Terms<F32x8>>) -> Vec3x8 {
     let frame = inputs.frame;
     let draw = &frame.draws[key.0 as usize];
-    let material = &draw.materials[key.1 as usize];
-    vis.clear();
-    if draw.receives_shadows && frame.lights.shadowed > 0 {
-        for (source, shadow) in frame.lights.sources.iter().zip(&frame.lights.shadow_index) {
-            let Some(j) = *shadow else { continue };
-            let mut v = F32x8::ONE;
-            for k in 0..LANES {
-                // Where n·l ≤ 0 the light adds nothing: its visibility does not matter.
-                let at = ShadowPoint { p: p.lane(k), ng: ng.lane(k), origin: origin.lane(k) };
-                if n.lane(k).dot(source.to_light(at.p)) > 0.0 {
-                    v.0[k] = inputs.shadows.visibility(j, source, &at);
-                }
+    let groups = groups_of(frame, draw);
+    terms.resize(groups, Terms::default());
+    illuminate(p, n, frame.camera.to_viewer(p), &draw.materials[key.1 as usize], &frame.lights, terms);
+    let visibility = |j: usize, _| {
+        let source = frame.lights.shadow_source(j);
+        let mut v = F32x8::ONE;
+        for k in 0..LANES {
+            // Where n·l ≤ 0 the light adds nothing: its visibility does not matter.
+            let at = ShadowPoint { p: p.lane(k), ng: ng.lane(k), origin: origin.lane(k) };
+            if n.lane(k).dot(source.to_light(at.p)) > 0.0 {
+                v.0[k] = inputs.shadows.visibility(j, source, &at);
             }
-            vis.push(v);
         }
-    }
-    illuminate_lanes(p, n, frame.camera.to_viewer_lanes(p), material, &frame.lights, albedo, vis)
+        v
+    };
+    combine_groups(groups, |g| terms[g], albedo, visibility)
 }
 
 /// Shades every visible opaque sample of the tile into `buf.colors` (for
@@ -172,7 +171,7 @@ pub fn shade_tile<const N: usize>(inputs: &ShadeInputs, rect: &TileRect, offsets
         while x < rect.x1 {
             let base = (row + (x - rect.x0) as usize) * N;
             if x + LANES as u32 <= rect.x1 && is_phong_span(inputs, &buf.ids[base..base + LANES * N], &mut tri, origin) {
-                let lit = shade_span(inputs, &tri, sample_pos(rect, x, y, offsets[0]), &mut batch.vis);
+                let lit = shade_span(inputs, &tri, sample_pos(rect, x, y, offsets[0]), &mut batch.terms);
                 for k in 0..LANES {
                     buf.colors[base + k * N] = lit.lane(k);
                 }
@@ -215,27 +214,24 @@ fn is_phong_span(inputs: &ShadeInputs, ids: &[u32], tri: &mut TriangleCache, ori
 }
 
 /// Phong for LANES pixels side by side on one triangle, starting at sample
-/// position `start`: barycentrics, interpolation and eq. 7 all eight lanes at once.
+/// position `start`: barycentrics, interpolation and eq. 7 all eight lanes
+/// at once, by the same formulas as one sample (`TriangleCache::shade`), so
+/// a pixel's bits do not depend on whether it fell in such a span.
 #[inline(always)]
-fn shade_span(inputs: &ShadeInputs, tri: &TriangleCache, start: SamplePos, vis: &mut Vec<F32x8>) -> Vec3x8 {
+fn shade_span(inputs: &ShadeInputs, tri: &TriangleCache, start: SamplePos, terms: &mut Vec<Terms<F32x8>>) -> Vec3x8 {
     let mut x = F32x8::splat(start.0);
     for k in 0..LANES {
         x.0[k] += (k as i64 * SUBPIXEL) as f32;
     }
-    let plane = |q: [f32; 3]| x * F32x8::splat(q[0]) + F32x8::splat(q[1] * start.1 + q[2]);
-    let (q0, q1, q2) = (plane(tri.q[0]), plane(tri.q[1]), plane(tri.q[2]));
-    let inv = F32x8::ONE / (q0 + q1 + q2);
-    let (b0, b1, b2) = (q0 * inv, q1 * inv, q2 * inv);
-    let blend = |a: &[Vec3; 3]| Vec3x8::splat(a[0]).scale(b0) + Vec3x8::splat(a[1]).scale(b1) + Vec3x8::splat(a[2]).scale(b2);
-    let p = blend(&tri.p);
-    let n = blend(&tri.n).normalize_or_zero();
+    let b = tri.barycentrics(x, F32x8::splat(start.1));
+    let (p, n) = tri.interpolate(b);
     let mut origin = p;
     if inputs.shadows.casts_rays() {
         for k in 0..LANES {
-            origin.set_lane(k, terminator_point(p.lane(k), Vec3::new(b0.0[k], b1.0[k], b2.0[k]), tri.p, tri.n));
+            origin.set_lane(k, terminator_point(p.lane(k), Vec3::new(b[0].0[k], b[1].0[k], b[2].0[k]), tri.p, tri.n));
         }
     }
-    light_lanes(inputs, tri.key, [p, n, Vec3x8::splat(tri.ng), origin], &Vec3x8::splat(Vec3::ONE), vis)
+    light_lanes(inputs, tri.key, [p, n, Vec3x8::splat(tri.ng), origin], Vec3x8::splat(Vec3::ONE), terms)
 }
 
 /// What shading needs of the triangle it is on, gathered once per run of
@@ -255,7 +251,7 @@ pub struct TriangleCache {
     n: [Vec3; 3],
     /// Unit geometric normal of the seen side.
     ng: Vec3,
-    /// Eq. 7 in groups (`illuminate_terms`): 1, or 1 + the shadow-casting lights.
+    /// Eq. 7 in groups (`illuminate`): 1, or 1 + the shadow-casting lights.
     groups: usize,
     /// Flat: the triangle's groups.
     flat: Vec<Terms>,
@@ -372,10 +368,9 @@ impl TriangleCache {
                 // The centroid of the whole triangle, not of a clipped piece.
                 let centroid = corners.iter().map(|&c| verts.p_world[c]).sum::<Vec3>() / 3.0;
                 self.color[0] = (0..3).map(color_of).sum::<Vec3>() / 3.0;
-                let m = &draw.materials[material];
-                let v = frame.camera.to_viewer(centroid);
+                let (at, m) = (V3::from(centroid), &draw.materials[material]);
                 self.flat.resize(self.groups, Terms::default());
-                illuminate_terms(centroid, self.ng, v, m, &frame.lights, &mut self.flat);
+                illuminate(at, self.ng.into(), frame.camera.to_viewer(at), m, &frame.lights, &mut self.flat);
             }
             Shading::Gouraud => {
                 let terms = if tri.back_facing { &verts.terms_back } else { &verts.terms_front };
@@ -385,15 +380,11 @@ impl TriangleCache {
                     for j in 0..g {
                         let at = |c: usize| {
                             let t = terms[corners[c] * g + j];
-                            Terms { diffuse: t.diffuse * color_of(c), specular: t.specular }
+                            Terms { diffuse: t.diffuse * V3::from(color_of(c)), specular: t.specular }
                         };
                         let t = match clipped {
                             None => at(tri.corner[k] as usize),
-                            Some(rows) => {
-                                let r = rows[k];
-                                let (a, b, c) = (at(0), at(1), at(2));
-                                Terms { diffuse: r.x * a.diffuse + r.y * b.diffuse + r.z * c.diffuse, specular: r.x * a.specular + r.y * b.specular + r.z * c.specular }
-                            }
+                            Some(rows) => blend_terms([at(0), at(1), at(2)], rows[k]),
                         };
                         self.gouraud.push(t);
                     }
@@ -404,22 +395,31 @@ impl TriangleCache {
         }
     }
 
-    /// Perspective-correct barycentrics b_i = q_i / Σ_j q_j, q_i = λ_i / w_i.
+    /// q_i = λ_i / w_i at sample positions (x, y), one or eight.
     #[inline(always)]
-    fn barycentrics(&self, (x, y): SamplePos) -> Vec3 {
-        let q = Vec3::new(
-            self.q[0][0] * x + self.q[0][1] * y + self.q[0][2],
-            self.q[1][0] * x + self.q[1][1] * y + self.q[1][2],
-            self.q[2][0] * x + self.q[2][1] * y + self.q[2][2],
-        );
-        q / (q.x + q.y + q.z)
+    fn q_at<L: Lane>(&self, x: L, y: L) -> [L; 3] {
+        self.q.map(|q| L::splat(q[0]) * x + L::splat(q[1]) * y + L::splat(q[2]))
+    }
+
+    /// Perspective-correct barycentrics b_i = q_i / Σ_j q_j.
+    #[inline(always)]
+    fn barycentrics<L: Lane>(&self, x: L, y: L) -> [L; 3] {
+        let q = self.q_at(x, y);
+        let inv = L::splat(1.0) / (q[0] + q[1] + q[2]);
+        q.map(|q| q * inv)
+    }
+
+    /// Phong's position and unit normal (interpolated, renormalised) at barycentrics `b`.
+    #[inline(always)]
+    fn interpolate<L: Lane>(&self, b: [L; 3]) -> (V3<L>, V3<L>) {
+        (V3::blend(&self.p, b), V3::blend(&self.n, b).normalize_or_zero())
     }
 
     /// uv at `sample` and its derivatives per pixel along x and y:
     /// uv = Σ q_i·uv_i / S and ∂uv/∂x = (Σ ∂q_i/∂x·uv_i − ∂S/∂x·uv) / S, S = Σ q_i.
     #[inline(always)]
     fn uv_at(&self, (x, y): SamplePos) -> (Vec2, Vec2, Vec2) {
-        let q = self.q.map(|q| q[0] * x + q[1] * y + q[2]);
+        let q = self.q_at(x, y);
         let inv = 1.0 / (q[0] + q[1] + q[2]);
         let uv = (q[0] * self.uv[0] + q[1] * self.uv[1] + q[2] * self.uv[2]) * inv;
         let d = |k: usize| {
@@ -455,8 +455,10 @@ impl TriangleCache {
     /// written to `out[slot]` when the batch is lit.
     #[inline(always)]
     pub fn shade(&self, inputs: &ShadeInputs, sample: SamplePos, slot: usize, batch: &mut PhongBatch, out: &mut [Vec3]) -> (Option<Vec3>, f32) {
-        let b = self.barycentrics(sample);
-        let p = b.x * self.p[0] + b.y * self.p[1] + b.z * self.p[2];
+        let [b0, b1, b2] = self.barycentrics(sample.0, sample.1);
+        let b = Vec3::new(b0, b1, b2);
+        let (p, n) = self.interpolate([b0, b1, b2]);
+        let p = Vec3::from(p);
         let maps = self.maps(inputs);
         let (uv, dx, dy) = if maps.is_some() { self.uv_at(sample) } else { (Vec2::ZERO, Vec2::ZERO, Vec2::ZERO) };
         let (albedo, alpha) = maps.map_or((Vec3::ONE, 1.0), |m| {
@@ -472,7 +474,7 @@ impl TriangleCache {
                     batch.flush(inputs, out);
                     batch.key = self.key;
                 }
-                let mut n = (b.x * self.n[0] + b.y * self.n[1] + b.z * self.n[2]).normalize_or_zero();
+                let mut n = Vec3::from(n);
                 if let Some(m) = maps.filter(|m| m.perturbs_normal()) {
                     // Perturb the front side's normal, then turn it to the seen side.
                     let t = b.x * self.tangent[0] + b.y * self.tangent[1] + b.z * self.tangent[2];
@@ -485,13 +487,7 @@ impl TriangleCache {
             Shading::Flat => Some(self.with_shadows(inputs, (p, origin), albedo, |j| self.flat[j])),
             Shading::Gouraud => {
                 let g = self.groups;
-                let at = |j: usize| {
-                    let (t0, t1, t2) = (self.gouraud[j], self.gouraud[g + j], self.gouraud[2 * g + j]);
-                    Terms {
-                        diffuse: b.x * t0.diffuse + b.y * t1.diffuse + b.z * t2.diffuse,
-                        specular: b.x * t0.specular + b.y * t1.specular + b.z * t2.specular,
-                    }
-                };
+                let at = |j: usize| blend_terms([self.gouraud[j], self.gouraud[g + j], self.gouraud[2 * g + j]], b);
                 Some(self.with_shadows(inputs, (p, origin), albedo, at))
             }
         };
@@ -511,22 +507,24 @@ impl TriangleCache {
         }
     }
 
-    /// I = group 0 + Σ_j vis_j · group (1 + j), each group T·diffuse + specular.
+    /// Eq. 7's groups (`group`) combined with the texel colour and each
+    /// shadow-casting light's visibility at `p` (`combine_groups`).
     #[inline(always)]
     fn with_shadows(&self, inputs: &ShadeInputs, (p, origin): (Vec3, Vec3), albedo: Vec3, group: impl Fn(usize) -> Terms) -> Vec3 {
-        let mut c = group(0).combine(albedo);
-        if self.groups > 1 {
-            let frame = inputs.frame;
-            for (source, shadow) in frame.lights.sources.iter().zip(&frame.lights.shadow_index) {
-                let Some(j) = *shadow else { continue };
-                let light = group(1 + j).combine(albedo);
-                if light != Vec3::ZERO {
-                    c += inputs.shadows.visibility(j, source, &ShadowPoint { p, ng: self.ng, origin }) * light;
-                }
-            }
-        }
-        c
+        let lights = &inputs.frame.lights;
+        let at = ShadowPoint { p, ng: self.ng, origin };
+        let visibility = |j: usize, light: V3<f32>| {
+            // A light that adds nothing here needs no lookup.
+            if light == V3::default() { 1.0 } else { inputs.shadows.visibility(j, lights.shadow_source(j), &at) }
+        };
+        combine_groups(self.groups, group, albedo.into(), visibility).into()
     }
+}
+
+/// b0·t0 + b1·t1 + b2·t2: Gouraud's terms at barycentrics `b`.
+#[inline(always)]
+fn blend_terms([t0, t1, t2]: [Terms; 3], b: Vec3) -> Terms {
+    t0.scale(b.x) + t1.scale(b.y) + t2.scale(b.z)
 }
 
 /// How many groups eq. 7 is split into for `draw`: one per shadow-casting

@@ -6,9 +6,9 @@
 use super::clip::ClipPlanes;
 use super::frame::{Draw, Frame};
 use super::setup::{project, ScreenVertex};
-use crate::lanes::{Vec3x8, LANES};
+use crate::lanes::{F32x8, Vec3x8, LANES};
 use super::shade::groups_of;
-use crate::lighting::{illuminate_lanes, illuminate_terms, Terms};
+use crate::lighting::{illuminate, Terms};
 use crate::scene::Shading;
 use glam::{Mat4, Vec3, Vec4};
 use rayon::prelude::*;
@@ -50,7 +50,7 @@ pub struct DrawVertices {
     pub screen: Vec<ScreenVertex>,
     /// Which view planes the vertex is outside of (`OUT_*`, `NEEDS_CLIP`).
     pub outcode: Vec<u8>,
-    /// Gouraud: eq. 7 in `groups` groups per vertex (`illuminate_terms`),
+    /// Gouraud: eq. 7 in `groups` groups per vertex (`illuminate`),
     /// with the normal as given, and with it flipped; vertex-major.
     pub terms_front: Vec<Terms>,
     pub terms_back: Vec<Terms>,
@@ -106,8 +106,10 @@ pub fn transform_vertices(draw: &Draw, clip_from_world: Mat4, width: u32, height
     out
 }
 
-/// Eq. 7 at each vertex, with its own normal and with the flipped one (the
-/// side a back-facing triangle shows).
+/// Eq. 7 at each vertex, in groups, with its own normal and with the
+/// flipped one (the side a back-facing triangle shows). Vertices of one
+/// material are lit eight at a time; lanes do not mix, so a vertex's terms
+/// do not depend on which vertices share its run.
 fn light_vertices(frame: &Frame, draw: &Draw, out: &mut DrawVertices) {
     let n = out.p_world.len();
     let g = groups_of(frame, draw);
@@ -115,8 +117,6 @@ fn light_vertices(frame: &Frame, draw: &Draw, out: &mut DrawVertices) {
     out.terms_front = vec![Terms::default(); n * g];
     out.terms_back = vec![Terms::default(); n * g];
     let (p_world, n_world) = (&out.p_world, &out.n_world);
-    // The lanes give the whole intensity, not its terms apart: not where a texel or vertex colour scales the diffuse part.
-    let lanes_fit = g == 1 && !draw.textured() && draw.mesh.colors.is_empty();
     out.terms_front
         .par_chunks_mut(VERTEX_CHUNK * g)
         .zip(out.terms_back.par_chunks_mut(VERTEX_CHUNK * g))
@@ -124,40 +124,27 @@ fn light_vertices(frame: &Frame, draw: &Draw, out: &mut DrawVertices) {
         .for_each(|(c, (front, back))| {
             let base = c * VERTEX_CHUNK;
             let count = front.len() / g;
+            let mut lit = vec![Terms::<F32x8>::default(); g];
             let mut i = 0;
-            // Eight vertices of one material at a time, in lanes, when the
-            // terms need not be kept apart; otherwise one by one.
             while i < count {
                 let material = draw.material_of_vertex(base + i);
-                let run = lanes_fit && i + LANES <= count && (1..LANES).all(|k| draw.material_of_vertex(base + i + k) == material);
-                if !run {
-                    let (f, b) = (&mut front[i * g..(i + 1) * g], &mut back[i * g..(i + 1) * g]);
-                    light_one(frame, draw, base + i, (p_world, n_world), (f, b));
-                    i += 1;
-                    continue;
-                }
+                let run = 1 + (1..LANES.min(count - i)).take_while(|&k| draw.material_of_vertex(base + i + k) == material).count();
+                // Lanes past the run repeat its last vertex.
                 let (mut p, mut nrm) = (Vec3x8::default(), Vec3x8::default());
                 for k in 0..LANES {
-                    p.set_lane(k, p_world[base + i + k]);
-                    nrm.set_lane(k, n_world[base + i + k]);
+                    p.set_lane(k, p_world[base + i + k.min(run - 1)]);
+                    nrm.set_lane(k, n_world[base + i + k.min(run - 1)]);
                 }
-                let (m, v, one) = (&draw.materials[material], frame.camera.to_viewer_lanes(p), Vec3x8::splat(Vec3::ONE));
-                let lit_front = illuminate_lanes(p, nrm, v, m, &frame.lights, &one, &[]);
-                let lit_back = illuminate_lanes(p, Vec3x8::default() - nrm, v, m, &frame.lights, &one, &[]);
-                for k in 0..LANES {
-                    front[i + k] = Terms { diffuse: lit_front.lane(k), specular: Vec3::ZERO };
-                    back[i + k] = Terms { diffuse: lit_back.lane(k), specular: Vec3::ZERO };
+                let (m, v) = (&draw.materials[material], frame.camera.to_viewer(p));
+                for (normal, side) in [(nrm, &mut *front), (-nrm, &mut *back)] {
+                    illuminate(p, normal, v, m, &frame.lights, &mut lit);
+                    for k in 0..run {
+                        for j in 0..g {
+                            side[(i + k) * g + j] = lit[j].lane(k);
+                        }
+                    }
                 }
-                i += LANES;
+                i += run;
             }
         });
-}
-
-/// Eq. 7 at vertex `v`, both sides, in groups.
-fn light_one(frame: &Frame, draw: &Draw, v: usize, (p_world, n_world): (&[Vec3], &[Vec3]), out: (&mut [Terms], &mut [Terms])) {
-    let (p, nrm) = (p_world[v], n_world[v]);
-    let to_viewer = frame.camera.to_viewer(p);
-    let material = &draw.materials[draw.material_of_vertex(v)];
-    illuminate_terms(p, nrm, to_viewer, material, &frame.lights, out.0);
-    illuminate_terms(p, -nrm, to_viewer, material, &frame.lights, out.1);
 }
