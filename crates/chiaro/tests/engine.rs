@@ -1,14 +1,12 @@
 //! The renderer as an engine: fallible frames, a thread budget of its own,
 //! and a cancel flag that stops a frame early.
 
-use chiaro::Renderer;
-use chiaro::scene::{demo_scene, Scene};
-use chiaro::Error;
-use std::time::{Duration, Instant};
+mod common;
 
-fn demo(overrides: &[&str]) -> Scene {
-    demo_scene(&overrides.iter().map(|s| s.to_string()).collect::<Vec<_>>()).expect("demo parses")
-}
+use chiaro::Renderer;
+use chiaro::Error;
+use common::{demo, render_scene};
+use std::time::{Duration, Instant};
 
 #[test]
 fn renderer_is_send_and_sync() {
@@ -46,7 +44,7 @@ fn two_renderers_of_one_thread_each_render_side_by_side() {
         demo(&["image.width=240", "image.height=135", "shadows.resolution=512"]),
         demo(&["image.width=200", "image.height=150", "shadows.resolution=512", "camera.eye=[-4.0, 3.0, 6.0]"]),
     ];
-    let expected: Vec<_> = scenes.iter().map(|s| Renderer::new(s).expect("loads").render().expect("renders").0).collect();
+    let expected: Vec<_> = scenes.iter().map(render_scene).collect();
     let renderers: Vec<Renderer> = scenes
         .iter()
         .map(|s| {

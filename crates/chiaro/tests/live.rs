@@ -4,25 +4,23 @@
 //! (counted in `FrameStats`), the rays' BVH, geometry (the draws' meshes
 //! stay the same allocations).
 
+mod common;
+
 use chiaro::{FrameStats, RgbImage};
 use chiaro::Renderer;
-use chiaro::scene::{demo_scene, EdgeModes, LineStyle, Light, Scene, SectionPlane, Shading, ShadowMethod, Shape, Transparency};
+use chiaro::scene::{EdgeModes, LineStyle, Light, Scene, SectionPlane, Shading, ShadowMethod, Shape, Transparency};
+// What a renderer built afresh from a scene shows.
+use common::render_scene as fresh;
 use glam::Vec3;
 use std::sync::Arc;
 
 /// The demo scene, small, with `overrides`.
 fn demo(overrides: &[&str]) -> Scene {
-    let mut all: Vec<String> = ["image.width=192", "image.height=108", "shadows.resolution=512"].map(String::from).to_vec();
-    all.extend(overrides.iter().map(|s| s.to_string()));
-    demo_scene(&all).expect("demo parses")
+    common::demo(&[&["image.width=192", "image.height=108", "shadows.resolution=512"][..], overrides].concat())
 }
 
 fn frame(r: &Renderer) -> (RgbImage, FrameStats) {
     r.render().expect("renders")
-}
-
-fn fresh(scene: &Scene) -> RgbImage {
-    frame(&Renderer::new(scene).expect("scene loads")).0
 }
 
 /// `r` after a change shows what a fresh renderer of `scene` shows, and not

@@ -3,9 +3,11 @@
 //! their colours through the normal computation, and bad arrays are one-line
 //! errors, in code and in the scene text alike.
 
+mod common;
+
 use chiaro::geometry::build_shape;
-use chiaro::Renderer;
 use chiaro::scene::*;
+use common::{render_scene, Scratch};
 use chiaro::Error;
 use glam::{Vec2, Vec3};
 use std::fmt::Write;
@@ -81,15 +83,14 @@ fn scene_of(shape: Shape, normals: NormalMode, crease: Option<f32>) -> Scene {
 }
 
 fn pixels(scene: &Scene) -> Vec<u8> {
-    Renderer::new(scene).unwrap_or_else(|e| panic!("{e}")).render().expect("renders").0.pixels
+    render_scene(scene).pixels
 }
 
 #[test]
 fn arrays_render_like_the_same_obj_file() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = Scratch::new();
     let (positions, triangles) = wavy();
-    let file = dir.path().join("wavy.obj");
-    std::fs::write(&file, obj_text(&positions, &triangles)).unwrap();
+    let file = dir.write("wavy.obj", obj_text(&positions, &triangles));
     let arrays = Shape::arrays(MeshArrays::from_triangles(positions, triangles).unwrap());
     for (normals, crease) in [(NormalMode::Average, None), (NormalMode::Angle, Some(20.0)), (NormalMode::Flat, None)] {
         let from_file = pixels(&scene_of(Shape::Mesh { file: file.clone() }, normals, crease));
@@ -102,11 +103,10 @@ fn arrays_render_like_the_same_obj_file() {
 
 #[test]
 fn arrays_with_normals_render_like_the_same_ply_file() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = Scratch::new();
     let (positions, triangles) = wavy();
     let normals = tilted_normals(&positions);
-    let file = dir.path().join("wavy.ply");
-    std::fs::write(&file, ply_text(&positions, &normals, &triangles)).unwrap();
+    let file = dir.write("wavy.ply", ply_text(&positions, &normals, &triangles));
     let arrays = MeshArrays::new(positions, triangles, normals, Vec::new(), Vec::new()).unwrap();
     let arrays = Shape::arrays(arrays);
     let from_file = pixels(&scene_of(Shape::Mesh { file }, NormalMode::File, None));

@@ -3,10 +3,10 @@
 //! shading algorithm, with textures, Fresnel weights and a shadow-casting
 //! light; bad values are one-line errors.
 
+mod common;
+
 use chiaro::RgbImage;
-use chiaro::Renderer;
-use chiaro::scene::{parse_scene, SceneFormat};
-use std::path::Path;
+use common::image::differing_channels;
 
 /// A coarse sphere (Fresnel highlights) on a checker-textured floor, a
 /// shadow-casting point light, a directional light and a rim light, black
@@ -67,9 +67,7 @@ material = "floor"
 "#;
 
 fn render(overrides: &[&str]) -> RgbImage {
-    let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
-    let scene = parse_scene(SCENE, SceneFormat::Toml, Path::new("."), "terms scene", &overrides).expect("scene parses");
-    Renderer::new(&scene).expect("scene loads").render().expect("renders").0
+    common::render(SCENE, overrides)
 }
 
 fn with_terms(shading: &str, terms: &str) -> RgbImage {
@@ -87,11 +85,6 @@ fn sum_error(parts: [&RgbImage; 3], full: &RgbImage) -> i32 {
         .unwrap_or(0)
 }
 
-/// Channels that differ by more than 2 levels.
-fn differing_channels(a: &RgbImage, b: &RgbImage) -> usize {
-    a.pixels.iter().zip(&b.pixels).filter(|(x, y)| (**x as i32 - **y as i32).abs() > 2).count()
-}
-
 #[test]
 fn the_three_terms_add_up_to_the_full_render_for_every_shading() {
     for shading in ["flat", "gouraud", "phong"] {
@@ -103,7 +96,8 @@ fn the_three_terms_add_up_to_the_full_render_for_every_shading() {
         let error = sum_error([&ambient, &diffuse, &specular], &full);
         assert!(error <= 2, "{shading}: ambient + diffuse + specular is off the full render by {error} levels");
         for (name, part) in [("ambient", &ambient), ("diffuse", &diffuse), ("specular", &specular)] {
-            let differ = differing_channels(part, &full);
+            // Channels that differ by more than 2 levels.
+            let differ = differing_channels(&part.pixels, &full.pixels, 2);
             assert!(differ > 500, "{shading}: {name} alone differs from the full render in only {differ} channels");
         }
     }
@@ -120,8 +114,7 @@ fn listing_every_term_is_the_default_and_pairs_add_up_too() {
 }
 
 fn error_of(terms: &str) -> String {
-    let overrides = vec![format!("render.terms={terms}")];
-    match parse_scene(SCENE, SceneFormat::Toml, Path::new("."), "terms scene", &overrides) {
+    match common::parse(SCENE, &[&format!("render.terms={terms}")]) {
         Ok(_) => panic!("render.terms={terms} should be an error"),
         Err(e) => e.to_string(),
     }
