@@ -5,47 +5,22 @@
 
 mod common;
 
-use chiaro::Renderer;
 use chiaro::scene::{parse_scene, SceneFormat};
-use common::render;
+use common::image::{colours, count_pixels, differing_pixels, red_stats};
+use common::snippets::{black_image, flat_material, ortho_from_y, ortho_from_z, AMBIENT, NEAR_FAR};
+use common::{render, render_scene, scene_path, Scratch};
 
 /// An orthographic view straight down −z of a 2 × 2 square, black
 /// background, ambient light only (Ia = 1, Ka = 1: a surface shows C),
 /// with `objects` (TOML) in it.
 fn flat_view(objects: &str) -> String {
-    format!(
-        r#"
-[image]
-width = 64
-height = 64
-background = [0, 0, 0]
-[camera]
-eye = [0, 0, 10]
-target = [0, 0, 0]
-projection = "orthographic"
-view_height = 2.0
-near = 1
-far = 20
-[[lights]]
-type = "ambient"
-intensity = [1, 1, 1]
-{objects}
-"#
-    )
+    format!("{}{}{NEAR_FAR}{AMBIENT}{objects}\n", black_image(64, 64), ortho_from_z(2.0))
 }
 
-/// A material of colour `c` and opacity `k` that shows C under ambient light.
-fn material(name: &str, c: [f32; 3], k: f32) -> String {
-    format!("[materials.{name}]\ncolor = [{}, {}, {}]\nka = 1\nkd = 0\nks = 0\nopacity = {k}\n", c[0], c[1], c[2])
-}
-
-/// How many pixels of the red channel are strictly between black and
-/// `full`, and the mean red in [0, 1].
-fn red_stats(toml: &str, samples: u32) -> (usize, f64) {
-    let img = render(toml, &[&format!("image.samples={samples}")]);
-    let reds: Vec<u8> = img.pixels.chunks(3).map(|p| p[0]).collect();
-    let partial = reds.iter().filter(|&&r| r > 1 && r < 126).count();
-    (partial, reds.iter().map(|&r| r as f64 / 255.0).sum::<f64>() / reds.len() as f64)
+/// How many pixels have a red channel in 2..126, strictly between the black
+/// and the ½ of a staircase, and the mean red in [0, 1].
+fn red_stats_of(toml: &str, samples: u32) -> (usize, f64) {
+    red_stats(&render(toml, &[&format!("image.samples={samples}")]), 2..126)
 }
 
 /// Anti-aliasing must survive compositing: every sample keeps its own
@@ -60,20 +35,20 @@ fn composited_samples_keep_their_own_colour() {
         "{}{}\
          [[objects]]\nshape = \"box\"\nsize = [1, 1, 1]\nrotation = [0, 0, 17]\nmaterial = \"white\"\n\
          [[objects]]\nshape = \"plane\"\nsize = [4, 4]\nposition = [0, 0, 2]\nrotation = [90, 0, 0]\nmaterial = \"glass\"\n",
-        material("white", [1.0, 1.0, 1.0], 1.0),
-        material("glass", [0.0, 0.0, 1.0], 0.5),
+        flat_material("white", [1.0, 1.0, 1.0], 1.0),
+        flat_material("glass", [0.0, 0.0, 1.0], 0.5),
     ));
     let pane_edge = flat_view(&format!(
         "{}[[objects]]\nshape = \"plane\"\nsize = [1, 1]\nrotation = [90, 0, 17]\nmaterial = \"glass\"\n",
-        material("glass", [1.0, 0.0, 0.0], 0.5),
+        flat_material("glass", [1.0, 0.0, 0.0], 0.5),
     ));
     for (what, toml) in [("box through a pane", &through_pane), ("edge of a pane", &pane_edge)] {
         // One sample per pixel: only 0 and ½ (a staircase), over a quarter of the image.
-        let (partial, mean) = red_stats(toml, 1);
+        let (partial, mean) = red_stats_of(toml, 1);
         assert_eq!(partial, 0, "{what}, 1 sample: {partial} pixels between 0 and ½");
         assert!((mean - 0.125).abs() < 0.006, "{what}, 1 sample: mean red {mean}");
         for samples in [4, 16] {
-            let (partial, mean) = red_stats(toml, samples);
+            let (partial, mean) = red_stats_of(toml, samples);
             assert!(partial > 60, "{what}, {samples} samples: only {partial} edge pixels are blended");
             assert!((mean - 0.125).abs() < 0.003, "{what}, {samples} samples: mean red {mean}, expected ½ · ¼");
         }
@@ -82,17 +57,12 @@ fn composited_samples_keep_their_own_colour() {
 
 /// A scene of one flat-shaded triangle (written as an OBJ file) under an
 /// ambient and a point light, seen by `camera` (TOML keys).
-fn one_triangle(dir: &std::path::Path, corners: [[f32; 3]; 3], camera: &str, light: [f32; 3]) -> String {
+fn one_triangle(dir: &Scratch, corners: [[f32; 3]; 3], camera: &str, light: [f32; 3]) -> String {
     let obj: String = corners.iter().map(|p| format!("v {} {} {}\n", p[0], p[1], p[2])).collect::<String>() + "f 1 2 3\n";
-    let path = dir.join("triangle.obj");
-    std::fs::write(&path, obj).expect("write obj");
+    let path = dir.write("triangle.obj", obj);
     format!(
         r#"
-[image]
-width = 96
-height = 64
-background = [0, 0, 0]
-[camera]
+{image}[camera]
 {camera}
 [[lights]]
 type = "ambient"
@@ -115,17 +85,14 @@ shading = "flat"
         light[0],
         light[1],
         light[2],
-        path.display().to_string().replace('\\', "/")
+        scene_path(&path),
+        image = black_image(96, 64)
     )
 }
 
 /// The distinct colours of the pixels that are not background, and how many pixels have one.
 fn covered_colours(img: &chiaro::RgbImage) -> (Vec<[u8; 3]>, usize) {
-    let covered: Vec<[u8; 3]> = img.pixels.chunks(3).map(|p| [p[0], p[1], p[2]]).filter(|p| *p != [0, 0, 0]).collect();
-    let mut distinct = covered.clone();
-    distinct.sort_unstable();
-    distinct.dedup();
-    (distinct, covered.len())
+    (colours(img, |p| p != [0, 0, 0]), count_pixels(img, |p| p != [0, 0, 0]))
 }
 
 /// Flat shading lights a triangle once, at its own centroid: a triangle cut
@@ -134,11 +101,11 @@ fn covered_colours(img: &chiaro::RgbImage) -> (Vec<[u8; 3]>, usize) {
 /// differently.
 #[test]
 fn flat_triangle_cut_by_the_near_plane_is_one_colour() {
-    let dir = tempfile::tempdir().expect("temp dir");
+    let dir = Scratch::new();
     // A floor triangle with one corner behind the eye, a light just above its centroid.
     let corners = [[0.0, 0.0, 2.0], [-3.0, 0.0, -8.0], [3.0, 0.0, -8.0]];
     let camera = "eye = [0, 0.5, 0]\ntarget = [0, 0.3, -1]\nnear = 0.1\nfar = 50";
-    let img = render(&one_triangle(dir.path(), corners, camera, [0.0, 0.3, -14.0 / 3.0]), &[]);
+    let img = render(&one_triangle(&dir, corners, camera, [0.0, 0.3, -14.0 / 3.0]), &[]);
     let (distinct, covered) = covered_colours(&img);
     assert!(covered > 500, "the triangle covers only {covered} pixels");
     assert_eq!(distinct.len(), 1, "a flat triangle shows {} colours: {distinct:?}", distinct.len());
@@ -150,11 +117,11 @@ fn flat_triangle_cut_by_the_near_plane_is_one_colour() {
 /// light is off to one side.
 #[test]
 fn flat_triangle_cut_by_the_guard_band_is_one_colour() {
-    let dir = tempfile::tempdir().expect("temp dir");
+    let dir = Scratch::new();
     let r = 1e5;
     let corners = [[0.0, 0.0, -r], [-0.866 * r, 0.0, 0.5 * r], [0.866 * r, 0.0, 0.5 * r]];
     let camera = "eye = [0, 2, 0]\ntarget = [0, 0, 0]\nup = [0, 0, -1]\nnear = 0.5\nfar = 10";
-    let img = render(&one_triangle(dir.path(), corners, camera, [400.0, 300.0, -150.0]), &[]);
+    let img = render(&one_triangle(&dir, corners, camera, [400.0, 300.0, -150.0]), &[]);
     let (distinct, covered) = covered_colours(&img);
     assert_eq!(covered, (img.width * img.height) as usize, "the triangle must fill the view");
     assert_eq!(distinct.len(), 1, "a flat triangle shows {} colours: {distinct:?}", distinct.len());
@@ -179,8 +146,7 @@ fn tetrahedra_obj(centres: &[[f32; 3]]) -> String {
 
 /// Renders a JSON scene (faster to read than TOML at 70,000 objects).
 fn render_json(json: &str) -> chiaro::RgbImage {
-    let scene = parse_scene(json, SceneFormat::Json, &common::data(), "test scene", &[]).expect("scene parses");
-    Renderer::new(&scene).expect("scene loads").render().expect("renders").0
+    render_scene(&parse_scene(json, SceneFormat::Json, &common::data(), "test scene", &[]).expect("scene parses"))
 }
 
 /// Triangle ids hold for any number of objects: 70,000 tetrahedra (more
@@ -193,12 +159,8 @@ fn render_json(json: &str) -> chiaro::RgbImage {
 fn seventy_thousand_objects_render_as_one_merged_mesh() {
     let (columns, rows) = (350, 200);
     let centres: Vec<[f32; 3]> = (0..rows).flat_map(|r| (0..columns).map(move |c| [c as f32, 0.0, -(r as f32)])).collect();
-    let dir = tempfile::tempdir().expect("temp dir");
-    let file = |name: &str, text: String| {
-        let path = dir.path().join(name);
-        std::fs::write(&path, text).expect("write obj");
-        path.display().to_string().replace('\\', "/")
-    };
+    let dir = Scratch::new();
+    let file = |name: &str, text: String| scene_path(&dir.write(name, text));
     let (one, all) = (file("one.obj", tetrahedra_obj(&[[0.0; 3]])), file("all.obj", tetrahedra_obj(&centres)));
     let object = |path: &str, c: [f32; 3]| {
         format!(r#"{{"shape": "mesh", "file": "{path}", "position": [{}, {}, {}], "material": "m", "shading": "flat"}}"#, c[0], c[1], c[2])
@@ -220,9 +182,9 @@ fn seventy_thousand_objects_render_as_one_merged_mesh() {
     };
     let merged = render_json(&scene(vec![object(&all, [0.0; 3])]));
     let apart = render_json(&scene(centres.iter().map(|&c| object(&one, c)).collect()));
-    let lit = merged.pixels.chunks(3).filter(|p| p[0] > 30).count();
+    let lit = count_pixels(&merged, |p| p[0] > 30);
     assert!(lit > 30_000, "the solids cover only {lit} lit pixels");
-    let differing = merged.pixels.chunks(3).zip(apart.pixels.chunks(3)).filter(|(a, b)| a != b).count();
+    let differing = differing_pixels(&merged, &apart, 0);
     assert_eq!(differing, 0, "70,000 objects and their merged mesh differ in {differing} pixels");
 }
 
@@ -233,19 +195,7 @@ fn seventy_thousand_objects_render_as_one_merged_mesh() {
 fn coloured_square(shading: &str, extra: &str) -> String {
     format!(
         r#"
-[image]
-width = 64
-height = 64
-background = [0, 0, 0]
-[camera]
-eye = [0, 10, 0]
-target = [0, 0, 0]
-up = [0, 0, -1]
-projection = "orthographic"
-view_height = 2
-near = 1
-far = 20
-[[lights]]
+{image}{camera}{NEAR_FAR}[[lights]]
 type = "ambient"
 intensity = [0.3, 0.3, 0.3]
 [[lights]]
@@ -265,7 +215,9 @@ vertex_colors = [[0.9, 0.1, 0.2], [0.2, 0.8, 0.1], [0.1, 0.3, 0.9], [0.7, 0.6, 0
 material = "m"
 shading = "{shading}"
 {extra}
-"#
+"#,
+        camera = ortho_from_y(2.0),
+        image = black_image(64, 64)
     )
 }
 
@@ -286,7 +238,7 @@ fn vertex_colours_are_c_of_eq_7() {
             let (x, y) = (((centroid.x + 1.0) * 32.0) as u32, ((centroid.y + 1.0) * 32.0) as u32);
             let got = common::pixel(&img, x, y) * 255.0;
             for k in 0..3 {
-                let level = (255.0 * want[k] + 0.5).floor();
+                let level = common::level(want[k]) as f32;
                 assert!((got[k] - level).abs() <= 1.0, "{shading}, pixel ({x}, {y}), channel {k}: {}, eq. 7 gives {level}", got[k]);
             }
         }
@@ -320,8 +272,8 @@ normal = [1, 1, 1]
 cap_color = [1, 1, 0]
 "#;
     let img = render(toml, &[]);
-    let covered = img.pixels.chunks(3).filter(|p| p != &[0, 0, 0]).count();
+    let covered = count_pixels(&img, |p| p != [0, 0, 0]);
     // Ambient only: the cap is Ia·Ka·cap_color = 0.2·(1, 1, 0) everywhere.
-    let cap = img.pixels.chunks(3).filter(|p| p == &[51, 51, 0]).count();
+    let cap = count_pixels(&img, |p| p == [51, 51, 0]);
     assert!(covered > 200 && cap > 20, "the cut tetrahedron shows ({covered} pixels), with its yellow cap ({cap})");
 }

@@ -9,15 +9,10 @@ use chiaro::geometry::edges::NO_FACE;
 use chiaro::output::svg_text;
 use chiaro::RgbImage;
 use chiaro::Renderer;
-use chiaro::scene::{parse_scene, SceneFormat};
-use common::{data, pixel};
+use common::image::{count_pixels, pixel_at};
+use common::snippets::{ortho_from_z, AMBIENT};
+use common::{load, pixel, pool};
 use glam::{Vec2, Vec3};
-
-fn load(toml: &str, overrides: &[&str]) -> Renderer {
-    let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
-    let scene = parse_scene(toml, SceneFormat::Toml, &data(), "test scene", &overrides).expect("scene parses");
-    Renderer::new(&scene).expect("scene loads")
-}
 
 /// The pixel position of world point `p` in the renderer's image.
 fn project(r: &Renderer, p: Vec3) -> Vec2 {
@@ -33,7 +28,7 @@ fn points_along(a: Vec2, b: Vec2, margin: f32) -> Vec<Vec2> {
 
 /// Fraction of the points whose pixel satisfies `is_line`.
 fn fraction_on(img: &RgbImage, points: &[Vec2], is_line: impl Fn(Vec3) -> bool) -> f32 {
-    let hits = points.iter().filter(|p| is_line(pixel(img, p.x as u32, p.y as u32))).count();
+    let hits = points.iter().filter(|p| is_line(pixel_at(img, **p))).count();
     if points.is_empty() {
         return 1.0;
     }
@@ -156,6 +151,10 @@ fn a_shaded_view_has_no_vector_drawing() {
     assert!(e.contains("render.style"), "{e}");
 }
 
+/// The end of a `[render]` table: edges drawn in red, over the blue-green
+/// material m.
+const RED_ON_TEAL: &str = "edge_color = [1.0, 0.0, 0.0]\n[materials.m]\ncolor = [0.0, 0.5, 0.5]\n";
+
 /// A box whose every edge, the face diagonals included, is drawn in red
 /// over a blue-green surface.
 fn all_edges_box(size: Vec3, eye: Vec3, view_height: f32) -> String {
@@ -174,10 +173,7 @@ edges = "all"
 edge_color = [1.0, 0.0, 0.0]
 [materials.m]
 color = [0.0, 0.6, 0.6]
-[[lights]]
-type = "ambient"
-intensity = [1.0, 1.0, 1.0]
-[[objects]]
+{AMBIENT}[[objects]]
 shape = "box"
 size = [{sx}, {sy}, {sz}]
 material = "m"
@@ -241,24 +237,14 @@ fn edges_on_coplanar_and_crease_faces_are_drawn_at_every_pixel_at_any_zoom_and_a
 
 #[test]
 fn an_edge_behind_another_object_is_absent() {
-    let scene = r#"
+    let scene = &format!(
+        r#"
 [image]
 width = 200
 height = 200
-[camera]
-eye = [0.0, 0.0, 10.0]
-target = [0.0, 0.0, 0.0]
-projection = "orthographic"
-view_height = 4.0
-[render]
+{camera}[render]
 edges = "feature"
-edge_color = [1.0, 0.0, 0.0]
-[materials.m]
-color = [0.0, 0.5, 0.5]
-[[lights]]
-type = "ambient"
-intensity = [1.0, 1.0, 1.0]
-[[objects]]
+{RED_ON_TEAL}{AMBIENT}[[objects]]
 shape = "box"
 size = [2.0, 2.0, 0.2]
 material = "m"
@@ -269,7 +255,9 @@ size = [1.0, 1.0, 1.0]
 material = "m"
 position = [0.3, 0.2, -1.0]
 rotation = [20.0, 30.0, 0.0]
-"#;
+"#,
+        camera = ortho_from_z(4.0)
+    );
     let img = common::render(scene, &[]);
     // The front plate covers pixels 50..150; inside its outline no red at all.
     for y in 53..147 {
@@ -286,30 +274,22 @@ rotation = [20.0, 30.0, 0.0]
 
 #[test]
 fn silhouette_of_a_sphere_is_its_outline_circle() {
-    let scene = r#"
+    let scene = &format!(
+        r#"
 [image]
 width = 200
 height = 200
 samples = 4
-[camera]
-eye = [0.0, 0.0, 10.0]
-target = [0.0, 0.0, 0.0]
-projection = "orthographic"
-view_height = 3.0
-[render]
+{camera}[render]
 edges = "silhouette"
-edge_color = [1.0, 0.0, 0.0]
-[materials.m]
-color = [0.0, 0.5, 0.5]
-[[lights]]
-type = "ambient"
-intensity = [1.0, 1.0, 1.0]
-[[objects]]
+{RED_ON_TEAL}{AMBIENT}[[objects]]
 shape = "sphere"
 radius = 1.0
 segments = 128
 material = "m"
-"#;
+"#,
+        camera = ortho_from_z(3.0)
+    );
     let img = common::render(scene, &[]);
     let radius_px = 200.0 / 3.0;
     let centre = Vec2::splat(100.0);
@@ -334,16 +314,12 @@ material = "m"
 
 #[test]
 fn feature_edges_of_a_cylinder_are_its_rims_not_its_facets() {
-    let scene = r#"
+    let scene = &format!(
+        r#"
 [image]
 width = 200
 height = 200
-[camera]
-eye = [0.0, 0.0, 10.0]
-target = [0.0, 0.0, 0.0]
-projection = "orthographic"
-view_height = 3.0
-[render]
+{camera}[render]
 style = "wireframe"
 edges = "feature"
 [[objects]]
@@ -351,7 +327,9 @@ shape = "cylinder"
 radius = 1.0
 height = 2.0
 segments = 48
-"#;
+"#,
+        camera = ortho_from_z(3.0)
+    );
     // Seen from the side, the rims are two horizontal lines at y = ±1.
     let img = common::render(scene, &[]);
     let bg = pixel(&img, 0, 0);
@@ -373,7 +351,7 @@ segments = 48
 fn edges_are_the_same_on_one_thread_and_many() {
     let scene = format!("{}\n[[lights]]\ntype = \"point\"\nposition = [3.0, 4.0, 5.0]\n", all_edges_box(Vec3::ONE, Vec3::new(2.0, 1.5, 1.0), 2.5));
     let many = common::render(&scene, &["render.edges=[\"feature\", \"silhouette\"]", "image.width=301", "image.height=203"]);
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+    let pool = pool(1);
     let one = pool.install(|| common::render(&scene, &["render.edges=[\"feature\", \"silhouette\"]", "image.width=301", "image.height=203"]));
     assert_eq!(one, many);
     let lines = pool.install(|| load(UNIT_CUBE_ISO, &["render.hidden_edges=\"dashed\""]).render_drawing().unwrap().0);
@@ -384,7 +362,7 @@ fn edges_are_the_same_on_one_thread_and_many() {
 fn an_object_can_leave_its_edges_out() {
     let scene = all_edges_box(Vec3::ONE, Vec3::new(2.0, 1.5, 1.0), 2.5);
     let img = common::render(&scene, &["objects.0.edges=\"none\""]);
-    let reds = img.pixels.chunks(3).filter(|p| p[0] > 120 && p[1] < 60).count();
+    let reds = count_pixels(&img, |p| p[0] > 120 && p[1] < 60);
     assert_eq!(reds, 0);
 }
 
@@ -400,8 +378,7 @@ fn bad_edge_settings_are_one_line_errors() {
         ("render.edge_angle=-5", "render.edge_angle"),
         ("objects.0.edges=\"wobbly\"", "objects.0.edges"),
     ] {
-        let overrides = vec![set.to_string()];
-        let e = parse_scene(UNIT_CUBE_ISO, SceneFormat::Toml, &data(), "test scene", &overrides).err().expect(set).to_string();
+        let e = common::parse(UNIT_CUBE_ISO, &[set]).err().expect(set).to_string();
         assert!(e.contains(expect) && !e.contains('\n'), "{set}: {e}");
     }
 }

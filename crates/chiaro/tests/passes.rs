@@ -3,17 +3,16 @@
 //! towards the eye, alpha = coverage at an MSAA edge, the RGBA colour that
 //! the 8-bit image encodes, and the same bits for any number of threads.
 
+mod common;
+
 use chiaro::{PassSet, Passes, PixelId};
 use chiaro::output::encode_linear;
 use chiaro::RgbImage;
 use chiaro::Renderer;
-use chiaro::scene::{demo_scene, parse_scene, Scene, SceneFormat};
-use std::path::Path;
-
-fn scene(toml: &str, overrides: &[&str]) -> Scene {
-    let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
-    parse_scene(toml, SceneFormat::Toml, Path::new("."), "passes test", &overrides).expect("scene parses")
-}
+use chiaro::scene::Scene;
+use common::image::differing_channels;
+use common::snippets::{ortho_from_y, ortho_from_z, AMBIENT};
+use common::{demo, pool, scene};
 
 fn passes(scene: &Scene, set: PassSet) -> (RgbImage, Passes) {
     let (image, passes, _) = Renderer::new(scene).expect("scene loads").render_with_passes(set).expect("renders");
@@ -23,28 +22,25 @@ fn passes(scene: &Scene, set: PassSet) -> (RgbImage, Passes) {
 /// A 1×1 plane at height y = 1.25 seen from straight above at y = 10 with
 /// an orthographic camera 2 units high: it fills the middle 32×32 pixels
 /// of the 64×64 image, and x grows to the right, z downwards.
-const PLANE_FROM_ABOVE: &str = r#"
+fn plane_from_above() -> String {
+    format!(
+        r#"
     [image]
     width = 64
     height = 64
-    [camera]
-    eye = [0, 10, 0]
-    target = [0, 0, 0]
-    up = [0, 0, -1]
-    projection = "orthographic"
-    view_height = 2.0
-    [[lights]]
-    type = "ambient"
-    intensity = [1, 1, 1]
+    {camera}{AMBIENT}
     [[objects]]
     shape = "plane"
     size = [1, 1]
     position = [0, 1.25, 0]
-"#;
+"#,
+        camera = ortho_from_y(2.0)
+    )
+}
 
 #[test]
 fn an_orthographic_plane_has_its_distance_as_depth_and_inf_outside() {
-    let (_, p) = passes(&scene(PLANE_FROM_ABOVE, &[]), PassSet { depth: true, ..PassSet::NONE });
+    let (_, p) = passes(&scene(&plane_from_above(), &[]), PassSet { depth: true, ..PassSet::NONE });
     let depth = p.depth.expect("depth pass");
     assert_eq!(depth.len(), 64 * 64);
     let mut covered = 0;
@@ -66,7 +62,7 @@ fn an_orthographic_plane_has_its_distance_as_depth_and_inf_outside() {
 /// x = −z: triangle 0 holds the corner (+x, +z), that is pixel x + y > 63.
 #[test]
 fn triangle_ids_are_the_mesh_triangles_either_side_of_the_diagonal() {
-    let (_, p) = passes(&scene(PLANE_FROM_ABOVE, &[]), PassSet { ids: true, ..PassSet::NONE });
+    let (_, p) = passes(&scene(&plane_from_above(), &[]), PassSet { ids: true, ..PassSet::NONE });
     let ids = p.ids.expect("id pass");
     let (mut zero, mut one) = (0, 0);
     for y in 16..48usize {
@@ -167,15 +163,12 @@ fn normals_are_unit_on_the_surface_and_zero_where_empty() {
 /// orthographic camera 3 units high (20 pixels per unit, x = 0 at pixel 60).
 #[test]
 fn object_ids_are_where_each_objects_projected_box_is() {
-    let toml = r#"
+    let toml = &format!(
+        r#"
         [image]
         width = 120
         height = 60
-        [camera]
-        eye = [0, 0, 10]
-        target = [0, 0, 0]
-        projection = "orthographic"
-        view_height = 3.0
+        {camera}
         [[lights]]
         type = "ambient"
         [[objects]]
@@ -188,7 +181,9 @@ fn object_ids_are_where_each_objects_projected_box_is() {
         shape = "sphere"
         radius = 0.5
         position = [0, 0, 0]
-    "#;
+    "#,
+        camera = ortho_from_z(3.0)
+    );
     let (_, p) = passes(&scene(toml, &[]), PassSet { ids: true, ..PassSet::NONE });
     let ids = p.ids.expect("id pass");
     let centres = [2.0f32, -2.0, 0.0];
@@ -221,23 +216,22 @@ fn object_ids_are_where_each_objects_projected_box_is() {
 /// mean is the covered area (a quarter of the image).
 #[test]
 fn alpha_is_the_coverage_of_the_samples() {
-    let toml = r#"
+    let toml = &format!(
+        r#"
         [image]
         width = 64
         height = 64
         samples = 4
-        [camera]
-        eye = [0, 0, 10]
-        target = [0, 0, 0]
-        projection = "orthographic"
-        view_height = 2.0
+        {camera}
         [[lights]]
         type = "ambient"
         [[objects]]
         shape = "box"
         size = [1, 1, 1]
         rotation = [0, 0, 17]
-    "#;
+    "#,
+        camera = ortho_from_z(2.0)
+    );
     let (_, p) = passes(&scene(toml, &[]), PassSet { rgba: true, ..PassSet::NONE });
     let alpha: Vec<f32> = p.rgba.expect("rgba").iter().map(|c| c[3]).collect();
     for &a in &alpha {
@@ -256,15 +250,13 @@ fn alpha_is_the_coverage_of_the_samples() {
 #[test]
 fn rgba_encodes_to_the_image_bytes() {
     for overrides in [vec!["image.samples=1", "image.output=\"linear\""], vec!["image.output=\"srgb\"", "render.edges=\"feature\""]] {
-        let mut o: Vec<String> = vec!["image.width=160".into(), "image.height=100".into()];
-        o.extend(overrides.iter().map(|s| s.to_string()));
-        let s = demo_scene(&o).expect("demo scene");
+        let s = demo(&[&["image.width=160", "image.height=100"][..], &overrides[..]].concat());
         let renderer = Renderer::new(&s).expect("loads");
         let (image, p, _) = renderer.render_with_passes(PassSet::ALL).expect("renders");
         assert_eq!(image, renderer.render().expect("renders").0, "{overrides:?}: passes changed the image");
         let linear: Vec<f32> = p.rgba.expect("rgba").iter().flat_map(|c| [c[0], c[1], c[2]]).collect();
         let bytes = encode_linear(&linear, s.image.output);
-        let differing = bytes.iter().zip(&image.pixels).filter(|(a, b)| a != b).count();
+        let differing = differing_channels(&bytes, &image.pixels, 0);
         assert_eq!(differing, 0, "{overrides:?}: encode(rgba) differs from the image in {differing} bytes");
     }
 }
@@ -273,15 +265,12 @@ fn rgba_encodes_to_the_image_bytes() {
 /// so the passes show it, and it counts as covering.
 #[test]
 fn a_transparent_surface_in_front_is_the_one_the_passes_show() {
-    let toml = r#"
+    let toml = &format!(
+        r#"
         [image]
         width = 32
         height = 32
-        [camera]
-        eye = [0, 0, 10]
-        target = [0, 0, 0]
-        projection = "orthographic"
-        view_height = 4.0
+        {camera}
         [[lights]]
         type = "ambient"
         [materials.glass]
@@ -294,7 +283,9 @@ fn a_transparent_surface_in_front_is_the_one_the_passes_show() {
         rotation = [90, 0, 0]
         position = [0, 0, 2]
         material = "glass"
-    "#;
+    "#,
+        camera = ortho_from_z(4.0)
+    );
     let (_, p) = passes(&scene(toml, &[]), PassSet::ALL);
     let centre = 16 * 32 + 16;
     assert_eq!(p.ids.as_ref().expect("ids")[centre].object, 1, "the pane is in front of the box");
@@ -305,7 +296,7 @@ fn a_transparent_surface_in_front_is_the_one_the_passes_show() {
 
 #[test]
 fn no_pass_asked_gives_none() {
-    let s = demo_scene(&["image.width=80".into(), "image.height=50".into()]).expect("demo");
+    let s = demo(&["image.width=80", "image.height=50"]);
     let (_, p) = passes(&s, PassSet::NONE);
     assert_eq!((p.rgba, p.depth, p.ids, p.normal), (None, None, None, None));
 }
@@ -331,11 +322,10 @@ fn bits(p: &Passes) -> Vec<u32> {
 #[test]
 fn one_thread_equals_two_threads_bitwise_for_every_pass() {
     for samples in ["1", "4", "16"] {
-        let s = demo_scene(&[format!("image.samples={samples}"), "image.width=200".into(), "image.height=130".into()]).expect("demo");
+        let s = demo(&[&format!("image.samples={samples}"), "image.width=200", "image.height=130"]);
         let renderer = Renderer::new(&s).expect("loads");
         let run = |threads: usize| {
-            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("pool");
-            pool.install(|| renderer.render_with_passes(PassSet::ALL)).expect("renders")
+            pool(threads).install(|| renderer.render_with_passes(PassSet::ALL)).expect("renders")
         };
         let ((a, pa, _), (b, pb, _)) = (run(1), run(2));
         assert_eq!(a, b, "{samples} samples: images differ");
@@ -367,7 +357,7 @@ fn an_object_index_beyond_16_bits_is_an_error_and_leaves_no_file() {
 /// Hiding an object keeps the others' ids: ids name objects, not draws.
 #[test]
 fn ids_name_scene_objects_also_when_one_before_them_is_hidden() {
-    let s = demo_scene(&["image.width=160".into(), "image.height=90".into()]).expect("demo");
+    let s = demo(&["image.width=160", "image.height=90"]);
     let mut renderer = Renderer::new(&s).expect("loads");
     let ids_of = |r: &Renderer| r.render_with_passes(PassSet { ids: true, ..PassSet::NONE }).expect("renders").1.ids.expect("ids");
     let before = ids_of(&renderer);

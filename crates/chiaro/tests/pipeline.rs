@@ -2,25 +2,20 @@
 //! threads, triangles crossing the near plane render without holes, and
 //! `fit` frames the scene.
 
-use chiaro::RgbImage;
-use chiaro::Renderer;
-use chiaro::scene::{demo_scene, parse_scene, SceneFormat};
-use std::path::Path;
+mod common;
 
-fn render_with_threads(threads: usize, scene: &chiaro::scene::Scene) -> RgbImage {
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("thread pool");
-    pool.install(|| Renderer::new(scene).expect("scene loads").render().expect("renders").0)
-}
+use common::image::{differing_channels, red_stats, rgb};
+use common::snippets::{black_image, flat_material, ortho_from_z, AMBIENT};
+use common::{demo, pool, red, render, render_scene};
 
 #[test]
 fn one_thread_equals_n_threads_bitwise() {
     for samples in ["1", "4", "16"] {
-        let scene = demo_scene(&[format!("image.samples={samples}"), "image.width=320".into(), "image.height=200".into()])
-            .expect("demo scene");
-        let one = render_with_threads(1, &scene);
+        let scene = demo(&[&format!("image.samples={samples}"), "image.width=320", "image.height=200"]);
+        let one = pool(1).install(|| render_scene(&scene));
         for n in [2, 3, 8] {
-            let many = render_with_threads(n, &scene);
-            let differing = one.pixels.iter().zip(&many.pixels).filter(|(a, b)| a != b).count();
+            let many = pool(n).install(|| render_scene(&scene));
+            let differing = differing_channels(&one.pixels, &many.pixels, 0);
             assert_eq!(differing, 0, "{samples} samples: 1 thread and {n} threads differ in {differing} bytes");
         }
     }
@@ -31,7 +26,8 @@ fn one_thread_equals_n_threads_bitwise() {
 /// is sky, whatever crosses the near plane.
 #[test]
 fn triangles_crossing_the_near_plane_leave_no_holes() {
-    let toml = r#"
+    let toml = &format!(
+        r#"
         [image]
         width = 320
         height = 240
@@ -42,26 +38,19 @@ fn triangles_crossing_the_near_plane_leave_no_holes() {
         fov = 60
         near = 0.05
         far = 5000
-        [[lights]]
-        type = "ambient"
-        intensity = [1, 1, 1]
-        [materials.floor]
-        color = [1, 0, 0]
-        ka = 1
-        kd = 0
-        ks = 0
+        {AMBIENT}{floor}
         [[objects]]
         shape = "plane"
         size = [4000, 4000]
         material = "floor"
-    "#;
+    "#,
+        floor = flat_material("floor", [1.0, 0.0, 0.0], 1.0)
+    );
     for shading in ["flat", "gouraud", "phong"] {
-        let scene = parse_scene(toml, SceneFormat::Toml, Path::new("."), "near plane", &[format!("render.shading={shading}")])
-            .expect("scene parses");
-        let img = Renderer::new(&scene).expect("loads").render().expect("renders").0;
+        let img = render(toml, &[&format!("render.shading={shading}")]);
         let red = |x: u32, y: u32| {
-            let i = ((y * img.width + x) * 3) as usize;
-            (img.pixels[i], img.pixels[i + 2])
+            let [r, _, b] = rgb(&img, x, y);
+            (r, b)
         };
         // The horizon is the middle row; the far edge of the floor lies less than a pixel below it.
         for y in 0..img.height {
@@ -101,11 +90,10 @@ fn fit_frames_every_object() {
         position = [35, 0, 1]
         material = "white"
     "#;
-    let scene = parse_scene(toml, SceneFormat::Toml, Path::new("."), "fit", &[]).expect("scene parses");
-    let img = Renderer::new(&scene).expect("loads").render().expect("renders").0;
+    let img = render(toml, &[]);
     let lit: Vec<(u32, u32)> = (0..img.height)
         .flat_map(|y| (0..img.width).map(move |x| (x, y)))
-        .filter(|&(x, y)| img.pixels[((y * img.width + x) * 3) as usize] > 0)
+        .filter(|&(x, y)| red(&img, x, y) > 0)
         .collect();
     assert!(!lit.is_empty(), "fit must bring the objects into view");
     let (x0, x1) = (lit.iter().map(|p| p.0).min().unwrap(), lit.iter().map(|p| p.0).max().unwrap());
@@ -121,39 +109,21 @@ fn fit_frames_every_object() {
 /// the covered area.
 #[test]
 fn multisampling_smooths_edges() {
-    let toml = r#"
-        [image]
-        width = 64
-        height = 64
-        background = [0, 0, 0]
-        [camera]
-        eye = [0, 0, 10]
-        target = [0, 0, 0]
-        projection = "orthographic"
-        view_height = 2.0
-        [[lights]]
-        type = "ambient"
-        intensity = [1, 1, 1]
-        [materials.white]
-        color = [1, 1, 1]
-        ka = 1
-        kd = 0
-        ks = 0
+    let toml = &format!(
+        r#"
+        {image}{camera}{AMBIENT}{white}
         [[objects]]
         shape = "box"
         size = [1, 1, 1]
         rotation = [0, 0, 17]
         material = "white"
-    "#;
-    let stats = |samples: u32| {
-        let scene = parse_scene(toml, SceneFormat::Toml, Path::new("."), "aa", &[format!("image.samples={samples}")])
-            .expect("scene parses");
-        let img = Renderer::new(&scene).expect("loads").render().expect("renders").0;
-        let greys: Vec<u8> = img.pixels.chunks(3).map(|p| p[0]).collect();
-        let partial = greys.iter().filter(|&&g| g > 0 && g < 255).count();
-        let mean = greys.iter().map(|&g| g as f64 / 255.0).sum::<f64>() / greys.len() as f64;
-        (partial, mean)
-    };
+    "#,
+        camera = ortho_from_z(2.0),
+        white = flat_material("white", [1.0, 1.0, 1.0], 1.0),
+        image = black_image(64, 64)
+    );
+    // Pixels strictly between black and white, and the mean grey.
+    let stats = |samples: u32| red_stats(&render(toml, &[&format!("image.samples={samples}")]), 1..255);
     // The unit square seen in a 2×2 view covers a quarter of the image.
     let (partial, mean) = stats(1);
     assert_eq!(partial, 0, "one sample per pixel gives only black and white");
@@ -182,7 +152,8 @@ fn closed_solids_are_detected_and_still_seen_from_inside() {
     inside_out.triangles.iter_mut().for_each(|t| t.swap(1, 2));
     assert!(!is_closed_solid(&inside_out), "inward-facing faces are not a solid seen from outside");
 
-    let toml = r#"
+    let toml = &format!(
+        r#"
         [image]
         width = 32
         height = 32
@@ -191,20 +162,14 @@ fn closed_solids_are_detected_and_still_seen_from_inside() {
         eye = [0, 0, 0]
         target = [0, 0, -1]
         fov = 60
-        [[lights]]
-        type = "ambient"
-        intensity = [1, 1, 1]
-        [materials.wall]
-        color = [1, 0, 0]
-        ka = 1
-        kd = 0
-        ks = 0
+        {AMBIENT}{wall}
         [[objects]]
         shape = "box"
         size = [4, 4, 4]
         material = "wall"
-    "#;
-    let scene = parse_scene(toml, SceneFormat::Toml, Path::new("."), "inside", &[]).expect("scene parses");
-    let img = Renderer::new(&scene).expect("loads").render().expect("renders").0;
+    "#,
+        wall = flat_material("wall", [1.0, 0.0, 0.0], 1.0)
+    );
+    let img = render(toml, &[]);
     assert!(img.pixels.chunks(3).all(|p| p == [255, 0, 0]), "every pixel sees a wall of the box around the eye");
 }

@@ -8,27 +8,14 @@ mod common;
 
 use chiaro::RgbImage;
 use chiaro::Renderer;
-use chiaro::scene::{parse_scene, SceneFormat};
-use common::{data, level, pixel};
+use common::image::{differing_channels, pixel_at};
+use common::snippets::{black_image, eq7, ortho_from_z, AMBIENT, LIT, NEAR_FAR};
+use common::{level, load, pixel, pool, render};
 use glam::{Vec2, Vec3};
-
-fn load(toml: &str, overrides: &[&str]) -> Renderer {
-    let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
-    let scene = parse_scene(toml, SceneFormat::Toml, &data(), "test scene", &overrides).expect("scene parses");
-    Renderer::new(&scene).expect("scene loads")
-}
-
-fn render(toml: &str, overrides: &[&str]) -> RgbImage {
-    load(toml, overrides).render().expect("renders").0
-}
 
 /// Where world point `p` lands in the image, in pixels (pixel centres at +½).
 fn to_pixel(r: &Renderer, p: Vec3) -> Vec2 {
     r.to_pixel(p).expect("in front of the camera")
-}
-
-fn pixel_at(img: &RgbImage, p: Vec2) -> Vec3 {
-    pixel(img, p.x as u32, p.y as u32)
 }
 
 /// Caps in these scenes are green, blue or both; objects are red.
@@ -44,29 +31,14 @@ fn mask(img: &RgbImage, keep: impl Fn(Vec3) -> bool) -> Vec<bool> {
     (0..img.height).flat_map(|y| (0..img.width).map(move |x| (x, y))).map(|(x, y)| keep(pixel(img, x, y))).collect()
 }
 
+/// The material of the objects in these scenes: red under flat ambient light.
+const RED: &str = "[materials.m]\ncolor = [1, 0, 0]\nka = 0.5\nkd = 0.5\nks = 0\n";
+
 /// An orthographic camera on +z looking down at the origin, 2.5 units of
 /// image height on 400 pixels; flat ambient light; a red object, green caps.
-const TOP_VIEW: &str = r#"
-[image]
-width = 400
-height = 400
-background = [0, 0, 0]
-[camera]
-eye = [0, 0, 10]
-target = [0, 0, 0]
-projection = "orthographic"
-view_height = 2.5
-near = 1.0
-far = 20.0
-[[lights]]
-type = "ambient"
-intensity = [1, 1, 1]
-[materials.m]
-color = [1, 0, 0]
-ka = 0.5
-kd = 0.5
-ks = 0
-"#;
+fn top_view() -> String {
+    format!("{}{}{NEAR_FAR}{AMBIENT}{RED}", black_image(400, 400), ortho_from_z(2.5))
+}
 
 const CUT_SPHERE: &str = r#"
 [[objects]]
@@ -84,7 +56,7 @@ cap_color = [0, 1, 0]
 fn a_sphere_cut_through_its_centre_shows_a_cap_of_area_pi_r_squared() {
     // Also mirrored (the cap's winding flips with the surface's) and Gouraud (vertices split by material).
     for overrides in [&[][..], &["objects.0.scale=[-1, 1, 1]"], &["render.shading=gouraud"]] {
-        let r = load(&format!("{TOP_VIEW}{CUT_SPHERE}"), overrides);
+        let r = load(&format!("{}{CUT_SPHERE}", top_view()), overrides);
         assert!(r.warnings().is_empty(), "{overrides:?}: warnings: {:?}", r.warnings());
         assert!(r.drawn(0).unwrap().closed, "{overrides:?}: a capped closed solid is still a closed solid");
         let img = r.render().expect("renders").0;
@@ -99,7 +71,7 @@ fn a_sphere_cut_through_its_centre_shows_a_cap_of_area_pi_r_squared() {
 
 #[test]
 fn an_object_cut_away_entirely_draws_nothing() {
-    let r = load(&format!("{TOP_VIEW}{CUT_SPHERE}"), &["sections.0.point=[0, 0, -2]"]);
+    let r = load(&format!("{}{CUT_SPHERE}", top_view()), &["sections.0.point=[0, 0, -2]"]);
     assert!(r.drawn(0).unwrap().mesh.triangles.is_empty() && r.warnings().is_empty());
     assert!(r.render().expect("renders").0.pixels.iter().all(|&c| c == 0), "only the background shows");
 }
@@ -156,7 +128,8 @@ fn distance_to_outline(polygon: &[Vec2], p: Vec2) -> f32 {
 fn box_cap_mismatch(q: Vec3, n: Vec3) -> (usize, f32, usize) {
     let eye = q + 5.0 * n;
     let toml = format!(
-        "{TOP_VIEW}[[objects]]\nshape = \"box\"\nmaterial = \"m\"\n[[sections]]\npoint = [{}, {}, {}]\nnormal = [{}, {}, {}]\ncap_color = [0, 1, 0]\n",
+        "{}[[objects]]\nshape = \"box\"\nmaterial = \"m\"\n[[sections]]\npoint = [{}, {}, {}]\nnormal = [{}, {}, {}]\ncap_color = [0, 1, 0]\n",
+        top_view(),
         q.x, q.y, q.z, n.x, n.y, n.z
     );
     let camera = [format!("camera.eye=[{}, {}, {}]", eye.x, eye.y, eye.z), format!("camera.target=[{}, {}, {}]", q.x, q.y, q.z)];
@@ -197,25 +170,15 @@ fn a_box_cut_diagonally_shows_the_analytic_polygon() {
 
 /// The CAD part (5 × 2.5 × 1.375 in, through-holes along z) cut at half its
 /// height, seen from above: background black, part red, cap green.
-const PART: &str = r#"
-[image]
-width = 700
-height = 400
-background = [0, 0, 0]
-[camera]
+fn part() -> String {
+    format!(
+        r#"
+{image}[camera]
 eye = [0, 0, 10]
 target = [0, 0, 0.6875]
 projection = "orthographic"
 view_height = 3.0
-[[lights]]
-type = "ambient"
-intensity = [1, 1, 1]
-[materials.m]
-color = [1, 0, 0]
-ka = 0.5
-kd = 0.5
-ks = 0
-[[objects]]
+{AMBIENT}{RED}[[objects]]
 shape = "mesh"
 file = "models/cad/trimesh_parts/featuretype.STL"
 material = "m"
@@ -223,7 +186,10 @@ material = "m"
 point = [0, 0, 0.6875]
 normal = [0, 0, 1]
 cap_color = [0, 1, 0]
-"#;
+"#,
+        image = black_image(700, 400)
+    )
+}
 
 /// The connected regions (4-neighbours) of pixels where `open` holds that
 /// do not reach the image's border: the holes of the cap.
@@ -258,7 +224,7 @@ fn enclosed_regions(img: &RgbImage, open: &[bool]) -> Vec<Vec<usize>> {
 
 #[test]
 fn a_cad_part_cut_in_two_shows_solid_caps_with_its_holes_open() {
-    let r = load(PART, &[]);
+    let r = load(&part(), &[]);
     assert!(r.warnings().is_empty(), "warnings: {:?}", r.warnings());
     assert!(r.drawn(0).unwrap().closed, "the capped part is still a closed solid");
     let img = r.render().expect("renders").0;
@@ -276,9 +242,10 @@ fn a_cad_part_cut_in_two_shows_solid_caps_with_its_holes_open() {
 #[test]
 fn an_open_mesh_is_cut_without_a_cap_and_one_warning_names_it() {
     let toml = format!(
-        "{TOP_VIEW}[[objects]]\nshape = \"cylinder\"\ncaps = false\nmaterial = \"m\"\n\
+        "{top_view}[[objects]]\nshape = \"cylinder\"\ncaps = false\nmaterial = \"m\"\n\
          [[objects]]\nshape = \"sphere\"\nradius = 0.3\nmaterial = \"m\"\n\
-         [[sections]]\npoint = [0, 0, 0]\nnormal = [0, 0, 1]\ncap_color = [0, 1, 0]\n"
+         [[sections]]\npoint = [0, 0, 0]\nnormal = [0, 0, 1]\ncap_color = [0, 1, 0]\n",
+        top_view = top_view()
     );
     let r = load(&toml, &[]);
     let warnings = r.warnings();
@@ -295,24 +262,14 @@ fn an_open_mesh_is_cut_without_a_cap_and_one_warning_names_it() {
     assert!(mask(&img, |c| c.x > 0.1).iter().any(|&m| m), "the cut tube is drawn");
 }
 
-const TWO_PLANES: &str = r#"
-[image]
-width = 400
-height = 400
-background = [0, 0, 0]
-[camera]
+fn two_planes() -> String {
+    format!(
+        r#"
+{image}[camera]
 eye = [5, 4, 6]
 target = [0, 0, 0]
 fov = 30
-[[lights]]
-type = "ambient"
-intensity = [1, 1, 1]
-[materials.m]
-color = [1, 0, 0]
-ka = 0.5
-kd = 0.5
-ks = 0
-[[objects]]
+{AMBIENT}{RED}[[objects]]
 shape = "box"
 size = [2, 2, 2]
 material = "m"
@@ -324,11 +281,14 @@ cap_color = [0, 1, 0]
 point = [0, 0, 0]
 normal = [0, 0, 1]
 cap_color = [0, 0, 1]
-"#;
+"#,
+        image = black_image(400, 400)
+    )
+}
 
 #[test]
 fn two_planes_cut_away_a_quadrant_and_show_two_caps() {
-    let r = load(TWO_PLANES, &[]);
+    let r = load(&two_planes(), &[]);
     assert!(r.warnings().is_empty(), "warnings: {:?}", r.warnings());
     let img = r.render().expect("renders").0;
     let at = |p: Vec3| pixel_at(&img, to_pixel(&r, p));
@@ -346,9 +306,10 @@ fn two_planes_cut_away_a_quadrant_and_show_two_caps() {
 #[test]
 fn objects_restricts_a_section_to_the_objects_it_names() {
     let toml = format!(
-        "{TOP_VIEW}[[objects]]\nshape = \"sphere\"\nradius = 0.5\nposition = [-0.6, 0, 0]\nmaterial = \"m\"\n\
+        "{top_view}[[objects]]\nshape = \"sphere\"\nradius = 0.5\nposition = [-0.6, 0, 0]\nmaterial = \"m\"\n\
          [[objects]]\nshape = \"sphere\"\nradius = 0.5\nposition = [0.6, 0, 0]\nmaterial = \"m\"\n\
-         [[sections]]\npoint = [0, 0, 0]\nnormal = [0, 0, 1]\nobjects = [0]\ncap_color = [0, 1, 0]\n"
+         [[sections]]\npoint = [0, 0, 0]\nnormal = [0, 0, 1]\nobjects = [0]\ncap_color = [0, 1, 0]\n",
+        top_view = top_view()
     );
     let (cut, whole) = (render(&toml, &[]), render(&toml, &["sections=[]"]));
     let half = |img: &RgbImage, right: bool| -> Vec<u8> {
@@ -364,7 +325,7 @@ fn objects_restricts_a_section_to_the_objects_it_names() {
 
 #[test]
 fn without_a_cap_the_inside_shows() {
-    let scene = format!("{TOP_VIEW}{CUT_SPHERE}");
+    let scene = format!("{}{CUT_SPHERE}", top_view());
     let capped = load(&scene, &[]);
     let open = load(&scene, &["sections.0.cap=false"]);
     assert!(capped.drawn(0).unwrap().closed && !open.drawn(0).unwrap().closed, "cap = false leaves the solid open");
@@ -376,29 +337,14 @@ fn without_a_cap_the_inside_shows() {
 /// A cut ellipsoid (rotated, scaled unevenly) seen along the world plane's
 /// normal, lit by a directional light: the cap's colour is eq. 7 with the
 /// plane's normal, whatever the object's placement and shading algorithm.
-const LIT_CAP: &str = r#"
-[image]
-width = 200
-height = 200
-background = [0, 0, 0]
-[camera]
+fn lit_cap() -> String {
+    format!(
+        r#"
+{image}[camera]
 target = [0, 0, 0]
 projection = "orthographic"
 view_height = 4.0
-[[lights]]
-type = "ambient"
-intensity = [0.2, 0.2, 0.2]
-[[lights]]
-type = "directional"
-direction = [-1, -1, -2]
-intensity = [0.9, 0.8, 0.7]
-[materials.m]
-color = [0.8, 0.5, 0.3]
-ka = 0.3
-kd = 0.6
-ks = 0.5
-shininess = 20
-[[objects]]
+{LIT}[[objects]]
 shape = "sphere"
 segments = 64
 material = "m"
@@ -408,21 +354,9 @@ scale = [1.5, 1.0, 0.8]
 point = [0.1, 0, 0]
 normal = [0.2, 0.3, 1]
 cap_color = [0.3, 0.7, 0.4]
-"#;
-
-/// Eq. 7 for the LIT_CAP light and material, cap colour `c`, at normal n
-/// seen from v; `lit` false leaves the ambient term alone (in shadow).
-fn eq7(c: Vec3, n: Vec3, v: Vec3, lit: bool) -> Vec3 {
-    let (ka, kd, ks, shininess) = (0.3, 0.6, 0.5, 20.0f32);
-    let (ia, il) = (Vec3::splat(0.2), Vec3::new(0.9, 0.8, 0.7));
-    let l = -Vec3::new(-1.0, -1.0, -2.0).normalize();
-    let mut i = ia * ka * c;
-    let n_dot_l = n.dot(l);
-    if lit && n_dot_l > 0.0 {
-        let r = 2.0 * n_dot_l * n - l;
-        i += il * (kd * c * n_dot_l + Vec3::splat(ks * r.dot(v).max(0.0).powf(shininess)));
-    }
-    i.min(Vec3::ONE)
+"#,
+        image = black_image(200, 200)
+    )
 }
 
 fn assert_level(got: Vec3, expected: Vec3, what: &str) {
@@ -437,7 +371,7 @@ fn a_cap_is_lit_by_eq7_with_the_plane_normal() {
     let expected = eq7(Vec3::new(0.3, 0.7, 0.4), n, n, true);
     for shading in ["flat", "gouraud", "phong"] {
         let set = format!("render.shading={shading}");
-        let r = load(LIT_CAP, &[eye.as_str(), set.as_str()]);
+        let r = load(&lit_cap(), &[eye.as_str(), set.as_str()]);
         let img = r.render().expect("renders").0;
         assert_level(pixel_at(&img, to_pixel(&r, Vec3::new(0.1, 0.0, 0.0))), expected, &format!("{shading} cap"));
     }
@@ -452,7 +386,8 @@ fn a_cap_receives_a_shadow_and_has_no_acne() {
     let blocker = Vec3::new(0.8, 0.8, 1.6);
     let shadow = blocker + Vec3::new(-1.0, -1.0, -2.0) * ((blocker - Vec3::new(0.1, 0.0, 0.0)).dot(n) / Vec3::new(1.0, 1.0, 2.0).dot(n));
     let toml = format!(
-        "{LIT_CAP}[[objects]]\nshape = \"box\"\nsize = [0.3, 0.3, 0.3]\nposition = [{}, {}, {}]\nmaterial = \"m\"\n",
+        "{}[[objects]]\nshape = \"box\"\nsize = [0.3, 0.3, 0.3]\nposition = [{}, {}, {}]\nmaterial = \"m\"\n",
+        lit_cap(),
         blocker.x, blocker.y, blocker.z
     );
     let r = load(&toml, &[eye.as_str(), "lights.1.shadows=true", "sections.0.objects=[0]"]);
@@ -463,16 +398,12 @@ fn a_cap_receives_a_shadow_and_has_no_acne() {
     assert_level(pixel_at(&img, to_pixel(&r, lit_point)), eq7(c, n, n, true), "cap in the light, shadows on");
 }
 
-fn render_with_threads(threads: usize, r: &Renderer) -> RgbImage {
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("thread pool");
-    pool.install(|| r.render().expect("renders").0)
-}
-
 #[test]
 fn a_cut_scene_renders_the_same_on_one_thread_and_on_many() {
     let toml = format!(
-        "{PART}[[sections]]\npoint = [0.3, 0, 0]\nnormal = [1, 0, 0]\ncap_color = [0, 0, 1]\n\
-         [[lights]]\ntype = \"point\"\nposition = [3, 6, 8]\nshadows = true\n"
+        "{}[[sections]]\npoint = [0.3, 0, 0]\nnormal = [1, 0, 0]\ncap_color = [0, 0, 1]\n\
+         [[lights]]\ntype = \"point\"\nposition = [3, 6, 8]\nshadows = true\n",
+        part()
     );
     let overrides = [
         "image.samples=4",
@@ -483,14 +414,12 @@ fn a_cut_scene_renders_the_same_on_one_thread_and_on_many() {
         "sections.0.hatch=true",
         "sections.0.hatch_spacing=0.08",
     ];
-    let o: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
-    let scene = parse_scene(&toml, SceneFormat::Toml, &data(), "test scene", &o).expect("scene parses");
-    let pool = |n: usize| rayon::ThreadPoolBuilder::new().num_threads(n).build().expect("thread pool");
+    let scene = common::scene(&toml, &overrides);
     let one = pool(1).install(|| Renderer::new(&scene).expect("scene loads"));
     let many = pool(3).install(|| Renderer::new(&scene).expect("scene loads"));
     assert!(one.warnings().is_empty(), "warnings: {:?}", one.warnings());
     assert_eq!(one.drawn(0).unwrap().mesh, many.drawn(0).unwrap().mesh, "the cut mesh does not depend on the threads");
-    let (a, b) = (render_with_threads(1, &one), render_with_threads(3, &many));
-    let differing = a.pixels.iter().zip(&b.pixels).filter(|(x, y)| x != y).count();
+    let (a, b) = (pool(1).install(|| one.render().expect("renders").0), pool(3).install(|| many.render().expect("renders").0));
+    let differing = differing_channels(&a.pixels, &b.pixels, 0);
     assert_eq!(differing, 0, "1 thread and 3 threads differ in {differing} bytes");
 }

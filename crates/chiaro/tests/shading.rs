@@ -2,71 +2,33 @@
 //! rendered pixels against eq. 7 computed in closed form from the true
 //! surface normal (DESIGN.md §1), on orthographic views of spheres and planes.
 
+mod common;
+
 use chiaro::RgbImage;
-use chiaro::Renderer;
-use chiaro::scene::{parse_scene, SceneFormat};
+use common::snippets::{black_image, eq7, ortho_from_z, LIT, NEAR_FAR};
+use common::{pixel, render};
 use glam::Vec3;
-use std::path::Path;
-
-fn render(toml: &str, overrides: &[&str]) -> RgbImage {
-    let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
-    let scene = parse_scene(toml, SceneFormat::Toml, Path::new("."), "test scene", &overrides).expect("scene parses");
-    Renderer::new(&scene).expect("scene loads").render().expect("renders").0
-}
-
-fn pixel(img: &RgbImage, x: u32, y: u32) -> Vec3 {
-    let i = ((y * img.width + x) * 3) as usize;
-    Vec3::new(img.pixels[i] as f32, img.pixels[i + 1] as f32, img.pixels[i + 2] as f32) / 255.0
-}
 
 /// A unit sphere seen along −z by an orthographic camera whose image is
 /// 2.5 units high, lit by one directional light (and an ambient one).
-const SPHERE: &str = r#"
-[image]
-width = 200
-height = 200
-background = [0, 0, 0]
-[camera]
-eye = [0, 0, 10]
-target = [0, 0, 0]
-projection = "orthographic"
-view_height = 2.5
-near = 1.0
-far = 20.0
-[[lights]]
-type = "ambient"
-intensity = [0.2, 0.2, 0.2]
-[[lights]]
-type = "directional"
-direction = [-1, -1, -2]
-intensity = [0.9, 0.8, 0.7]
-[materials.m]
-color = [0.8, 0.5, 0.3]
-ka = 0.3
-kd = 0.6
-ks = 0.5
-shininess = 20
-[[objects]]
+fn sphere() -> String {
+    format!(
+        r#"
+{image}{camera}{NEAR_FAR}{LIT}[[objects]]
 shape = "sphere"
 radius = 1.0
 segments = 256
 material = "m"
 normals = "exact"
-"#;
+"#,
+        camera = ortho_from_z(2.5),
+        image = black_image(200, 200)
+    )
+}
 
-/// Eq. 7 in closed form for the SPHERE scene at the unit normal n.
+/// Eq. 7 in closed form for the sphere scene at the unit normal n.
 fn sphere_expected(n: Vec3) -> Vec3 {
-    let (c, ka, kd, ks, shininess) = (Vec3::new(0.8, 0.5, 0.3), 0.3, 0.6, 0.5, 20.0f32);
-    let (ia, il) = (Vec3::splat(0.2), Vec3::new(0.9, 0.8, 0.7));
-    let l = -Vec3::new(-1.0, -1.0, -2.0).normalize();
-    let v = Vec3::Z;
-    let n_dot_l = n.dot(l);
-    let mut i = ia * ka * c;
-    if n_dot_l > 0.0 {
-        let r = 2.0 * n_dot_l * n - l;
-        i += il * (kd * c * n_dot_l + Vec3::splat(ks * r.dot(v).max(0.0).powf(shininess)));
-    }
-    i.min(Vec3::ONE)
+    eq7(Vec3::new(0.8, 0.5, 0.3), n, Vec3::Z, true)
 }
 
 /// Mean and max absolute error (per channel, in [0, 1]) over the pixels
@@ -94,7 +56,7 @@ fn sphere_error(img: &RgbImage) -> (f32, f32) {
 
 #[test]
 fn phong_sphere_matches_eq7_from_the_true_normal() {
-    let (mean, max) = sphere_error(&render(SPHERE, &["render.shading=phong"]));
+    let (mean, max) = sphere_error(&render(&sphere(), &["render.shading=phong"]));
     eprintln!("phong sphere vs eq. 7: mean error {:.3}/255, max {:.2}/255", mean * 255.0, max * 255.0);
     assert!(mean < 1.0 / 255.0, "mean error {:.3}/255 (max {:.1}/255)", mean * 255.0, max * 255.0);
     assert!(max < 6.0 / 255.0, "max error {:.1}/255", max * 255.0);
@@ -107,7 +69,7 @@ fn on_a_coarse_sphere_the_error_orders_flat_gouraud_phong() {
         let mut o = coarse.to_vec();
         let s = format!("render.shading={shading}");
         o.push(&s);
-        sphere_error(&render(SPHERE, &o)).0
+        sphere_error(&render(&sphere(), &o)).0
     };
     let (flat, gouraud, phong) = (err("flat"), err("gouraud"), err("phong"));
     eprintln!("coarse sphere mean errors (of 255): flat {:.2}, gouraud {:.2}, phong {:.2}", flat * 255.0, gouraud * 255.0, phong * 255.0);
@@ -164,7 +126,7 @@ fn a_plane_gives_identical_pixels_in_all_three_algorithms() {
 
 #[test]
 fn ambient_only_gives_ia_ka_c_exactly() {
-    let img = render(SPHERE, &["lights.0.intensity=[0.5, 0.4, 0.3]", "lights.1.intensity=[0, 0, 0]"]);
+    let img = render(&sphere(), &["lights.0.intensity=[0.5, 0.4, 0.3]", "lights.1.intensity=[0, 0, 0]"]);
     let expected = Vec3::new(0.5, 0.4, 0.3) * 0.3 * Vec3::new(0.8, 0.5, 0.3);
     let q = (expected * 255.0).round();
     let centre = pixel(&img, 100, 100) * 255.0;
@@ -174,7 +136,7 @@ fn ambient_only_gives_ia_ka_c_exactly() {
 #[test]
 fn two_lights_add() {
     let second = "[[lights]]\ntype = \"directional\"\ndirection = [1, 0.5, -1]\nintensity = [0.5, 0.5, 0.5]\n";
-    let two = SPHERE.replace("[materials.m]", &format!("{second}[materials.m]"));
+    let two = sphere().replace("[materials.m]", &format!("{second}[materials.m]"));
     let base = ["lights.0.intensity=[0, 0, 0]", "materials.m.ks=0.1", "materials.m.kd=0.4"];
     let both = render(&two, &base);
     let one = render(&two, &[&base[..], &["lights.2.intensity=[0, 0, 0]"]].concat());

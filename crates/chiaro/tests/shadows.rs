@@ -5,31 +5,11 @@
 
 mod common;
 
+use common::snippets::{black_image, ortho_from_y, ortho_from_z, NEAR_FAR};
 use common::{pixel, red, render};
 
-/// A white floor seen from above; `{objects}` and `{lights}` are filled in.
-fn floor_scene(method: &str, lights: &str, objects: &str) -> String {
-    format!(
-        r#"
-[image]
-width = 400
-height = 400
-background = [0, 0, 0]
-[camera]
-eye = [0, 10, 0]
-target = [0, 0, 0]
-up = [0, 0, -1]
-projection = "orthographic"
-view_height = 8
-near = 1
-far = 20
-[shadows]
-method = "{method}"
-[[lights]]
-type = "ambient"
-intensity = [0.2, 0.2, 0.2]
-{lights}
-[materials.floor]
+/// The white floor, 8 × 8 at y = 0 (object 0), and its material.
+const FLOOR: &str = r#"[materials.floor]
 color = [1, 1, 1]
 ka = 0.4
 kd = 0.6
@@ -38,8 +18,22 @@ ks = 0
 shape = "plane"
 size = [8, 8]
 material = "floor"
-{objects}
-"#
+"#;
+
+/// A white floor seen from above; `{objects}` and `{lights}` are filled in.
+fn floor_scene(method: &str, lights: &str, objects: &str) -> String {
+    format!(
+        r#"
+{image}{camera}{NEAR_FAR}[shadows]
+method = "{method}"
+[[lights]]
+type = "ambient"
+intensity = [0.2, 0.2, 0.2]
+{lights}
+{FLOOR}{objects}
+"#,
+        camera = ortho_from_y(8.0),
+        image = black_image(400, 400)
     )
 }
 
@@ -120,18 +114,11 @@ fn acne(a: &chiaro::RgbImage, b: &chiaro::RgbImage, floor: u8) -> (usize, usize)
 
 #[test]
 fn a_finely_tessellated_sphere_shows_no_acne() {
-    let scene = r#"
-[image]
-width = 300
-height = 300
-background = [0, 0, 0]
-[camera]
-eye = [0, 0, 10]
-target = [0, 0, 0]
-projection = "orthographic"
-view_height = 2.5
-[shadows]
-method = "METHOD"
+    let scene = |method: &str| {
+        format!(
+            r#"
+{image}{camera}[shadows]
+method = "{method}"
 [[lights]]
 type = "ambient"
 intensity = [0.2, 0.2, 0.2]
@@ -152,10 +139,14 @@ shape = "sphere"
 radius = 1.0
 segments = 256
 material = "m"
-"#;
+"#,
+            camera = ortho_from_z(2.5),
+            image = black_image(300, 300)
+        )
+    };
     for method in ["map", "ray"] {
-        let with = render(&scene.replace("METHOD", method), &[]);
-        let without = render(&scene.replace("METHOD", method), &["lights.1.shadows=false", "lights.2.shadows=false"]);
+        let with = render(&scene(method), &[]);
+        let without = render(&scene(method), &["lights.1.shadows=false", "lights.2.shadows=false"]);
         // Clearly lit pixels (more than 0.1 above the ambient term) must not change.
         let ambient_red = (255.0f32 * 0.2 * 0.2 * 0.8) as u8;
         let (bad, lit) = acne(&with, &without, ambient_red + 26);
@@ -171,11 +162,7 @@ fn a_thin_plate_shows_no_acne_on_either_side() {
     let scene = |side: f32| {
         format!(
             r#"
-[image]
-width = 300
-height = 300
-background = [0, 0, 0]
-[camera]
+{image}[camera]
 eye = [177.8, {eye}, -177.8]
 target = [177.8, 1.5, -177.8]
 up = [0, 0, -1]
@@ -197,7 +184,8 @@ crease_angle = 30
 material = "m"
 "#,
             eye = 500.0 * side,
-            dir = -side
+            dir = -side,
+            image = black_image(300, 300)
         )
     };
     for side in [1.0, -1.0] {
@@ -292,11 +280,7 @@ fn a_sphere_on_the_floor_touches_its_shadow() {
     for method in ["map", "ray"] {
         let scene = format!(
             r#"
-[image]
-width = 300
-height = 300
-background = [0, 0, 0]
-[camera]
+{image}[camera]
 eye = [0, {}, {}]
 target = [0, 0, 0]
 projection = "orthographic"
@@ -313,18 +297,9 @@ type = "directional"
 direction = [0, -1, 0]
 intensity = [0.8, 0.8, 0.8]
 shadows = true
-[materials.floor]
-color = [1, 1, 1]
-ka = 0.4
-kd = 0.6
-ks = 0
-[materials.red]
+{FLOOR}[materials.red]
 color = [1, 0, 0]
 ka = 1
-[[objects]]
-shape = "plane"
-size = [8, 8]
-material = "floor"
 [[objects]]
 shape = "sphere"
 radius = 1
@@ -333,7 +308,8 @@ position = [0, 1, 0]
 material = "red"
 "#,
             10.0 * s,
-            10.0 * c
+            10.0 * c,
+            image = black_image(300, 300)
         );
         let img = render(&scene, &[]);
         let is_sphere = |y: u32| {

@@ -8,12 +8,13 @@ mod common;
 
 use chiaro::RgbImage;
 use chiaro::Renderer;
-use chiaro::scene::{parse_scene, SceneFormat};
-use common::{data, render};
+use common::snippets::{ortho_from_y, AMBIENT};
+use common::{pixel, render, scene_path, Scratch};
 use glam::{Vec2, Vec3};
 
 /// A 4 × 4 plane (u = 0.5 + x/4, v = 0.5 − z/4) with a black-and-white
-/// checker of `scale` pairs per unit of uv, filtered by `filter`.
+/// checker of `scale` pairs per unit of uv, filtered by `filter`, seen by
+/// `camera` (a `[camera]` table).
 fn checker_scene(camera: &str, width: u32, height: u32, samples: u32, scale: f32, filter: &str) -> String {
     format!(
         r#"
@@ -22,12 +23,8 @@ width = {width}
 height = {height}
 samples = {samples}
 background = [0.5, 0, 0]
-[camera]
 {camera}
-[[lights]]
-type = "ambient"
-intensity = [1, 1, 1]
-[materials.c]
+{AMBIENT}[materials.c]
 texture = {{ pattern = "checker", scale = {scale}, colors = [[1, 1, 1], [0, 0, 0]] }}
 filter = "{filter}"
 ka = 1
@@ -52,16 +49,12 @@ fn plane_uv(p: Vec3) -> Vec2 {
     Vec2::new(0.5 + p.x / 4.0, 0.5 - p.z / 4.0)
 }
 
-fn value(img: &RgbImage, x: u32, y: u32) -> f32 {
-    img.pixels[((y * img.width + x) * 3) as usize] as f32 / 255.0
-}
-
 #[test]
 fn a_checker_on_an_orthographic_plane_matches_the_pattern() {
-    let camera = "eye = [0, 10, 0]\ntarget = [0, 0, 0]\nup = [0, 0, -1]\nprojection = \"orthographic\"\nview_height = 4";
+    let camera = ortho_from_y(4.0);
     let size = 256;
     for filter in ["nearest", "bilinear", "trilinear"] {
-        let img = render(&checker_scene(camera, size, size, 1, 2.0, filter), &[]);
+        let img = render(&checker_scene(&camera, size, size, 1, 2.0, filter), &[]);
         let floor_at = |x: f32, y: f32| Vec3::new(x / size as f32 * 4.0 - 2.0, 0.0, y / size as f32 * 4.0 - 2.0);
         let mut checked = 0;
         for y in 0..size {
@@ -70,7 +63,7 @@ fn a_checker_on_an_orthographic_plane_matches_the_pattern() {
                 let corners = [(-1.0, -1.0), (2.0, -1.0), (-1.0, 2.0), (2.0, 2.0)]
                     .map(|(dx, dy)| checker(plane_uv(floor_at(x as f32 + dx, y as f32 + dy)), 2.0));
                 if corners.iter().all(|&c| c == corners[0]) {
-                    assert_eq!(value(&img, x, y), corners[0], "{filter}: pixel ({x}, {y})");
+                    assert_eq!(pixel(&img, x, y).x, corners[0], "{filter}: pixel ({x}, {y})");
                     checked += 1;
                 }
             }
@@ -82,7 +75,7 @@ fn a_checker_on_an_orthographic_plane_matches_the_pattern() {
 #[test]
 fn a_checker_in_perspective_matches_a_ray_plane_reference() {
     let (eye, target, fov) = (Vec3::new(0.0, 2.0, 3.0), Vec3::new(0.0, 0.0, 0.0), 50.0f32);
-    let camera = format!("eye = [{}, {}, {}]\ntarget = [0, 0, 0]\nfov = {fov}", eye.x, eye.y, eye.z);
+    let camera = format!("[camera]\neye = [{}, {}, {}]\ntarget = [0, 0, 0]\nfov = {fov}", eye.x, eye.y, eye.z);
     let size = 256;
     let img = render(&checker_scene(&camera, size, size, 1, 2.0, "trilinear"), &[]);
     let forward = (target - eye).normalize();
@@ -106,7 +99,7 @@ fn a_checker_in_perspective_matches_a_ray_plane_reference() {
             };
             if colors.iter().all(|&c| c == colors[0]) {
                 checked += 1;
-                if (value(&img, x, y) - colors[0]).abs() > 1.5 / 255.0 {
+                if (pixel(&img, x, y).x - colors[0]).abs() > 1.5 / 255.0 {
                     wrong += 1;
                 }
             }
@@ -144,7 +137,7 @@ fn downsample(img: &RgbImage, k: u32) -> RgbImage {
 #[test]
 fn trilinear_filtering_of_a_receding_floor_is_close_to_a_supersampled_reference() {
     // A floor 4 × 4 with 64 squares a side, seen at a grazing angle.
-    let camera = "eye = [0, 0.25, 2.1]\ntarget = [0, 0, -2]\nfov = 40";
+    let camera = "[camera]\neye = [0, 0.25, 2.1]\ntarget = [0, 0, -2]\nfov = 40";
     let (w, h) = (160, 120);
     // 64 samples per pixel: 16 per pixel at twice the size, then 2 × 2 averaged, of the unfiltered texture.
     let reference = downsample(&render(&checker_scene(camera, 2 * w, 2 * h, 16, 16.0, "nearest"), &[]), 2);
@@ -157,8 +150,8 @@ fn trilinear_filtering_of_a_receding_floor_is_close_to_a_supersampled_reference(
 #[test]
 fn alpha_below_the_cutoff_cuts_the_surface_away() {
     // A 2 × 1 texture: left texel opaque white, right texel transparent.
-    let dir = tempfile::tempdir().expect("temp dir");
-    let file = dir.path().join("half.png");
+    let dir = Scratch::new();
+    let file = dir.path("half.png");
     image::RgbaImage::from_raw(2, 1, vec![255, 255, 255, 255, 255, 255, 255, 0]).expect("image").save(&file).expect("png");
     let scene = format!(
         r#"
@@ -166,16 +159,7 @@ fn alpha_below_the_cutoff_cuts_the_surface_away() {
 width = 64
 height = 64
 background = [0, 0, 1]
-[camera]
-eye = [0, 10, 0]
-target = [0, 0, 0]
-up = [0, 0, -1]
-projection = "orthographic"
-view_height = 4
-[[lights]]
-type = "ambient"
-intensity = [1, 1, 1]
-[materials.m]
+{}{AMBIENT}[materials.m]
 texture = "{}"
 filter = "nearest"
 alpha_cutoff = 0.5
@@ -187,11 +171,12 @@ shape = "plane"
 size = [4, 4]
 material = "m"
 "#,
-        file.display().to_string().replace('\\', "/")
+        ortho_from_y(4.0),
+        scene_path(&file)
     );
     let img = render(&scene, &[]);
-    assert_eq!(common::pixel(&img, 16, 32), Vec3::ONE, "the opaque half is drawn");
-    assert_eq!(common::pixel(&img, 48, 32), Vec3::new(0.0, 0.0, 1.0), "the cut-out half shows the background");
+    assert_eq!(pixel(&img, 16, 32), Vec3::ONE, "the opaque half is drawn");
+    assert_eq!(pixel(&img, 48, 32), Vec3::new(0.0, 0.0, 1.0), "the cut-out half shows the background");
 }
 
 #[test]
@@ -221,15 +206,15 @@ file = "models/gltf/BoxTextured/BoxTextured.glb"
 
 #[test]
 fn a_missing_or_corrupt_scene_texture_is_a_one_line_error() {
-    let dir = tempfile::tempdir().expect("temp dir");
-    std::fs::write(dir.path().join("bad.png"), b"\x89PNG\r\n\x1a\nnot really").expect("write");
+    let dir = Scratch::new();
+    dir.write("bad.png", b"\x89PNG\r\n\x1a\nnot really");
     for name in ["missing.png", "bad.png"] {
-        let file = dir.path().join(name);
+        let file = dir.path(name);
         let scene = format!(
             "[materials.m]\ntexture = \"{}\"\n[[objects]]\nshape = \"sphere\"\nmaterial = \"m\"\n",
-            file.display().to_string().replace('\\', "/")
+            scene_path(&file)
         );
-        let parsed = parse_scene(&scene, SceneFormat::Toml, &data(), "test scene", &[]).expect("scene parses");
+        let parsed = common::scene(&scene, &[]);
         let err = Renderer::new(&parsed).err().expect("a bad texture fails").to_string();
         assert!(err.contains(name) && !err.contains('\n'), "error: {err}");
     }
@@ -239,17 +224,17 @@ fn a_missing_or_corrupt_scene_texture_is_a_one_line_error() {
 fn blended_texture_alpha_multiplies_opacity() {
     // A texture of alpha 0.5 on a plane of K = 0.8 over a blue background:
     // eq. 12 with K = 0.4.
-    let dir = tempfile::tempdir().expect("temp dir");
-    let file = dir.path().join("half.png");
+    let dir = Scratch::new();
+    let file = dir.path("half.png");
     image::RgbaImage::from_raw(1, 1, vec![255, 255, 255, 128]).expect("image").save(&file).expect("png");
     let scene = format!(
-        "[image]\nwidth = 16\nheight = 16\nbackground = [0, 0, 1]\n[camera]\neye = [0, 10, 0]\ntarget = [0, 0, 0]\nup = [0, 0, -1]\n\
-         projection = \"orthographic\"\nview_height = 2\n[[lights]]\ntype = \"ambient\"\nintensity = [1, 1, 1]\n\
+        "[image]\nwidth = 16\nheight = 16\nbackground = [0, 0, 1]\n{}{AMBIENT}\
          [materials.m]\ntexture = \"{}\"\nopacity = 0.8\nka = 1\nkd = 0\nks = 0\n[[objects]]\nshape = \"plane\"\nsize = [4, 4]\nmaterial = \"m\"\n",
-        file.display().to_string().replace('\\', "/")
+        ortho_from_y(2.0),
+        scene_path(&file)
     );
     let k = 0.8 * 128.0 / 255.0;
     let want = Vec3::new(k, k, k + (1.0 - k));
-    let got = common::pixel(&render(&scene, &[]), 8, 8);
+    let got = pixel(&render(&scene, &[]), 8, 8);
     assert!((got - want).abs().max_element() <= 1.0 / 255.0, "got {got}, expected {want}");
 }

@@ -5,7 +5,8 @@
 
 mod common;
 
-use common::{data, pixel, render};
+use common::snippets::{flat_material, ortho_from_y, AMBIENT, NEAR_FAR};
+use common::{data, pixel, render, scene_path, Scratch};
 use glam::Vec3;
 
 /// Planes seen straight down by an orthographic camera over a background.
@@ -16,33 +17,22 @@ fn scene(background: Vec3, render_keys: &str, objects: &str) -> String {
 width = 64
 height = 64
 background = [{}, {}, {}]
-[camera]
-eye = [0, 10, 0]
-target = [0, 0, 0]
-up = [0, 0, -1]
-projection = "orthographic"
-view_height = 2
-near = 1
-far = 20
-[render]
+{camera}{NEAR_FAR}[render]
 {render_keys}
-[[lights]]
-type = "ambient"
-intensity = [1, 1, 1]
-{objects}
+{AMBIENT}{objects}
 "#,
-        background.x, background.y, background.z
+        background.x,
+        background.y,
+        background.z,
+        camera = ortho_from_y(2.0)
     )
 }
 
 /// A plane 4 × 4 at height `y` (tilted by `rx` degrees about x) of colour
 /// `c` and opacity `k`, with its own material.
 fn plane(name: &str, y: f32, rx: f32, c: Vec3, k: f32) -> String {
-    format!(
-        "[materials.{name}]\ncolor = [{}, {}, {}]\nka = 1\nkd = 0\nks = 0\nopacity = {k}\n\
-         [[objects]]\nshape = \"plane\"\nsize = [4, 4]\nposition = [0, {y}, 0]\nrotation = [{rx}, 0, 0]\nmaterial = \"{name}\"\n",
-        c.x, c.y, c.z
-    )
+    flat_material(name, c.to_array(), k)
+        + &format!("[[objects]]\nshape = \"plane\"\nsize = [4, 4]\nposition = [0, {y}, 0]\nrotation = [{rx}, 0, 0]\nmaterial = \"{name}\"\n")
 }
 
 fn over(front: (Vec3, f32), back: Vec3) -> Vec3 {
@@ -98,10 +88,10 @@ fn shuffling_the_triangles_of_a_transparent_mesh_changes_no_pixel() {
     let n = faces.len();
     let stride = (n / 3..).find(|s| gcd(*s, n) == 1).expect("a coprime stride");
     let shuffled: Vec<&str> = (0..n).map(|i| faces[i * stride % n]).collect();
-    let dir = tempfile::tempdir().expect("temp dir");
+    let dir = Scratch::new();
     let write = |name: &str, faces: &[&str]| {
         let text = rest.iter().chain(faces).copied().collect::<Vec<_>>().join("\n");
-        std::fs::write(dir.path().join(name), text).expect("write obj");
+        dir.write(name, text);
     };
     write("a.obj", &faces);
     write("b.obj", &shuffled);
@@ -128,7 +118,7 @@ shape = "mesh"
 file = "{}"
 material = "glass"
 "#,
-            dir.path().join(file).display().to_string().replace('\\', "/")
+            scene_path(&dir.path(file))
         )
     };
     let (a, b) = (render(&teapot("a.obj"), &[]), render(&teapot("b.obj"), &[]));

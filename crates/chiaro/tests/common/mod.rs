@@ -1,10 +1,12 @@
 //! Helpers shared by the feature tests: the repository's files, scenes
 //! given as TOML text parsed, loaded or rendered, thread pools and scratch
-//! folders; pixels and image comparisons in `image`.
+//! folders; pixels and image comparisons in `image`, pieces of scene text
+//! in `snippets`.
 
 #![allow(dead_code)]
 
 pub mod image;
+pub mod snippets;
 
 #[allow(unused_imports)]
 pub use image::{level, pixel, red};
