@@ -3,65 +3,27 @@
 //! cover instancing, mirroring, strips and fans, accessor encodings and each
 //! kind of broken file, which must fail with one line naming it, never panic.
 
+mod common;
+
 use base64::Engine;
 use chiaro::geometry::{AlphaMode, TextureSource, TriMesh};
 use chiaro::import::{load_mesh, load_mesh_with_warnings, mesh_info};
 use chiaro::scene::TextureWrap;
+use common::mesh::{load_err, load_model};
+use common::{assert_mentions, Lcg, Scratch};
 use glam::{Mat4, Vec2, Vec3};
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
 
 // ---------------------------------------------------------------- helpers
 
+/// A file under `tests/data/models/gltf`.
 fn model(relative: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/models/gltf").join(relative)
-}
-
-fn load(path: &Path) -> TriMesh {
-    load_mesh(path).unwrap_or_else(|e| panic!("{} should load: {e}", path.display()))
-}
-
-/// The error message of a load that must fail: one line naming the file.
-fn load_err(path: &Path) -> String {
-    match load_mesh(path) {
-        Ok(m) => {
-            panic!("{} loaded ({} triangles) but should fail", path.display(), m.triangles.len())
-        }
-        Err(e) => {
-            let msg = e.to_string();
-            let name = path.file_name().unwrap().to_string_lossy();
-            assert!(msg.contains(&*name), "{msg:?} should name the file {name:?}");
-            assert!(!msg.contains('\n'), "{msg:?} should be one line");
-            msg
-        }
-    }
-}
-
-fn assert_mentions(msg: &str, parts: &[&str]) {
-    for part in parts {
-        assert!(msg.contains(part), "{msg:?} should mention {part:?}");
-    }
+    common::model("gltf").join(relative)
 }
 
 fn assert_near(a: Vec3, b: Vec3, tolerance: f32, what: &str) {
     assert!((a - b).abs().max_element() <= tolerance, "{what}: {a} vs {b}");
-}
-
-/// A scratch folder for files written by a test.
-struct Scratch(tempfile::TempDir);
-
-impl Scratch {
-    fn new() -> Self {
-        Scratch(tempfile::tempdir().unwrap())
-    }
-    fn write(&self, name: &str, bytes: impl AsRef<[u8]>) -> PathBuf {
-        let path = self.0.path().join(name);
-        std::fs::write(&path, bytes).unwrap();
-        path
-    }
-    fn json(&self, name: &str, value: &Value) -> PathBuf {
-        self.write(name, serde_json::to_vec_pretty(value).unwrap())
-    }
 }
 
 fn read_json(path: &Path) -> Value {
@@ -222,7 +184,7 @@ fn box_has_12_triangles_placed_by_its_node_matrix() {
     let dir = Scratch::new();
     let mut doc = read_json(&path);
     doc["nodes"][0]["matrix"] = json!([1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]);
-    let raw = load(&dir.json("identity.gltf", &doc));
+    let raw = load_model(&dir.json("identity.gltf", &doc));
     for (i, (&p, &q)) in raw.positions.iter().zip(&mesh.positions).enumerate() {
         assert_eq!(q, Vec3::new(p.x, p.z, -p.y), "vertex {i}");
         let (n, m) = (raw.normals[i], mesh.normals[i]);
@@ -230,16 +192,16 @@ fn box_has_12_triangles_placed_by_its_node_matrix() {
     }
     // Scaled by (2, 3, 2) after the turn and moved by (10, 20, 30).
     doc["nodes"][0]["matrix"] = json!([2, 0, 0, 0, 0, 0, -2, 0, 0, 3, 0, 0, 10, 20, 30, 1]);
-    let (lo, hi) = load(&dir.json("moved.gltf", &doc)).bounds().unwrap();
+    let (lo, hi) = load_model(&dir.json("moved.gltf", &doc)).bounds().unwrap();
     assert_near(lo, Vec3::new(9.0, 18.5, 29.0), 1e-5, "min");
     assert_near(hi, Vec3::new(11.0, 21.5, 31.0), 1e-5, "max");
 }
 
 #[test]
 fn box_textured_glb_and_gltf_give_the_same_mesh_with_embedded_and_file_textures() {
-    let glb = load(&model("BoxTextured/BoxTextured.glb"));
+    let glb = load_model(&model("BoxTextured/BoxTextured.glb"));
     let gltf_path = model("BoxTextured/glTF/BoxTextured.gltf");
-    let gltf = load(&gltf_path);
+    let gltf = load_model(&gltf_path);
     assert_eq!(glb.triangles.len(), 12);
     assert_eq!(
         (&glb.positions, &glb.normals, &glb.uvs),
@@ -285,15 +247,15 @@ fn sampler_wrap_modes_and_a_missing_image() {
     let dir = Scratch::new();
     let folder = model("BoxTextured/glTF");
     for name in ["BoxTextured0.bin", "CesiumLogoFlat.png"] {
-        std::fs::copy(folder.join(name), dir.0.path().join(name)).unwrap();
+        std::fs::copy(folder.join(name), dir.path(name)).unwrap();
     }
     let mut doc = read_json(&folder.join("BoxTextured.gltf"));
     doc["samplers"][0]["wrapS"] = json!(33071);
     doc["samplers"][0]["wrapT"] = json!(33648);
     let path = dir.json("wrap.gltf", &doc);
-    let m = &load(&path).materials[0];
+    let m = &load_model(&path).materials[0];
     assert_eq!(m.wrap, [TextureWrap::Clamp, TextureWrap::Mirror]);
-    let png = dir.0.path().join("CesiumLogoFlat.png");
+    let png = dir.path("CesiumLogoFlat.png");
     assert_eq!(m.diffuse_texture, Some(TextureSource::File(png.clone())));
     std::fs::remove_file(&png).unwrap();
     let (mesh, warnings) = load_mesh_with_warnings(&path).unwrap();
@@ -358,7 +320,7 @@ fn a_mesh_instanced_by_two_nodes_one_mirrored_keeps_its_winding() {
     ]);
     let mut doc = document(&bin, accessors, tetrahedron_mesh(), nodes);
     doc["scenes"][0]["nodes"] = json!([0, 1]);
-    let mesh = load(&dir.json("twins.gltf", &doc));
+    let mesh = load_model(&dir.json("twins.gltf", &doc));
     assert_eq!((mesh.triangles.len(), mesh.positions.len()), (8, 24));
     assert_winding_agrees_with_normals(&mesh);
     for i in 0..12 {
@@ -427,7 +389,7 @@ fn strips_fans_small_indices_normalized_uvs_and_sparse_positions() {
     // A primitive without TEXCOORD_0 drops the UVs of all.
     doc["meshes"][0]["primitives"][2]["mode"] = json!(4);
     doc["meshes"][0]["primitives"][2]["indices"] = json!(1);
-    let mesh = load(&dir.json("some_uvs.gltf", &doc));
+    let mesh = load_model(&dir.json("some_uvs.gltf", &doc));
     assert_eq!((mesh.triangles.len(), mesh.uvs.len()), (5, 0));
 }
 
@@ -572,16 +534,6 @@ fn broken_files_fail_with_one_line_naming_the_file() {
         std::fs::read(model("BoxTextured/glTF/BoxTextured.gltf")).unwrap(),
     );
     assert_mentions(&load_err(&lonely), &["BoxTextured0.bin: file not found"]);
-}
-
-/// A small deterministic random generator (no dependency needed).
-struct Lcg(u64);
-
-impl Lcg {
-    fn below(&mut self, n: usize) -> usize {
-        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-        ((self.0 >> 33) as usize) % n.max(1)
-    }
 }
 
 /// Every number in `value` (a pointer to each), for mutation.

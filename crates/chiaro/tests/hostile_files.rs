@@ -4,20 +4,14 @@
 //! glTF URIs that climb out of the model's folder; buffers longer than their
 //! byteLength. And polygon faces cover exactly their own area, concave or not.
 
+mod common;
+
 use chiaro::geometry::TriMesh;
 use chiaro::import::load_mesh;
 use chiaro::scene::load_scene;
-use std::path::{Path, PathBuf};
-
-fn scratch() -> tempfile::TempDir {
-    tempfile::tempdir().expect("a scratch folder")
-}
-
-fn write(dir: &Path, name: &str, bytes: impl AsRef<[u8]>) -> PathBuf {
-    let path = dir.join(name);
-    std::fs::write(&path, bytes).expect("scratch file written");
-    path
-}
+use common::mesh::corners;
+use common::{one_line_error, Scratch};
+use std::path::Path;
 
 /// A named pipe at `path`: opening it for reading would wait for a writer.
 fn fifo(path: &Path) {
@@ -25,48 +19,32 @@ fn fifo(path: &Path) {
     assert!(status.success(), "mkfifo {}", path.display());
 }
 
-fn one_line_error<T>(result: chiaro::Result<T>, parts: &[&str]) -> String {
-    let msg = match result {
-        Ok(_) => panic!("should fail, mentioning {parts:?}"),
-        Err(e) => e.to_string(),
-    };
-    assert!(!msg.contains('\n'), "{msg:?} is more than one line");
-    for part in parts {
-        assert!(msg.contains(part), "{msg:?} should mention {part:?}");
-    }
-    msg
-}
-
 #[test]
 fn special_files_are_refused_as_scenes_patches_and_models() {
-    let dir = scratch();
+    let dir = Scratch::new();
     one_line_error(load_scene(Path::new("/dev/zero.toml"), &[]), &["not found"]);
-    let scene_fifo = dir.path().join("pipe.toml");
+    let scene_fifo = dir.path("pipe.toml");
     fifo(&scene_fifo);
     one_line_error(load_scene(&scene_fifo, &[]), &["pipe.toml", "not a regular file"]);
-    let model_fifo = dir.path().join("pipe.stl");
+    let model_fifo = dir.path("pipe.stl");
     fifo(&model_fifo);
     one_line_error(load_mesh(&model_fifo), &["pipe.stl", "not a regular file"]);
-    let patch_fifo = dir.path().join("pipe.bpt");
+    let patch_fifo = dir.path("pipe.bpt");
     fifo(&patch_fifo);
-    let scene = write(dir.path(), "patches.toml", "[[objects]]\nshape = \"bezier\"\nfile = \"pipe.bpt\"\n");
+    let scene = dir.write("patches.toml", "[[objects]]\nshape = \"bezier\"\nfile = \"pipe.bpt\"\n");
     let loaded = load_scene(&scene, &[]).expect("the scene itself is fine");
     one_line_error(chiaro::Renderer::new(&loaded), &["pipe.bpt", "not a regular file"]);
-    let texture_fifo = dir.path().join("pipe.png");
+    let texture_fifo = dir.path("pipe.png");
     fifo(&texture_fifo);
-    let scene = write(
-        dir.path(),
-        "texture.toml",
-        "[materials.m]\ntexture = \"pipe.png\"\n[[objects]]\nshape = \"sphere\"\nmaterial = \"m\"\n",
-    );
+    let scene = dir.write("texture.toml", "[materials.m]\ntexture = \"pipe.png\"\n[[objects]]\nshape = \"sphere\"\nmaterial = \"m\"\n");
     let loaded = load_scene(&scene, &[]).expect("the scene itself is fine");
     one_line_error(chiaro::Renderer::new(&loaded), &["pipe.png", "not a regular file"]);
 }
 
 #[test]
 fn a_scene_file_over_its_size_limit_is_refused_before_it_is_read() {
-    let dir = scratch();
-    let big = dir.path().join("big.toml");
+    let dir = Scratch::new();
+    let big = dir.path("big.toml");
     let file = std::fs::File::create(&big).unwrap();
     file.set_len(chiaro::scene::limits::MAX_SCENE_FILE_BYTES + 1).unwrap();
     one_line_error(load_scene(&big, &[]), &["big.toml", "over the limit", "MAX_SCENE_FILE_BYTES"]);
@@ -96,12 +74,11 @@ fn triangle_buffer() -> Vec<u8> {
 
 #[test]
 fn gltf_buffers_are_read_only_from_regular_files_inside_the_models_folder() {
-    let dir = scratch();
-    let sub = dir.path().join("model");
-    std::fs::create_dir(&sub).unwrap();
-    write(dir.path(), "outside.bin", triangle_buffer());
-    write(&sub, "tri.bin", triangle_buffer());
-    let ok = write(&sub, "ok.gltf", gltf_with_buffer("tri.bin", 44));
+    let dir = Scratch::new();
+    let sub = dir.path("model");
+    dir.write("outside.bin", triangle_buffer());
+    dir.write("model/tri.bin", triangle_buffer());
+    let ok = dir.write("model/ok.gltf", gltf_with_buffer("tri.bin", 44));
     let mesh: TriMesh = load_mesh(&ok).expect("a buffer beside the model loads");
     assert_eq!(mesh.triangles.len(), 1);
     for (name, uri, why) in [
@@ -109,34 +86,32 @@ fn gltf_buffers_are_read_only_from_regular_files_inside_the_models_folder() {
         ("up.gltf", "../outside.bin", "not a relative path inside the model's folder"),
         ("up2.gltf", "a/%2E%2E/%2E%2E/outside.bin", "not a relative path inside the model's folder"),
     ] {
-        let path = write(&sub, name, gltf_with_buffer(uri, 44));
+        let path = dir.write(&format!("model/{name}"), gltf_with_buffer(uri, 44));
         one_line_error(load_mesh(&path), &[name, why]);
     }
     fifo(&sub.join("pipe.bin"));
-    let path = write(&sub, "pipe.gltf", gltf_with_buffer("pipe.bin", 44));
+    let path = dir.write("model/pipe.gltf", gltf_with_buffer("pipe.bin", 44));
     one_line_error(load_mesh(&path), &["pipe.bin", "not a regular file"]);
 }
 
 #[test]
 fn a_gltf_buffer_file_is_read_only_up_to_its_byte_length() {
-    let dir = scratch();
+    let dir = Scratch::new();
     let mut long = triangle_buffer();
     long.resize(1 << 20, 0xAB);
-    write(dir.path(), "long.bin", long);
-    let path = write(dir.path(), "long.gltf", gltf_with_buffer("long.bin", 44));
+    dir.write("long.bin", long);
+    let path = dir.write("long.gltf", gltf_with_buffer("long.bin", 44));
     let mesh = load_mesh(&path).expect("a longer buffer file is fine");
     assert_eq!(mesh.positions.len(), 3);
-    let path = write(dir.path(), "short.gltf", gltf_with_buffer("long.bin", 4 << 20));
+    let path = dir.write("short.gltf", gltf_with_buffer("long.bin", 4 << 20));
     one_line_error(load_mesh(&path), &["fewer than its byteLength"]);
 }
 
 /// Σ signed areas (seen from +z) of the triangles, and the smallest one.
 fn areas(mesh: &TriMesh) -> (f64, f64) {
-    let each: Vec<f64> = mesh
-        .triangles
-        .iter()
+    let each: Vec<f64> = (0..mesh.triangles.len())
         .map(|t| {
-            let [a, b, c] = t.map(|i| mesh.positions[i as usize].as_dvec3());
+            let [a, b, c] = corners(mesh, t).map(|p| p.as_dvec3());
             (b - a).cross(c - a).z / 2.0
         })
         .collect();
@@ -145,13 +120,13 @@ fn areas(mesh: &TriMesh) -> (f64, f64) {
 
 #[test]
 fn concave_polygon_faces_of_obj_and_ply_cover_exactly_their_area() {
-    let dir = scratch();
+    let dir = Scratch::new();
     // An arrowhead of area 2, listed from a tip: a fan from there covers 4.
     let obj = "v 1 -1 0\nv 0 2 0\nv -1 -1 0\nv 0 0 0\nf 1 2 3 4\n";
     let ply = "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n\
                element face 1\nproperty list uchar int vertex_indices\nend_header\n\
                1 -1 0\n0 2 0\n-1 -1 0\n0 0 0\n4 0 1 2 3\n";
-    for path in [write(dir.path(), "arrow.obj", obj), write(dir.path(), "arrow.ply", ply)] {
+    for path in [dir.write("arrow.obj", obj), dir.write("arrow.ply", ply)] {
         let mesh = load_mesh(&path).expect("the arrowhead loads");
         let (sum, smallest) = areas(&mesh);
         assert_eq!(mesh.triangles.len(), 2, "{}", path.display());

@@ -2,64 +2,17 @@
 //! load with the counts and topology their SOURCES.md records; small files
 //! written here cover each format feature and each kind of bad input.
 
+mod common;
+
 use chiaro::geometry::{AlphaMode, FileMaterial, TextureSource, TriMesh};
 use chiaro::import::{load_mesh, load_mesh_with_warnings, mesh_info, Defects, MAX_FILE_BYTES};
 use chiaro::scene::TextureWrap;
+use common::mesh::{corners, load_err, load_model};
+use common::{assert_mentions, model, Lcg, Scratch};
 use glam::{Vec2, Vec3};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 // ---------------------------------------------------------------- helpers
-
-fn model(relative: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/models").join(relative)
-}
-
-fn load(path: &Path) -> TriMesh {
-    load_mesh(path).unwrap_or_else(|e| panic!("{} should load: {e}", path.display()))
-}
-
-/// The error message of a load that must fail; it must name the file.
-fn load_err(path: &Path) -> String {
-    match load_mesh(path) {
-        Ok(m) => {
-            panic!("{} loaded ({} triangles) but should fail", path.display(), m.triangles.len())
-        }
-        Err(e) => {
-            let msg = e.to_string();
-            println!("{msg}");
-            let name = path.file_name().unwrap().to_string_lossy();
-            assert!(msg.contains(&*name), "{msg:?} should name the file {name:?}");
-            assert!(!msg.contains('\n'), "{msg:?} should be one line");
-            msg
-        }
-    }
-}
-
-fn assert_mentions(msg: &str, parts: &[&str]) {
-    for part in parts {
-        assert!(msg.contains(part), "{msg:?} should mention {part:?}");
-    }
-}
-
-/// A scratch folder for files written by a test.
-struct Scratch(tempfile::TempDir);
-
-impl Scratch {
-    fn new() -> Self {
-        Scratch(tempfile::tempdir().unwrap())
-    }
-    fn write(&self, name: &str, bytes: impl AsRef<[u8]>) -> PathBuf {
-        let path = self.0.path().join(name);
-        std::fs::create_dir_all(path.parent().unwrap()).unwrap();
-        std::fs::write(&path, bytes).unwrap();
-        path
-    }
-}
-
-/// The corner positions of triangle `t`.
-fn corners(mesh: &TriMesh, t: usize) -> [Vec3; 3] {
-    mesh.triangles[t].map(|i| mesh.positions[i as usize])
-}
 
 fn material<'a>(mesh: &'a TriMesh, name: &str) -> &'a FileMaterial {
     mesh.materials.iter().find(|m| m.name == name).unwrap_or_else(|| panic!("no material {name}"))
@@ -164,7 +117,7 @@ fn cornell_box_negative_indices_materials_and_duplicate_faces() {
 
 #[test]
 fn mcguire_cube_relative_v_vt_vn_indices_and_malformed_tr_line() {
-    let mesh = load(&model("textured/mcguire_cube/cube.obj"));
+    let mesh = load_model(&model("textured/mcguire_cube/cube.obj"));
     assert_eq!(mesh.positions.len(), 24);
     // f -8/-4/-6 -7/-3/-6 -6/-2/-6: v1 v2 v3, vt1 vt2 vt3, vn1.
     let t = mesh.triangles[0].map(|i| i as usize);
@@ -192,7 +145,7 @@ fn mcguire_cube_relative_v_vt_vn_indices_and_malformed_tr_line() {
 
 #[test]
 fn mori_knob_faces_without_uvs_load_with_zero_uvs() {
-    let mesh = load(&model("classic/mori_knob/testObj.obj"));
+    let mesh = load_model(&model("classic/mori_knob/testObj.obj"));
     assert_eq!((mesh.uvs.len(), mesh.normals.len()), (mesh.positions.len(), mesh.positions.len()));
     let names: Vec<&str> = mesh.materials.iter().map(|m| m.name.as_str()).collect();
     assert_eq!(names, ["BackGroundMat", "InnerMat", "LTELogo", "Material", "OuterMat"]);
@@ -209,7 +162,7 @@ fn mori_knob_faces_without_uvs_load_with_zero_uvs() {
 
 #[test]
 fn teapot_material_texture_is_resolved_next_to_the_mtl() {
-    let mesh = load(&model("teapot/mcguire/teapot.obj"));
+    let mesh = load_model(&model("teapot/mcguire/teapot.obj"));
     let m = &mesh.materials[0];
     assert_eq!(m.opacity, 1.0);
     assert!(texture_file(&m.diffuse_texture).ends_with("teapot/mcguire/default.png"));
@@ -248,14 +201,14 @@ fn ascii_stl(mesh: &TriMesh) -> String {
 fn stl_ascii_and_binary_of_the_same_geometry_give_equal_meshes() {
     let dir = Scratch::new();
     // ASCII (CRLF, 3-digit exponents) → binary whose header starts with "solid".
-    let tray = load(&model("cad/trimesh_parts/1002_tray_bottom.STL"));
+    let tray = load_model(&model("cad/trimesh_parts/1002_tray_bottom.STL"));
     let binary = dir.write("tray_binary.stl", binary_stl(b"solid tray, but binary", &tray));
-    assert_eq!(load(&binary), tray);
+    assert_eq!(load_model(&binary), tray);
     assert_eq!(tray.bounds(), Some((Vec3::new(0.0, 0.0, -355.6), Vec3::new(355.6, 3.175, 0.0))));
     // Binary → ASCII.
-    let part = load(&model("cad/trimesh_parts/featuretype.STL"));
+    let part = load_model(&model("cad/trimesh_parts/featuretype.STL"));
     let ascii = dir.write("featuretype_ascii.stl", ascii_stl(&part));
-    assert_eq!(load(&ascii), part);
+    assert_eq!(load_model(&ascii), part);
     assert!(part.normals.is_empty() && part.uvs.is_empty());
 }
 
@@ -263,7 +216,7 @@ fn stl_ascii_and_binary_of_the_same_geometry_give_equal_meshes() {
 fn binary_stl_whose_header_starts_with_solid_is_read_as_binary() {
     let path = model("cad/trimesh_parts/angle_block.STL");
     assert!(std::fs::read(&path).unwrap().starts_with(b"solid angle_block"));
-    assert_eq!(load(&path).triangles.len(), 704);
+    assert_eq!(load_model(&path).triangles.len(), 704);
 }
 
 // ------------------------------------------------------------------ PLY
@@ -415,9 +368,9 @@ fn ply_ascii_binary_little_and_big_endian_give_equal_meshes() {
         },
     ];
     for (k, style) in styles.into_iter().enumerate() {
-        let ascii = load(&dir.write(&format!("{k}_ascii.ply"), write_ply(style)));
+        let ascii = load_model(&dir.write(&format!("{k}_ascii.ply"), write_ply(style)));
         for format in ["binary_little_endian", "binary_big_endian"] {
-            let binary = load(
+            let binary = load_model(
                 &dir.write(&format!("{k}_{format}.PLY"), write_ply(PlyStyle { format, ..style })),
             );
             assert_eq!(binary, ascii, "style {k}, {format}");
@@ -447,7 +400,7 @@ fn obj_negative_indices_quads_and_pentagons() {
                v 2 0 0\nv 2 1 0\n\
                f -2 -1 3 -6\n\
                f -2 2 -6\n";
-    let mesh = load(&dir.write("polygons.obj", obj));
+    let mesh = load_model(&dir.write("polygons.obj", obj));
     let p = |x: f32, y: f32| Vec3::new(x, y, 0.0);
     let expected = [
         [p(0., 0.), p(1., 0.), p(1., 1.)],
@@ -467,14 +420,14 @@ fn obj_faces_with_and_without_uvs_mix() {
     let dir = Scratch::new();
     let obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nvt 0.25 0.75\nvn 0 0 2\n\
                f 1/1/1 2/1/1 3/1/1\nf 2//1 4//1 3//1\n";
-    let mesh = load(&dir.write("mixed.obj", obj));
+    let mesh = load_model(&dir.write("mixed.obj", obj));
     assert_eq!(mesh.positions.len(), 6); // v2 and v3 appear with and without vt
     assert_eq!(mesh.uvs.iter().filter(|&&uv| uv == Vec2::new(0.25, 0.75)).count(), 3);
     assert_eq!(mesh.uvs.iter().filter(|&&uv| uv == Vec2::ZERO).count(), 3);
     assert!(mesh.normals.iter().all(|&n| n == Vec3::Z), "normalised file normals");
     // One corner without vn: no file normals at all.
     let partial =
-        load(&dir.write("partial.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3\n"));
+        load_model(&dir.write("partial.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3\n"));
     assert!(partial.normals.is_empty() && partial.uvs.is_empty());
 }
 
@@ -499,7 +452,7 @@ fn mtl_values_are_parsed_and_bad_lines_only_warn() {
         (Vec3::new(0.1, 0.2, 0.3), Vec3::new(0.4, 0.5, 0.6), Vec3::new(0.7, 0.8, 0.9))
     );
     assert_eq!((a.shininess, a.opacity), (42.0, 0.25), "d wins over Tr");
-    assert_eq!(texture_file(&a.diffuse_texture), dir.0.path().join("mats/textures/checker.png"));
+    assert_eq!(texture_file(&a.diffuse_texture), dir.path("mats/textures/checker.png"));
     assert_eq!(a.wrap, [TextureWrap::Clamp; 2], "-clamp on");
     let b = material(&mesh, "b");
     assert_eq!(b.diffuse, Vec3::splat(0.5));
@@ -536,7 +489,7 @@ fn mtl_opacity_and_bump_maps_resolve_next_to_the_mtl_and_clamp_sets_the_wrap() {
     let obj = "mtllib mats/lib.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\n\
                usemtl leaf\nf 1 2 3\nusemtl rock\nf 1 2 3\n";
     let (mesh, warnings) = load_mesh_with_warnings(&dir.write("plant.obj", obj)).unwrap();
-    let tex = |name: &str| dir.0.path().join("mats/tex").join(name);
+    let tex = |name: &str| dir.path("mats/tex").join(name);
     let leaf = material(&mesh, "leaf");
     assert_eq!(texture_file(&leaf.diffuse_texture), tex("diffuse.png"));
     assert_eq!(texture_file(&leaf.opacity_texture), tex("alpha.png"));
@@ -570,9 +523,9 @@ fn missing_mtl_warns_and_uses_the_default_material() {
 #[test]
 fn missing_directory_empty_and_unknown_files_are_refused() {
     let dir = Scratch::new();
-    assert_mentions(&load_err(&dir.0.path().join("no_such_model.obj")), &["file not found"]);
-    std::fs::create_dir(dir.0.path().join("folder.stl")).unwrap();
-    assert_mentions(&load_err(&dir.0.path().join("folder.stl")), &["is a directory"]);
+    assert_mentions(&load_err(&dir.path("no_such_model.obj")), &["file not found"]);
+    std::fs::create_dir(dir.path("folder.stl")).unwrap();
+    assert_mentions(&load_err(&dir.path("folder.stl")), &["is a directory"]);
     for name in ["empty.obj", "empty.stl", "empty.ply"] {
         assert_mentions(&load_err(&dir.write(name, b"")), &["file is empty"]);
     }
@@ -719,7 +672,7 @@ fn loading_never_modifies_the_input() {
         std::fs::read(&mtl).unwrap(),
         std::fs::metadata(&path).unwrap().modified().unwrap(),
     );
-    load(&path);
+    load_model(&path);
     let after = (
         std::fs::read(&path).unwrap(),
         std::fs::read(&mtl).unwrap(),
@@ -794,7 +747,7 @@ fn report_is_readable() {
             "unused vertices       2",
         ],
     );
-    let part = load(&model("cad/trimesh_parts/featuretype.STL"));
+    let part = load_model(&model("cad/trimesh_parts/featuretype.STL"));
     let text = mesh_info(&part).to_string();
     assert_mentions(
         &text,
@@ -834,22 +787,12 @@ fn statistics_of_a_million_triangles() {
     assert_eq!(info.defects.misoriented_edges + info.defects.non_manifold_edges, 0);
 }
 
-/// A small deterministic random generator (no dependency needed).
-struct Lcg(u64);
-
-impl Lcg {
-    fn below(&mut self, n: usize) -> usize {
-        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-        ((self.0 >> 33) as usize) % n.max(1)
-    }
-}
-
 /// Flips, truncates, splices or retypes bytes of valid files: every result
 /// must be a clean `Ok` or `Err`, never a panic, a hang or a huge allocation.
 #[test]
 fn mutated_files_never_panic() {
     let dir = Scratch::new();
-    let cube = load(&model("textured/mcguire_cube/cube.obj"));
+    let cube = load_model(&model("textured/mcguire_cube/cube.obj"));
     let sources: Vec<(&str, Vec<u8>)> = vec![
         ("obj", std::fs::read(model("textured/mcguire_cube/cube.obj")).unwrap()),
         ("obj", std::fs::read(model("scenes/cornell_box/CornellBox-Original.obj")).unwrap()),

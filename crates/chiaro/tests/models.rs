@@ -5,16 +5,14 @@
 //! framed with `camera.fit`: it covers a sensible part of the image, stays
 //! inside the frame, and every shading algorithm covers the same pixels.
 
+mod common;
+
 use chiaro::import::{load_mesh, mesh_info, MeshInfo};
 use chiaro::RgbImage;
-use chiaro::Renderer;
-use chiaro::scene::{parse_scene, SceneFormat};
+use common::{data, render};
+use common::image::{colours, rgb};
+use common::mesh::corners;
 use glam::Vec3;
-use std::path::{Path, PathBuf};
-
-fn data() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data")
-}
 
 /// What SOURCES.md (and, for vertex records, a count of the file's distinct
 /// v/vt/vn corners) says about one model.
@@ -84,8 +82,7 @@ fn the_ply_files_hold_the_angle_block_stl_exactly() {
     assert_eq!(stl.triangles.len(), binary.triangles.len());
     // Same facets in the same order and winding (corners welded to 1e-4).
     for t in 0..stl.triangles.len() {
-        let corners = |m: &chiaro::geometry::TriMesh| m.triangles[t].map(|i| m.positions[i as usize]);
-        for (a, b) in corners(&stl).iter().zip(corners(&binary)) {
+        for (a, b) in corners(&stl, t).iter().zip(corners(&binary, t)) {
             assert!((*a - b).abs().max_element() < 1e-4, "triangle {t}: STL {a} vs PLY {b}");
         }
     }
@@ -138,12 +135,6 @@ file = "{file}"
     )
 }
 
-fn render(scene: &str) -> RgbImage {
-    let scene = parse_scene(scene, SceneFormat::Toml, &data(), "model scene", &[]).expect("the scene parses");
-    let renderer = Renderer::new(&scene).expect("the model renders");
-    renderer.render().expect("renders").0
-}
-
 /// For every pixel: does something cover it (is it not the background)?
 fn coverage(img: &RgbImage) -> Vec<bool> {
     img.pixels.chunks(3).map(|p| p != BACKGROUND).collect()
@@ -162,7 +153,7 @@ fn view_of(file: &str) -> Vec3 {
 #[test]
 fn every_model_renders_framed_with_a_sensible_coverage() {
     for m in &MODELS {
-        let img = render(&model_scene(m.file, view_of(m.file), "phong"));
+        let img = render(&model_scene(m.file, view_of(m.file), "phong"), &[]);
         let covered = coverage(&img);
         let fraction = covered.iter().filter(|&&c| c).count() as f64 / covered.len() as f64;
         assert!((0.1..=0.95).contains(&fraction), "{}: the model covers {:.1}% of the image", m.file, 100.0 * fraction);
@@ -172,9 +163,7 @@ fn every_model_renders_framed_with_a_sensible_coverage() {
         let touching = border.filter(|&(x, y)| covered[y * w + x]).count();
         assert_eq!(touching, 0, "{}: {touching} border pixels are covered; fit should frame the model", m.file);
         // Shaded, not one flat colour.
-        let mut colours: Vec<&[u8]> = img.pixels.chunks(3).filter(|p| *p != BACKGROUND).collect();
-        colours.sort();
-        colours.dedup();
+        let colours = colours(&img, |p| p != BACKGROUND);
         assert!(colours.len() >= 20, "{}: only {} distinct colours", m.file, colours.len());
     }
 }
@@ -183,9 +172,9 @@ fn every_model_renders_framed_with_a_sensible_coverage() {
 fn every_shading_algorithm_covers_the_same_pixels() {
     for m in &MODELS {
         let eye = view_of(m.file);
-        let phong = render(&model_scene(m.file, eye, "phong"));
+        let phong = render(&model_scene(m.file, eye, "phong"), &[]);
         for shading in ["flat", "gouraud"] {
-            let other = render(&model_scene(m.file, eye, shading));
+            let other = render(&model_scene(m.file, eye, shading), &[]);
             assert_eq!(coverage(&other), coverage(&phong), "{}: {shading} and phong cover different pixels", m.file);
             assert_ne!(other.pixels, phong.pixels, "{}: {shading} gives the same pixels as phong", m.file);
         }
@@ -197,8 +186,7 @@ fn mean_colour(img: &RgbImage, x0: u32, x1: u32) -> Vec3 {
     let (mut sum, mut n) = (Vec3::ZERO, 0.0);
     for y in 0..img.height {
         for x in x0..x1 {
-            let i = ((y * img.width + x) * 3) as usize;
-            let p = &img.pixels[i..i + 3];
+            let p = rgb(img, x, y);
             if p != BACKGROUND {
                 sum += Vec3::new(p[0] as f32, p[1] as f32, p[2] as f32);
                 n += 1.0;
@@ -213,7 +201,7 @@ fn the_cornell_box_shows_its_mtl_colours_on_the_right_sides() {
     // Seen from the open front: the red wall (leftWall, at x = −1) on the
     // left of the image, the green one (rightWall, at x = +1) on the right.
     let img =
-        render(&model_scene("models/scenes/cornell_box/CornellBox-Original.obj", Vec3::new(0.0, 0.0, 1.0), "phong"));
+        render(&model_scene("models/scenes/cornell_box/CornellBox-Original.obj", Vec3::new(0.0, 0.0, 1.0), "phong"), &[]);
     let left = mean_colour(&img, 0, img.width / 5);
     let right = mean_colour(&img, img.width * 4 / 5, img.width);
     assert!(left.x > 2.0 * left.y && left.x > 2.0 * left.z, "left strip is not red: {left}");

@@ -3,9 +3,13 @@
 //! self-intersection at large coordinates, the terminator fix, light
 //! samples, and build determinism. Inputs are seeded, so runs repeat.
 
+mod common;
+
 use chiaro::geometry::primitives::sphere;
 use chiaro::geometry::TriMesh;
 use chiaro::ray::{light_cone_samples, light_disk_samples, offset_origin, terminator_point, Occluders};
+use common::mesh::corners;
+use common::pool;
 use glam::{Affine3A, Quat, Vec3};
 
 /// SplitMix64: a seeded stream of uniform numbers.
@@ -51,10 +55,6 @@ impl Rng {
         }
         Vec3::new(1.0 - u - v, u, v)
     }
-}
-
-fn corners(mesh: &TriMesh, t: usize) -> [Vec3; 3] {
-    mesh.triangles[t].map(|i| mesh.positions[i as usize])
 }
 
 /// A quad of two triangles in the plane `axis` = `at`, spanning [−s, s] on
@@ -378,8 +378,7 @@ fn the_build_is_the_same_for_any_thread_count() {
     let tris = random_tris(200_000, 9);
     let transmittance: Vec<f32> = (0..tris.len()).map(|i| (i % 3) as f32 * 0.25).collect();
     let build = |threads: usize| {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
-        pool.install(|| Occluders::build(tris.clone(), transmittance.clone()))
+        pool(threads).install(|| Occluders::build(tris.clone(), transmittance.clone()))
     };
     let one = build(1);
     assert_eq!(one.len(), tris.len());

@@ -3,6 +3,8 @@
 //! light, mip chains, filtering and wrap modes, baked patterns, UV
 //! projections, tangent frames and bump / normal-map normals.
 
+mod common;
+
 use chiaro::geometry::mesh::TextureSource;
 use chiaro::geometry::primitives::{cuboid, cylinder, sphere, torus};
 use chiaro::geometry::TriMesh;
@@ -11,17 +13,17 @@ use chiaro::texture::{
     bump_normal, normal_map_normal, project_uvs, tangent_frames, ColorSpace, Sampler, Texture,
     UvTransform,
 };
+use common::Lcg;
 use glam::{Vec2, Vec3, Vec4};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 // ---------------------------------------------------------------- helpers
 
+/// A file under `tests/data/textures`.
 fn data(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../tests/data/textures")
-        .join(name)
+    common::data().join("textures").join(name)
 }
 
 /// A texture of RGBA8 texels given row by row from the top row.
@@ -60,19 +62,6 @@ fn assert_close3(a: Vec3, b: Vec3, tol: f32, what: &str) {
         (a - b).abs().max_element() <= tol,
         "{what}: {a} vs {b} (tolerance {tol})"
     );
-}
-
-/// A small deterministic generator (64-bit LCG), for random textures.
-struct Lcg(u64);
-
-impl Lcg {
-    fn byte(&mut self) -> u8 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (self.0 >> 56) as u8
-    }
 }
 
 /// Mean of the texels of one level: straight RGBA, or premultiplied.

@@ -1,11 +1,13 @@
 //! Helpers shared by the feature tests: the repository's files, scenes
-//! given as TOML text parsed, loaded or rendered, thread pools and scratch
-//! folders; pixels and image comparisons in `image`, pieces of scene text
-//! in `snippets`.
+//! given as TOML text parsed, loaded or rendered, thread pools, scratch
+//! folders, one-line errors and a seeded generator; pixels and image
+//! comparisons in `image`, model files in `mesh`, pieces of scene text in
+//! `snippets`.
 
 #![allow(dead_code)]
 
 pub mod image;
+pub mod mesh;
 pub mod snippets;
 
 #[allow(unused_imports)]
@@ -26,6 +28,11 @@ pub fn repo() -> PathBuf {
 /// The repository's `tests/data` folder.
 pub fn data() -> PathBuf {
     repo().join("tests/data")
+}
+
+/// A file under `tests/data/models`.
+pub fn model(relative: &str) -> PathBuf {
+    data().join("models").join(relative)
 }
 
 /// `path` as a scene file writes it: forward slashes on every system.
@@ -97,5 +104,53 @@ impl Scratch {
         std::fs::create_dir_all(path.parent().expect("a file in the folder")).expect("scratch folders made");
         std::fs::write(&path, bytes).expect("scratch file written");
         path
+    }
+
+    /// Writes `value` as pretty JSON to `name`; its path.
+    pub fn json(&self, name: &str, value: &serde_json::Value) -> PathBuf {
+        self.write(name, serde_json::to_vec_pretty(value).expect("JSON"))
+    }
+}
+
+// ----------------------------------------------------------------- errors
+
+/// Asserts that `msg` contains every one of `parts`.
+pub fn assert_mentions(msg: &str, parts: &[&str]) {
+    for part in parts {
+        assert!(msg.contains(part), "{msg:?} should mention {part:?}");
+    }
+}
+
+/// The message of `result`, which must be an error of one line mentioning every one of `parts`.
+pub fn one_line_error<T>(result: chiaro::Result<T>, parts: &[&str]) -> String {
+    let msg = match result {
+        Ok(_) => panic!("should fail, mentioning {parts:?}"),
+        Err(e) => e.to_string(),
+    };
+    assert!(!msg.contains('\n'), "{msg:?} is more than one line");
+    assert_mentions(&msg, parts);
+    msg
+}
+
+// ------------------------------------------------------------------ random
+
+/// A small deterministic random generator (a 64-bit LCG; no dependency needed).
+pub struct Lcg(pub u64);
+
+impl Lcg {
+    /// Advances the generator; its new state.
+    pub fn step(&mut self) -> u64 {
+        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        self.0
+    }
+
+    /// A number in 0..n (0 when n is 0).
+    pub fn below(&mut self, n: usize) -> usize {
+        ((self.step() >> 33) as usize) % n.max(1)
+    }
+
+    /// A byte: the top 8 bits of the next state.
+    pub fn byte(&mut self) -> u8 {
+        (self.step() >> 56) as u8
     }
 }
