@@ -8,12 +8,8 @@
 mod common;
 
 use chiaro::scene::{parse_scene, SceneFormat};
+use common::{repo, strings};
 use std::collections::BTreeSet;
-use std::path::{Path, PathBuf};
-
-fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
 
 fn read(relative: &str) -> String {
     let path = repo().join(relative);
@@ -98,7 +94,7 @@ fn table_keys(heading: &str) -> BTreeSet<String> {
 /// The keys the parser takes where `toml` puts an unknown key `zzz`, read
 /// from the list its error gives after `marker`.
 fn accepted_keys(toml: &str, marker: &str) -> BTreeSet<String> {
-    let err = parse_scene(toml, SceneFormat::Toml, &common::data(), "keys.toml", &[]).expect_err("zzz is refused").to_string();
+    let err = common::parse(toml, &[]).expect_err("zzz is refused").to_string();
     let list = err.split(marker).nth(1).unwrap_or_else(|| panic!("no `{marker}` in: {err}"));
     list.split(',').map(|k| k.trim().trim_end_matches('.').to_string()).filter(|k| !k.is_empty()).collect()
 }
@@ -206,8 +202,7 @@ fn error_of(replace: Option<(&str, &str)>, overrides: &[&str]) -> String {
     if let Some((from, to)) = replace {
         text = text.replace(from, to);
     }
-    let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
-    match parse_scene(&text, SceneFormat::Toml, &common::data(), "part.toml", &overrides) {
+    match parse_scene(&text, SceneFormat::Toml, &common::data(), "part.toml", &strings(overrides)) {
         Ok(_) => "no error".into(),
         Err(e) => e.to_string(),
     }

@@ -3,10 +3,13 @@
 //! a good part of the image differs from the same scene with no objects, and
 //! it is shaded, not one flat colour.
 
+mod common;
+
 use chiaro::RgbImage;
 use chiaro::Renderer;
 use chiaro::scene::load_scene;
-use std::collections::HashSet;
+use common::image::{colours, differing_pixels};
+use common::{repo, toml_files};
 use std::path::{Path, PathBuf};
 
 /// Small and fast: what CI can afford for every example.
@@ -17,18 +20,7 @@ const MIN_COVERED_FRACTION: f64 = 0.05;
 const MIN_DISTINCT_COLOURS: usize = 32;
 
 fn examples_dir() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples")
-}
-
-fn example_scenes() -> Vec<PathBuf> {
-    let dir = examples_dir();
-    let mut scenes: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .unwrap_or_else(|e| panic!("cannot read {}: {e}", dir.display()))
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
-        .collect();
-    scenes.sort();
-    scenes
+    repo().join("examples")
 }
 
 fn render(path: &Path, extra: &[&str]) -> Result<RgbImage, String> {
@@ -42,13 +34,12 @@ fn check(path: &Path) -> Result<(), String> {
     let image = render(path, &[])?;
     // Without objects, section planes would name objects that do not exist.
     let empty = render(path, &["objects=[]", "sections=[]"])?;
-    let pixels = image.pixels.chunks(3).zip(empty.pixels.chunks(3));
-    let covered = pixels.filter(|(p, q)| p != q).count();
+    let covered = differing_pixels(&image, &empty, 0);
     let fraction = covered as f64 / (image.width * image.height) as f64;
     if fraction < MIN_COVERED_FRACTION {
         return Err(format!("only {:.1}% of the pixels show an object (want >= {:.0}%)", fraction * 100.0, MIN_COVERED_FRACTION * 100.0));
     }
-    let colours: HashSet<&[u8]> = image.pixels.chunks(3).collect();
+    let colours = colours(&image, |_| true);
     if colours.len() < MIN_DISTINCT_COLOURS {
         return Err(format!("only {} distinct colours (want >= {MIN_DISTINCT_COLOURS})", colours.len()));
     }
@@ -57,7 +48,7 @@ fn check(path: &Path) -> Result<(), String> {
 
 #[test]
 fn every_example_renders_something() {
-    let scenes = example_scenes();
+    let scenes = toml_files(&examples_dir());
     assert!(!scenes.is_empty(), "no scenes in {}", examples_dir().display());
     let failures: Vec<String> = scenes
         .iter()

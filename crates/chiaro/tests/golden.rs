@@ -4,20 +4,20 @@
 //! target/golden-failures/NAME.png. `CHIARO_BLESS=1 cargo test --test golden`
 //! re-blesses (look at every image before committing it).
 
+mod common;
+
 use chiaro::output::write_png;
 use chiaro::RgbImage;
 use chiaro::Renderer;
 use chiaro::scene::load_scene;
+use common::image::differing_pixels;
+use common::{repo, toml_files};
 use std::path::{Path, PathBuf};
 
 /// Largest per-channel difference that still counts as equal (of 255).
 const CHANNEL_TOLERANCE: u8 = 3;
 /// Fraction of pixels allowed to differ by more than the tolerance.
 const MAX_DIFFERING_FRACTION: f64 = 0.002;
-
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
 
 fn read_png(path: &Path) -> Option<RgbImage> {
     let img = image::open(path).ok()?.to_rgb8();
@@ -43,31 +43,23 @@ fn triptych(expected: &RgbImage, actual: &RgbImage) -> RgbImage {
     RgbImage { width: (w * 3) as u32, height: h as u32, pixels }
 }
 
-/// Pixels whose largest channel difference exceeds the tolerance.
-fn differing_pixels(a: &RgbImage, b: &RgbImage) -> usize {
-    a.pixels
-        .chunks(3)
-        .zip(b.pixels.chunks(3))
-        .filter(|(p, q)| p.iter().zip(q.iter()).any(|(x, y)| x.abs_diff(*y) > CHANNEL_TOLERANCE))
-        .count()
-}
-
 fn check(name: &str, scene_path: &Path) -> Result<(), String> {
     let scene = load_scene(scene_path, &[]).map_err(|e| format!("{name}: {e}"))?;
     let (actual, _) = Renderer::new(&scene).map_err(|e| format!("{name}: {e}"))?.render().map_err(|e| format!("{name}: {e}"))?;
-    let golden = root().join("tests/golden").join(format!("{name}.png"));
+    let golden = repo().join("tests/golden").join(format!("{name}.png"));
     if std::env::var_os("CHIARO_BLESS").is_some() {
         write_png(&actual, &golden).map_err(|e| e.to_string())?;
         return Ok(());
     }
     let expected = read_png(&golden).ok_or_else(|| format!("{name}: no golden image {}", golden.display()))?;
     let same_size = expected.width == actual.width && expected.height == actual.height;
-    let differing = if same_size { differing_pixels(&expected, &actual) } else { usize::MAX };
+    // Pixels whose largest channel difference exceeds the tolerance.
+    let differing = if same_size { differing_pixels(&expected, &actual, CHANNEL_TOLERANCE) } else { usize::MAX };
     let allowed = (MAX_DIFFERING_FRACTION * (actual.width * actual.height) as f64) as usize;
     if differing <= allowed {
         return Ok(());
     }
-    let dir = root().join("target/golden-failures");
+    let dir = repo().join("target/golden-failures");
     std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
     let out = dir.join(format!("{name}.png"));
     if same_size {
@@ -80,13 +72,8 @@ fn check(name: &str, scene_path: &Path) -> Result<(), String> {
 
 #[test]
 fn golden_images() {
-    let dir = root().join("tests/scenes");
-    let mut scenes: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .expect("tests/scenes exists")
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
-        .collect();
-    scenes.sort();
+    let dir = repo().join("tests/scenes");
+    let scenes: Vec<PathBuf> = toml_files(&dir);
     assert!(!scenes.is_empty(), "no scenes in {}", dir.display());
     let failures: Vec<String> = scenes
         .iter()

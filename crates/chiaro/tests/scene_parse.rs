@@ -1,7 +1,10 @@
 //! Scene parsing: TOML and JSON text (and the fixtures in tests/scenes/parse)
 //! with overrides → the typed `Scene`, or one error line that says where and why.
 
+mod common;
+
 use chiaro::scene::*;
+use common::{repo, strings};
 use glam::{Vec2, Vec3};
 use std::path::{Path, PathBuf};
 
@@ -9,12 +12,11 @@ use std::path::{Path, PathBuf};
 const BASE: &str = "/scenes";
 
 fn fixtures() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/scenes/parse")
+    repo().join("tests/scenes/parse")
 }
 
 fn parse_with(text: &str, overrides: &[&str]) -> chiaro::Result<Scene> {
-    let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
-    parse_scene(text, SceneFormat::Toml, Path::new(BASE), "test.toml", &overrides)
+    parse_scene(text, SceneFormat::Toml, Path::new(BASE), "test.toml", &strings(overrides))
 }
 
 fn parse(text: &str) -> Scene {
@@ -793,7 +795,7 @@ fn file_errors_name_the_file() {
 
 #[test]
 fn the_examples_of_the_reference_parse() {
-    let doc_path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/scene-format.md");
+    let doc_path = repo().join("docs/scene-format.md");
     let whole = std::fs::read_to_string(doc_path).unwrap();
     let doc = &whole[whole.find("## A complete example").unwrap()..];
     let block = |fence: &str| {

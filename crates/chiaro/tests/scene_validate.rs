@@ -3,9 +3,12 @@
 //! same reason as the scene text given that value, and names the key where
 //! the parser names the line or override. `Renderer::new` validates.
 
+mod common;
+
 use chiaro::Renderer;
 use chiaro::scene::*;
 use chiaro::Error;
+use common::{repo, strings, toml_files};
 use glam::{Vec2, Vec3};
 use std::path::{Path, PathBuf};
 
@@ -52,8 +55,7 @@ normal = [0, 0, 1]
 "#;
 
 fn parse(overrides: &[&str]) -> chiaro::Result<Scene> {
-    let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
-    parse_scene(BASE, SceneFormat::Toml, Path::new("/b"), "test.toml", &overrides)
+    parse_scene(BASE, SceneFormat::Toml, Path::new("/b"), "test.toml", &strings(overrides))
 }
 
 /// (where, why) of a scene error.
@@ -202,15 +204,9 @@ fn the_renderer_validates_a_scene_built_in_code() {
     assert!(Renderer::new(&scene).is_ok());
 }
 
-fn scene_files(dir: &Path) -> Vec<PathBuf> {
-    let entries = std::fs::read_dir(dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display()));
-    entries.filter_map(|e| e.ok().map(|e| e.path())).filter(|p| p.extension().is_some_and(|x| x == "toml")).collect()
-}
-
 #[test]
 fn every_example_and_test_scene_validates() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-    let files: Vec<PathBuf> = ["examples", "tests/scenes"].iter().flat_map(|d| scene_files(&root.join(d))).collect();
+    let files: Vec<PathBuf> = ["examples", "tests/scenes"].iter().flat_map(|d| toml_files(&repo().join(d))).collect();
     assert!(files.len() >= 40);
     for path in files {
         let scene = load_scene(&path, &[]).unwrap_or_else(|e| panic!("{e}"));

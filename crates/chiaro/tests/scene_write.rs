@@ -2,14 +2,13 @@
 //! every key set away from its default parse back from the written text to an
 //! equal `Scene`; and the constructors give the parser's own defaults.
 
+mod common;
+
 use chiaro::scene::*;
+use common::repo;
 use glam::{Vec2, Vec3};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-
-fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
 
 /// Every scene file (TOML or JSON) under `dir`, in subfolders too.
 fn scene_files(dir: &Path, out: &mut Vec<PathBuf>) {

@@ -35,6 +35,17 @@ pub fn model(relative: &str) -> PathBuf {
     data().join("models").join(relative)
 }
 
+/// The `.toml` files directly in `dir`, sorted.
+pub fn toml_files(dir: &Path) -> Vec<PathBuf> {
+    let entries = std::fs::read_dir(dir).unwrap_or_else(|e| panic!("cannot read {}: {e}", dir.display()));
+    let mut files: Vec<PathBuf> = entries
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    files.sort();
+    files
+}
+
 /// `path` as a scene file writes it: forward slashes on every system.
 pub fn scene_path(path: &Path) -> String {
     path.display().to_string().replace('\\', "/")
