@@ -3,6 +3,8 @@
 //! areas, exact normals) or hand-made cases with a known answer. Test data
 //! lives in `tests/data/` at the workspace root, so a fresh clone passes.
 
+mod common;
+
 #[path = "geometry/bezier.rs"]
 mod bezier;
 #[path = "geometry/normals.rs"]
@@ -14,16 +16,25 @@ mod transform;
 
 use chiaro::geometry::normals::weld_positions;
 use chiaro::geometry::TriMesh;
+use chiaro::scene::NormalMode;
 use glam::{DVec3, Vec3};
 use std::collections::HashMap;
 use std::path::PathBuf;
 
 /// A file under the workspace's `tests/data/`.
 pub fn data_path(relative: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../tests/data")
-        .join(relative)
+    common::data().join(relative)
 }
+
+/// Every way of computing vertex normals.
+pub const ALL_MODES: [NormalMode; 6] = [
+    NormalMode::Average,
+    NormalMode::Area,
+    NormalMode::Angle,
+    NormalMode::File,
+    NormalMode::Exact,
+    NormalMode::Flat,
+];
 
 /// A triangle's corners in f64.
 pub fn corners(mesh: &TriMesh, t: usize) -> [DVec3; 3] {

@@ -10,14 +10,6 @@ use glam::{Vec2, Vec3};
 use std::time::Instant;
 
 const SMOOTH_MODES: [NormalMode; 3] = [NormalMode::Average, NormalMode::Area, NormalMode::Angle];
-const ALL_MODES: [NormalMode; 6] = [
-    NormalMode::Average,
-    NormalMode::Area,
-    NormalMode::Angle,
-    NormalMode::File,
-    NormalMode::Exact,
-    NormalMode::Flat,
-];
 
 /// The cube [−1, 1]³ from 8 shared corners and 12 CCW triangles. With
 /// `parity`, every face is split along the diagonal joining its two corners

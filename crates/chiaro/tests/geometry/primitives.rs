@@ -416,16 +416,8 @@ fn every_mode_gives_sane_normals_on_every_primitive() {
         },
         Shape::Plane { size: Vec2::ONE },
     ];
-    let modes = [
-        NormalMode::Average,
-        NormalMode::Area,
-        NormalMode::Angle,
-        NormalMode::File,
-        NormalMode::Exact,
-        NormalMode::Flat,
-    ];
     for shape in &shapes {
-        for mode in modes {
+        for mode in ALL_MODES {
             for crease in [None, Some(40.0)] {
                 let mesh = build_shape(shape, mode, crease).unwrap();
                 assert_normals_sane(&mesh, &format!("{shape:?} {mode:?} {crease:?}"));
