@@ -30,8 +30,7 @@ use rayon::prelude::*;
 use std::sync::{Arc, Mutex};
 use std::time::Instant;
 
-/// The most triangles one scene may hold.
-pub const MAX_SCENE_TRIANGLES: usize = 100_000_000;
+pub use crate::scene::limits::MAX_SCENE_TRIANGLES;
 
 /// The most threads a renderer may be given.
 pub const MAX_THREADS: usize = 1024;

@@ -65,7 +65,7 @@ pub(super) fn read_gltf(path: &Path, warnings: &mut Vec<Warning>) -> Result<TriM
         (&bytes[..], None)
     };
     let root: json::Root = serde_json::from_slice(json_bytes)
-        .map_err(|e| fail(format!("invalid glTF JSON: {}", super::one_line(&e.to_string()))))?;
+        .map_err(|e| fail(format!("invalid glTF JSON: {}", crate::error::one_line(&e.to_string()))))?;
     check_asset(&root, path, warnings).map_err(fail)?;
     let buffers = buffers::load_buffers(path, &root, bin).map_err(fail)?;
     let doc = Doc { path, root, buffers };

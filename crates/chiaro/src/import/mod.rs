@@ -158,17 +158,3 @@ pub(crate) fn normalise_normals(path: &Path, mesh: &mut TriMesh, warnings: &mut 
         *n = n.normalize();
     }
 }
-
-/// Makes a message from a parser one line: newlines and tabs become spaces and
-/// very long text (such as quoted binary data) is shortened.
-pub(crate) fn one_line(text: &str) -> String {
-    const MAX_CHARS: usize = 200;
-    let flat: String = text.split_whitespace().collect::<Vec<_>>().join(" ");
-    let printable: String = flat.chars().map(|c| if c.is_control() { '?' } else { c }).collect();
-    if printable.chars().count() > MAX_CHARS {
-        let cut: String = printable.chars().take(MAX_CHARS).collect();
-        format!("{cut}…")
-    } else {
-        printable
-    }
-}

@@ -192,7 +192,7 @@ fn parse_number(keyword: &str, rest: &str) -> Result<f32, String> {
     let word = rest.split_whitespace().next().unwrap_or("");
     match word.parse::<f32>() {
         Ok(x) if x.is_finite() => Ok(x),
-        _ => Err(format!("{keyword}: bad number {:?}, ignored", super::one_line(word))),
+        _ => Err(format!("{keyword}: bad number {:?}, ignored", crate::error::one_line(word))),
     }
 }
 
@@ -212,7 +212,7 @@ fn parse_color(keyword: &str, rest: &str) -> Result<Vec3, String> {
     match *values.as_deref().unwrap_or_default() {
         [r, g, b] if [r, g, b].iter().all(|c| c.is_finite()) => Ok(Vec3::new(r, g, b)),
         [v] if v.is_finite() => Ok(Vec3::splat(v)),
-        _ => Err(format!("{keyword}: bad colour {:?}, ignored", super::one_line(rest))),
+        _ => Err(format!("{keyword}: bad colour {:?}, ignored", crate::error::one_line(rest))),
     }
 }
 

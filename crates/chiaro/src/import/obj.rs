@@ -151,7 +151,7 @@ fn parse_line(data: &mut ObjData, line: &str, line_no: usize) -> Result<(), Stri
         _ => {
             data.unknown.0 += 1;
             if data.unknown.1.is_none() {
-                data.unknown.1 = Some((line_no, super::one_line(keyword)));
+                data.unknown.1 = Some((line_no, crate::error::one_line(keyword)));
             }
         }
     }
@@ -169,7 +169,7 @@ fn parse_floats<'a, const N: usize>(
     let mut found = 0;
     for (slot, word) in out.iter_mut().zip(words) {
         *slot =
-            word.parse().map_err(|_| format!("bad {what} number {:?}", super::one_line(word)))?;
+            word.parse().map_err(|_| format!("bad {what} number {:?}", crate::error::one_line(word)))?;
         found += 1;
     }
     if found < required {
@@ -201,7 +201,7 @@ fn parse_face<'a>(
         }
         let corner = parse_corner(data, word).map_err(|why| {
             data.corners.truncate(start);
-            format!("face corner {:?}: {why}", super::one_line(word))
+            format!("face corner {:?}: {why}", crate::error::one_line(word))
         })?;
         data.corners.push(corner);
     }

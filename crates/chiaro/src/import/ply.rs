@@ -178,7 +178,7 @@ fn check_magic(path: &Path, reader: &mut Reader<BufReader<std::fs::File>>) -> Re
 
 /// A parser error as one line.
 fn ply_error(path: &Path, e: impl std::fmt::Display) -> Error {
-    Error::file(path, format!("invalid PLY: {}", super::one_line(&e.to_string())))
+    Error::file(path, format!("invalid PLY: {}", crate::error::one_line(&e.to_string())))
 }
 
 /// What the header says about the vertex and face elements.

@@ -175,7 +175,7 @@ fn ascii_line(state: &mut AsciiState, line: &str) -> Result<(), String> {
                 state.corners.extend_from_slice(&[c[0], c[i], c[i + 1]]);
             }
         }
-        _ => return Err(format!("unexpected {:?}: not ASCII STL", super::one_line(keyword))),
+        _ => return Err(format!("unexpected {:?}: not ASCII STL", crate::error::one_line(keyword))),
     }
     Ok(())
 }
@@ -187,7 +187,7 @@ fn parse_vertex<'a>(mut words: impl Iterator<Item = &'a str>) -> Result<Vec3, St
         let word = words.next().ok_or("a vertex needs 3 coordinates")?;
         *c = word
             .parse()
-            .map_err(|_| format!("bad vertex coordinate {:?}", super::one_line(word)))?;
+            .map_err(|_| format!("bad vertex coordinate {:?}", crate::error::one_line(word)))?;
     }
     if words.next().is_some() {
         return Err("a vertex has more than 3 coordinates".into());

@@ -12,7 +12,7 @@ use super::assemble::{SetupChunk, TRI_CHUNK};
 use super::frame::{Draw, Frame};
 use super::clip::MAX_CLIPPED;
 use super::raster::{TileBuffers, TileRect, COMPOSITED, NO_TRIANGLE};
-use crate::render::MAX_SCENE_TRIANGLES;
+use crate::scene::limits::MAX_SCENE_TRIANGLES;
 use super::samples::SUBPIXEL;
 use super::setup::{TriSetup, NOT_CLIPPED};
 use super::vertex::DrawVertices;

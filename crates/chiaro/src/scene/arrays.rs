@@ -4,7 +4,7 @@
 //! always usable: indices in range, finite numbers, one normal, UV and colour
 //! per position when given.
 
-use super::validate::{components, Bounds, Checked, Problem};
+use super::checks::{components, Bounds, Checked, Problem};
 use crate::{Error, Result};
 use glam::{Vec2, Vec3};
 

@@ -2,6 +2,9 @@
 //! docs/scene-format.md lists them. They keep a typo from asking for a
 //! terapixel image or a billion-triangle sphere.
 
+/// The most triangles one scene may hold.
+pub const MAX_SCENE_TRIANGLES: usize = 100_000_000;
+
 /// Largest image width or height, in pixels.
 pub const MAX_IMAGE_SIDE_PX: u32 = 16_384;
 

@@ -4,9 +4,11 @@
 //! the scene's folder; whether the files exist is the texture loader's business.
 
 use super::model::*;
+use super::names::*;
 use super::read::{type_error, Section};
 use super::tree::Value;
-use super::validate::{check_material, ANISOTROPY};
+use super::checks::ANISOTROPY;
+use super::validate::check_material;
 use crate::Result;
 use glam::Vec3;
 use std::collections::BTreeMap;
@@ -35,26 +37,6 @@ const MATERIAL_KEYS: [&str; 21] = [
     "bump_strength",
     "normal_map",
 ];
-pub(crate) const SPECULAR_MODELS: [(&str, SpecularModel); 2] =
-    [("phong", SpecularModel::Phong), ("blinn", SpecularModel::Blinn)];
-pub(crate) const SPECULAR_WEIGHTS: [(&str, SpecularWeight); 2] =
-    [("constant", SpecularWeight::Constant), ("fresnel", SpecularWeight::Fresnel)];
-pub(crate) const UV_PROJECTIONS: [(&str, UvProjection); 5] = [
-    ("mesh", UvProjection::Mesh),
-    ("planar", UvProjection::Planar),
-    ("box", UvProjection::Box),
-    ("cylindrical", UvProjection::Cylindrical),
-    ("spherical", UvProjection::Spherical),
-];
-pub(crate) const WRAPS: [(&str, TextureWrap); 3] =
-    [("repeat", TextureWrap::Repeat), ("clamp", TextureWrap::Clamp), ("mirror", TextureWrap::Mirror)];
-pub(crate) const FILTERS: [(&str, TextureFilter); 3] = [
-    ("nearest", TextureFilter::Nearest),
-    ("bilinear", TextureFilter::Bilinear),
-    ("trilinear", TextureFilter::Trilinear),
-];
-pub(crate) const PATTERNS: [(&str, PatternKind); 3] =
-    [("checker", PatternKind::Checker), ("grid", PatternKind::Grid), ("stripes", PatternKind::Stripes)];
 const PATTERN_KEYS: [&str; 4] = ["pattern", "scale", "colors", "line_width"];
 
 pub(crate) fn read_materials(s: &Section, base_dir: &Path) -> Result<BTreeMap<String, Material>> {

@@ -7,11 +7,13 @@
 //! (`demo`) and the studio scene of a model alone (`studio`).
 
 mod arrays;
+mod checks;
 mod demo;
 mod json;
 pub mod limits;
 mod materials;
 pub mod model;
+mod names;
 mod objects;
 mod overrides;
 mod parse;

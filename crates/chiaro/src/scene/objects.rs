@@ -6,10 +6,11 @@
 
 use super::arrays::{self, MeshArrays, KEY_COLORS, KEY_NORMALS, KEY_POSITIONS, KEY_TRIANGLES, KEY_UVS};
 use super::model::*;
-use super::parse::{read_edge_modes, SHADINGS};
-use super::read::{choice_of, number_in, type_error, vector, Section};
+use super::names::{NORMAL_MODES, SHADINGS};
+use super::read::{choice_of, number_in, read_edge_modes, type_error, vector, Section};
 use super::tree::{At, Node, Value};
-use super::validate::{self as check, Bounds, PATCH_SEGMENTS, SEGMENTS};
+use super::checks::{number, Bounds, PATCH_SEGMENTS, SEGMENTS};
+use super::validate::check_object;
 use crate::Result;
 use glam::{Vec2, Vec3};
 use std::collections::BTreeMap;
@@ -44,14 +45,6 @@ const SHAPE_KEYS: [(&str, &[&str]); 10] = [
     ("mesh", &["file", KEY_POSITIONS, KEY_TRIANGLES, KEY_NORMALS, KEY_UVS, KEY_COLORS]),
 ];
 
-pub(crate) const NORMAL_MODES: [(&str, NormalMode); 6] = [
-    ("average", NormalMode::Average),
-    ("area", NormalMode::Area),
-    ("angle", NormalMode::Angle),
-    ("file", NormalMode::File),
-    ("exact", NormalMode::Exact),
-    ("flat", NormalMode::Flat),
-];
 
 /// Reads every object; `materials` are the defined ones, `base_dir` the
 /// absolute folder that relative `file` paths start from.
@@ -84,7 +77,7 @@ fn read_object(
         edges: read_edge_modes(s, "edges")?,
         ..d
     };
-    s.check(check::check_object(&object, &s.path, materials))?;
+    s.check(check_object(&object, &s.path, materials))?;
     Ok(object)
 }
 
@@ -256,7 +249,7 @@ fn read_scale(s: &Section, default: Vec3) -> Result<Vec3> {
     match node.value {
         Value::Int(_) | Value::Float(_) => {
             let x = number_in(s.ctx, node, &key)?;
-            s.check(check::number(&key, x, Bounds::SCALE))?;
+            s.check(number(&key, x, Bounds::SCALE))?;
             Ok(Vec3::splat(x))
         }
         _ => vector::<3>(s.ctx, node, &key).map(Vec3::from),

@@ -8,9 +8,11 @@
 //! `objects.rs`, `sections` in `sections.rs`). Errors are one line: "scene FILE line N: why".
 
 use super::model::*;
-use super::read::{choice_of, type_error, vector, Ctx, Section};
+use super::names::*;
+use super::read::{choice_of, read_edge_modes, type_error, vector, Ctx, Section};
 use super::tree::{At, Value};
-use super::validate::{self as check, IMAGE_SIDE, SAMPLES, SHADOW_MAP, SHADOW_SAMPLES};
+use super::checks::{IMAGE_SIDE, SAMPLES, SHADOW_MAP, SHADOW_SAMPLES};
+use super::validate as check;
 use super::{json, materials, objects, overrides, sections, tree};
 use crate::{Error, Result};
 use glam::Vec3;
@@ -107,8 +109,6 @@ pub(crate) fn absolute_dir(dir: &Path) -> PathBuf {
 }
 
 const IMAGE_KEYS: [&str; 5] = ["width", "height", "background", "samples", "output"];
-pub(crate) const OUTPUTS: [(&str, OutputEncoding); 2] =
-    [("linear", OutputEncoding::Linear), ("srgb", OutputEncoding::Srgb)];
 
 fn read_image(s: &Section) -> Result<ImageSettings> {
     s.check_keys(&IMAGE_KEYS)?;
@@ -126,8 +126,6 @@ fn read_image(s: &Section) -> Result<ImageSettings> {
 
 const CAMERA_KEYS: [&str; 9] =
     ["eye", "target", "up", "projection", "fov", "view_height", "near", "far", "fit"];
-pub(crate) const PROJECTIONS: [(&str, Projection); 2] =
-    [("perspective", Projection::Perspective), ("orthographic", Projection::Orthographic)];
 fn read_camera(s: &Section) -> Result<CameraSettings> {
     s.check_keys(&CAMERA_KEYS)?;
     let d = CameraSettings::DEFAULT;
@@ -160,10 +158,6 @@ const RENDER_KEYS: [&str; 12] = [
     "hidden_edges",
     "terms",
 ];
-pub(crate) const TRANSPARENCIES: [(&str, Transparency); 2] =
-    [("sorted", Transparency::Sorted), ("screen-door", Transparency::ScreenDoor)];
-pub(crate) const SHADINGS: [(&str, Shading); 3] =
-    [("flat", Shading::Flat), ("gouraud", Shading::Gouraud), ("phong", Shading::Phong)];
 
 fn read_render(s: &Section) -> Result<RenderSettings> {
     s.check_keys(&RENDER_KEYS)?;
@@ -181,17 +175,6 @@ fn read_render(s: &Section) -> Result<RenderSettings> {
     Ok(render)
 }
 
-pub(crate) const STYLES: [(&str, LineStyle); 3] =
-    [("shaded", LineStyle::Shaded), ("wireframe", LineStyle::Wireframe), ("hidden-line", LineStyle::HiddenLine)];
-pub(crate) const HIDDEN_EDGES: [(&str, HiddenEdges); 3] =
-    [("none", HiddenEdges::None), ("dashed", HiddenEdges::Dashed), ("faint", HiddenEdges::Faint)];
-pub(crate) const EDGE_MODES: [(&str, EdgeModes); 5] = [
-    ("none", EdgeModes::NONE),
-    ("all", EdgeModes::ALL),
-    ("feature", EdgeModes::FEATURE),
-    ("silhouette", EdgeModes::SILHOUETTE),
-    ("boundary", EdgeModes::BOUNDARY),
-];
 
 /// The edge keys of `[render]`. Without `edges`, a wireframe shows all
 /// edges, a hidden-line view its feature edges and silhouettes.
@@ -211,21 +194,6 @@ fn read_lines(s: &Section) -> Result<LineSettings> {
         angle_deg: s.number("edge_angle", d.angle_deg)?,
         hidden: s.choice("hidden_edges", &HIDDEN_EDGES, d.hidden)?,
     })
-}
-
-/// `key` as one edge kind ("feature") or a list of them (["feature", "silhouette"]).
-pub(crate) fn read_edge_modes(s: &Section, key: &str) -> Result<Option<EdgeModes>> {
-    let Some(node) = s.node(key) else {
-        return Ok(None);
-    };
-    let path = s.key_path(key);
-    match &node.value {
-        Value::Array(items) => items
-            .iter()
-            .try_fold(EdgeModes::NONE, |all, item| Ok(all.union(choice_of(s.ctx, item, &path, &EDGE_MODES)?)))
-            .map(Some),
-        _ => choice_of(s.ctx, node, &path, &EDGE_MODES).map(Some),
-    }
 }
 
 pub(crate) const TERMS: [&str; 3] = ["ambient", "diffuse", "specular"];
@@ -265,7 +233,6 @@ fn read_terms(s: &Section, default: TermSet) -> Result<TermSet> {
 }
 
 const SHADOW_KEYS: [&str; 4] = ["method", "resolution", "softness", "samples"];
-pub(crate) const SHADOW_METHODS: [(&str, ShadowMethod); 2] = [("map", ShadowMethod::Map), ("ray", ShadowMethod::Ray)];
 
 fn read_shadows(s: &Section) -> Result<ShadowSettings> {
     s.check_keys(&SHADOW_KEYS)?;

@@ -5,8 +5,10 @@
 //! becomes one `Error::scene` line: the file and line (or the override), the
 //! dotted key, and why.
 
+use super::model::EdgeModes;
+use super::names::EDGE_MODES;
 use super::tree::{At, Node, SyntaxError, Value};
-use super::validate::{not_finite, Checked, Whole};
+use super::checks::{not_finite, Checked, Whole};
 use crate::{Error, Result};
 use glam::{Vec2, Vec3};
 
@@ -346,4 +348,19 @@ pub(crate) fn vector<const N: usize>(ctx: &Ctx, node: &Node, key: &str) -> Resul
         };
     }
     Ok(out)
+}
+
+/// `key` as one edge kind ("feature") or a list of them (["feature", "silhouette"]).
+pub(crate) fn read_edge_modes(s: &Section, key: &str) -> Result<Option<EdgeModes>> {
+    let Some(node) = s.node(key) else {
+        return Ok(None);
+    };
+    let path = s.key_path(key);
+    match &node.value {
+        Value::Array(items) => items
+            .iter()
+            .try_fold(EdgeModes::NONE, |all, item| Ok(all.union(choice_of(s.ctx, item, &path, &EDGE_MODES)?)))
+            .map(Some),
+        _ => choice_of(s.ctx, node, &path, &EDGE_MODES).map(Some),
+    }
 }

@@ -6,7 +6,8 @@ use super::limits::MAX_SECTIONS;
 use super::model::SectionPlane;
 use super::read::{type_error, Section};
 use super::tree::{At, Value};
-use super::validate::{check_section, check_section_count, no_object};
+use super::checks::no_object;
+use super::validate::{check_section, check_section_count};
 use crate::Result;
 use glam::Vec3;
 

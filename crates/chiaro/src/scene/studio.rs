@@ -17,7 +17,7 @@
 //! largest side, and the key light casts shadows.
 
 use super::model::{EdgeModes, LineStyle, Shading};
-use super::parse::SHADINGS;
+use super::names::{EDGE_MODES, SHADINGS, STYLES};
 use crate::camera::{fitted, Bounds};
 use crate::scene::CameraSettings;
 use crate::{Error, Result};
@@ -77,18 +77,8 @@ pub const VIEW_NAMES: [(&str, View); 7] = [
 ];
 pub const UP_NAMES: [(&str, UpAxis); 2] = [("y", UpAxis::Y), ("z", UpAxis::Z)];
 pub const SHADING_NAMES: [(&str, Shading); 3] = SHADINGS;
-pub const STYLE_NAMES: [(&str, LineStyle); 3] = [
-    ("shaded", LineStyle::Shaded),
-    ("wireframe", LineStyle::Wireframe),
-    ("hidden-line", LineStyle::HiddenLine),
-];
-pub const EDGE_NAMES: [(&str, EdgeModes); 5] = [
-    ("none", EdgeModes::NONE),
-    ("all", EdgeModes::ALL),
-    ("feature", EdgeModes::FEATURE),
-    ("silhouette", EdgeModes::SILHOUETTE),
-    ("boundary", EdgeModes::BOUNDARY),
-];
+pub const STYLE_NAMES: [(&str, LineStyle); 3] = STYLES;
+pub const EDGE_NAMES: [(&str, EdgeModes); 5] = EDGE_MODES;
 
 /// The name of `value` in `table`.
 pub fn name_of<T: PartialEq>(table: &[(&'static str, T)], value: T) -> &'static str {

@@ -6,13 +6,9 @@
 //! come from the parser's own tables, so the two agree on every name.
 
 use super::arrays::{KEY_COLORS, KEY_NORMALS, KEY_POSITIONS, KEY_TRIANGLES, KEY_UVS};
-use super::materials::{FILTERS, PATTERNS, SPECULAR_MODELS, SPECULAR_WEIGHTS, UV_PROJECTIONS, WRAPS};
 use super::model::*;
-use super::objects::NORMAL_MODES;
-use super::parse::{
-    absolute_dir, EDGE_MODES, HIDDEN_EDGES, OUTPUTS, PROJECTIONS, SHADINGS, SHADOW_METHODS, STYLES,
-    TERMS, TRANSPARENCIES,
-};
+use super::names::*;
+use super::parse::{absolute_dir, TERMS};
 use glam::{Vec2, Vec3};
 use std::path::Path;
 use toml_edit::{Array, ArrayOfTables, DocumentMut, InlineTable, Item, Table, Value};

@@ -7,7 +7,7 @@ use super::{ColorSpace, Texture, MAX_TEXTURE_SIDE, MAX_TEXTURE_TEXELS};
 use crate::error::{Error, Result};
 use crate::files::{read_limited, Limit};
 use crate::geometry::mesh::TextureSource;
-use crate::import::one_line;
+use crate::error::one_line;
 use image::{DynamicImage, ImageReader};
 use std::io::Cursor;
 use std::path::Path;

@@ -131,7 +131,7 @@ fn uri_path(path: &Path, uri: &str) -> Result<PathBuf, String> {
     if uri.contains("://") {
         return Err(format!(
             "URI {:?}: only relative files and data URIs are read",
-            super::super::one_line(uri)
+            crate::error::one_line(uri)
         ));
     }
     let name = percent_encoding::percent_decode_str(uri).decode_utf8_lossy();
