@@ -1,10 +1,10 @@
 //! A model alone where a scene is expected: the studio flags (`StudioArgs`),
 //! which source SCENE names (`Source`: the demo, a scene file, a model with
-//! its studio scene as TOML, see `chiaro::scene::studio`), and the flags
+//! its studio scene as TOML, see `chiaro::studio`), and the flags
 //! turned into `--set` overrides for a scene file or the demo.
 
 use chiaro::scene::limits::SAMPLE_COUNTS;
-use chiaro::scene::studio::{
+use chiaro::studio::{
     is_model_file, knob_overrides, studio_scene_toml, value_of, view_overrides, Knobs, ModelFacts,
     StudioOptions, UpAxis, View, EDGE_NAMES, SHADING_NAMES, STYLE_NAMES, UP_NAMES, VIEW_NAMES,
 };

@@ -535,7 +535,7 @@ fn the_output_png_gets_the_permissions_of_a_new_file() {
 
 /// docs/scene-format.md and `chiaro::scene::limits::MAX_SEGMENTS` allow
 /// `segments` up to 4096 on sphere, cylinder, cone, torus and revolution, and
-/// the scene parser accepts them; geometry/build.rs stops at 2048, so a valid
+/// the scene parser accepts them; shapes.rs stops at 2048, so a valid
 /// scene fails at render time with "cylinder: segments = 2049 must be in 3..=2048".
 #[test]
 fn segments_up_to_the_documented_limit_render() {

@@ -4,6 +4,7 @@ mod camera;
 mod cancel;
 mod error;
 mod files;
+mod frame;
 pub mod geometry;
 pub mod import;
 mod lanes;
@@ -16,6 +17,8 @@ mod render;
 pub mod scene;
 mod section;
 mod shadow;
+pub mod shapes;
+pub mod studio;
 pub mod texture;
 
 pub use camera::Bounds;

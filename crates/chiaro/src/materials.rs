@@ -8,8 +8,8 @@
 
 use crate::geometry::{AlphaMode, FileMaterial, TextureSource};
 use crate::lighting::ShadeMaterial;
-use crate::pipeline::frame::Layer;
-use crate::pipeline::surface::{AlphaUse, SurfaceMaps};
+use crate::frame::Layer;
+use crate::frame::surface::{AlphaUse, SurfaceMaps};
 use crate::scene::{Material, Pattern, RenderSettings, TermSet, TextureMapping, TextureSpec, Transparency};
 use crate::texture::{ColorSpace, Sampler, Texture, UvTransform};
 use crate::{Error, Result};

@@ -13,7 +13,7 @@ use crate::geometry::TriMesh;
 use crate::lighting::LightSet;
 use crate::materials::TextureCache;
 use crate::output::LineDrawing;
-use crate::pipeline::frame::{Draw, Frame, Layer, Target};
+use crate::frame::{Draw, Frame, Layer, Target};
 use crate::pipeline::overlay::{dash_lengths, hidden_line_color};
 use crate::pipeline::resolve::{clamp_sample, encode};
 use crate::pipeline::passes::{PassSet, Passes};
@@ -21,7 +21,8 @@ use crate::pipeline::samples::SUPPORTED_SAMPLES;
 use crate::pipeline::{render_frame, render_frame_with_lines, render_frame_with_passes, FrameStats, RgbImage};
 use crate::scene::limits::{MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE_PX as MAX_IMAGE_EDGE};
 use crate::scene::{CameraSettings, HiddenEdges, Light, LineStyle, Scene};
-use crate::shadow::{ShadowCache, ShadowWork, Shadows};
+use crate::pipeline::shadows::{build_shadows, ShadowCache, ShadowWork};
+use crate::shadow::Shadows;
 use crate::{Error, Result};
 use glam::{Vec2, Vec3};
 use crate::geometry::edges::EdgeGraph;
@@ -122,18 +123,21 @@ impl Renderer {
         Ok(renderer)
     }
 
-    /// Renders frames on `threads` threads of the renderer's own (instead of
-    /// rayon's global pool), so renderers in one process do not compete.
+    /// `new`, with the objects built on `threads` threads of the renderer's
+    /// own, which then render its frames and carry out its changes too
+    /// (`set_threads`).
+    pub fn with_threads(scene: &Scene, threads: usize) -> Result<Renderer> {
+        let pool = thread_pool(threads)?;
+        let mut renderer = pool.install(|| Renderer::new(scene))?;
+        renderer.pool = Some(pool);
+        Ok(renderer)
+    }
+
+    /// Renders frames, and rebuilds what later changes invalidate, on
+    /// `threads` threads of the renderer's own (instead of rayon's global
+    /// pool), so renderers in one process do not compete.
     pub fn set_threads(&mut self, threads: usize) -> Result<()> {
-        if threads == 0 || threads > MAX_THREADS {
-            return Err(Error::invalid(format!("threads = {threads} is outside 1..={MAX_THREADS}")));
-        }
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .thread_name(|i| format!("chiaro-render-{i}"))
-            .build()
-            .map_err(|e| Error::invalid(format!("cannot start {threads} render threads: {e}")))?;
-        self.pool = Some(pool);
+        self.pool = Some(thread_pool(threads)?);
         Ok(())
     }
 
@@ -265,7 +269,7 @@ impl Renderer {
     }
 
     /// Runs `f` on the renderer's own threads, if it has them.
-    fn in_pool<T: Send>(&self, f: impl FnOnce() -> T + Send) -> T {
+    pub(crate) fn in_pool<T: Send>(&self, f: impl FnOnce() -> T + Send) -> T {
         match &self.pool {
             Some(pool) => pool.install(f),
             None => f(),
@@ -278,7 +282,7 @@ impl Renderer {
             return Ok((Shadows::default(), ShadowWork::default()));
         }
         let mut cache = self.shadow_cache.lock().unwrap_or_else(|e| e.into_inner());
-        Shadows::build(&self.frame, self.casters_version, &mut cache, &self.cancel)
+        build_shadows(&self.frame, self.casters_version, &mut cache, &self.cancel)
     }
 
     /// Where world point `p` lands in the image, in pixels (pixel centres at
@@ -335,6 +339,18 @@ fn with_shadow_stats(stats: FrameStats, shadow_ms: f64, work: ShadowWork) -> Fra
         total_ms: stats.total_ms + shadow_ms,
         ..stats
     }
+}
+
+/// A pool of `threads` threads (1..=MAX_THREADS) for one renderer.
+fn thread_pool(threads: usize) -> Result<rayon::ThreadPool> {
+    if threads == 0 || threads > MAX_THREADS {
+        return Err(Error::invalid(format!("threads = {threads} is outside 1..={MAX_THREADS}")));
+    }
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .thread_name(|i| format!("chiaro-render-{i}"))
+        .build()
+        .map_err(|e| Error::invalid(format!("cannot start {threads} render threads: {e}")))
 }
 
 /// Refuses scenes of more than `MAX_SCENE_TRIANGLES` triangles.

@@ -104,3 +104,45 @@ fn a_user_flag_cancels_too() {
     flag.store(true, Ordering::Relaxed);
     assert!(matches!(r.render(), Err(Error::Cancelled)));
 }
+
+/// Every thread of rayon's global pool held until `release` is dropped (or
+/// half a minute has passed).
+fn hold_global_pool() -> std::sync::mpsc::Sender<()> {
+    let (release, held) = std::sync::mpsc::channel::<()>();
+    let held = std::sync::Arc::new(std::sync::Mutex::new(held));
+    let (started, starts) = std::sync::mpsc::channel();
+    for _ in 0..rayon::current_num_threads() {
+        let (held, started) = (held.clone(), started.clone());
+        rayon::spawn(move || {
+            started.send(()).ok();
+            let _ = held.lock().map(|h| h.recv_timeout(Duration::from_secs(30)));
+        });
+    }
+    for _ in 0..rayon::current_num_threads() {
+        starts.recv_timeout(Duration::from_secs(30)).expect("every global thread is held");
+    }
+    release
+}
+
+#[test]
+fn a_renderer_with_threads_of_its_own_builds_changes_and_renders_while_the_global_pool_is_busy() {
+    let scene = demo(&["image.width=160", "image.height=90", "shadows.resolution=256"]);
+    let expected = render_scene(&scene);
+    let release = hold_global_pool();
+    let (done, result) = std::sync::mpsc::channel();
+    let job = std::thread::spawn(move || {
+        let mut r = Renderer::with_threads(&scene, 2).expect("loads");
+        let mut moved = scene.clone();
+        moved.objects[0].position += glam::Vec3::new(0.0, 0.5, 0.0);
+        r.update(&moved).expect("changes");
+        r.update(&scene).expect("changes back");
+        done.send((r.threads(), r.render().expect("renders").0)).ok();
+    });
+    // Were any of this work on the global pool, it would wait for the held threads.
+    let got = result.recv_timeout(Duration::from_secs(25));
+    drop(release);
+    job.join().expect("no panic");
+    let (threads, image) = got.expect("built, changed and rendered without the global pool");
+    assert_eq!(threads, 2);
+    assert!(image == expected, "the same bits as on the global pool");
+}

@@ -5,7 +5,7 @@
 
 mod common;
 
-use chiaro::geometry::build_shape;
+use chiaro::shapes::build_shape;
 use chiaro::scene::*;
 use common::{render_scene, Scratch};
 use chiaro::Error;

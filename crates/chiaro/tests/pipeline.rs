@@ -139,7 +139,8 @@ fn multisampling_smooths_edges() {
 /// change what is seen: from inside a closed box its walls are still drawn.
 #[test]
 fn closed_solids_are_detected_and_still_seen_from_inside() {
-    use chiaro::geometry::{build_shape, solid, topology::Topology, TriMesh};
+    use chiaro::geometry::{solid, topology::Topology, TriMesh};
+    use chiaro::shapes::build_shape;
     use chiaro::scene::{NormalMode, Shape};
     let is_closed_solid = |m: &TriMesh| solid::is_closed_solid(m, &Topology::new(m));
     let build = |s: Shape| build_shape(&s, NormalMode::Average, None).expect("shape builds");

@@ -1,7 +1,6 @@
 //! Geometry: the triangle mesh type and everything that builds one.
 
 pub mod bezier;
-pub mod build;
 pub mod edges;
 pub mod mesh;
 pub mod solid;
@@ -10,8 +9,9 @@ pub mod polygon;
 pub mod primitives;
 pub mod teapot;
 pub mod topology;
+pub mod transform;
 
 pub use bezier::{read_patches, BezierPatch};
-pub use build::{build_shape, flips_winding, normal_matrix, object_transform};
+pub use transform::{check_placement, flips_winding, normal_matrix, object_transform};
 pub use mesh::{AlphaMode, FileMaterial, TextureSource, TriMesh};
 pub use normals::compute_normals;

@@ -59,7 +59,7 @@ enum Weighting {
 ///
 /// Zero-area faces weigh nothing; a vertex with no usable face gets
 /// `FALLBACK_NORMAL`. Precondition: triangle indices are in range
-/// (`build::check_mesh` checks meshes read from files).
+/// (`shapes::check_mesh` checks meshes read from files).
 pub fn compute_normals(mesh: &TriMesh, mode: NormalMode, crease_angle_deg: Option<f32>) -> TriMesh {
     compute_normals_by_sheet(mesh, mode, crease_angle_deg, None)
 }

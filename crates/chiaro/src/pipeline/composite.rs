@@ -5,9 +5,10 @@
 //! sorted by depth (an A-buffer) and laid over the opaque one from back to
 //! front with eq. 12, so the result does not depend on triangle order.
 
-use super::raster::{Fragment, TileBuffers, TileRect, COMPOSITED, NO_TRIANGLE};
+use super::buffers::{Fragment, TileBuffers};
+use super::tile::{sample_pos, TileRect, COMPOSITED, NO_TRIANGLE};
 use super::resolve::clamp_sample;
-use super::shade::{sample_pos, ShadeInputs};
+use super::triangle::ShadeInputs;
 use super::samples::SUBPIXEL;
 use glam::Vec3;
 

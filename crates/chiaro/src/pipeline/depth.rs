@@ -7,21 +7,17 @@
 
 use super::assemble::{assemble_chunk, chunk_ranges, SetupChunk};
 use super::bin::TileGrid;
-use super::frame::Draw;
-use super::raster::{cover_samples, TileRect};
+use crate::frame::Draw;
+use super::raster::cover_samples;
+use super::tile::TileRect;
 use super::samples::SamplePattern;
 use super::setup::Viewport;
 use super::vertex::{transform_vertices, DrawVertices};
 use glam::Mat4;
 use rayon::prelude::*;
 
-/// A depth map of the size it was rendered at, rows top to bottom.
-pub struct DepthMap {
-    pub depth: Vec<f32>,
-}
-
 /// Renders the nearest depth of every caster through `clip_from_world`.
-pub fn render_depth(casters: &[&Draw], clip_from_world: Mat4, width: u32, height: u32) -> DepthMap {
+pub fn render_depth(casters: &[&Draw], clip_from_world: Mat4, width: u32, height: u32) -> Vec<f32> {
     let verts: Vec<DrawVertices> =
         casters.iter().map(|d| transform_vertices(d, clip_from_world, width, height, false)).collect();
     let pattern = SamplePattern::new(1);
@@ -38,7 +34,7 @@ pub fn render_depth(casters: &[&Draw], clip_from_world: Mat4, width: u32, height
     let offsets: [(i32, i32); 1] = [pattern.offsets[0]];
     let tiles: Vec<Vec<f32>> =
         (0..grid.count()).into_par_iter().map(|t| depth_tile(casters, &chunks, &grid, t, &offsets)).collect();
-    DepthMap { depth: grid.place(tiles.iter().map(Vec::as_slice), 1) }
+    grid.place(tiles.iter().map(Vec::as_slice), 1)
 }
 
 /// The depth of tile `t`: the greatest (nearest) depth per texel. Compiled

@@ -5,7 +5,7 @@
 //! most a pixel whose visibility the tiles decide (`overlay`), and binned.
 
 use super::bin::{bin_boxes, TileBins, TileGrid};
-use super::frame::{Draw, Frame};
+use crate::frame::{Draw, Frame};
 use super::vertex::DrawVertices;
 use crate::geometry::edges::{EdgeKind, MeshEdge};
 use crate::scene::{EdgeModes, HiddenEdges, LineSettings, LineStyle};

@@ -1,7 +1,8 @@
 //! The per-frame pipeline, one module per stage (data flows one way):
 //!
 //! frame (prepared draws, camera, lights)
-//!   → shadows (a depth map from each shadow-casting light, by this same pipeline)
+//!   → shadows (a depth map from each shadow-casting light, by this same
+//!     pipeline's depth pass; `crate::shadow` answers the lookups)
 //!   → vertex (transform; Gouraud lighting)
 //!   → assemble (cull, clip against near plane and guard band, setup, bin)
 //!   → edges (chosen edges clipped, projected, chained, cut in steps, binned)
@@ -19,11 +20,11 @@
 
 pub mod assemble;
 pub mod bin;
+pub mod buffers;
 pub mod clip;
 pub mod composite;
 pub mod depth;
 pub mod edges;
-pub mod frame;
 pub mod overlay;
 pub mod passes;
 pub mod raster;
@@ -32,8 +33,10 @@ mod raster_tests;
 pub mod resolve;
 pub mod samples;
 pub mod setup;
+pub mod shadows;
 pub mod shade;
-pub mod surface;
+pub mod tile;
+pub mod triangle;
 pub mod sample_test;
 pub mod vertex;
 
@@ -42,9 +45,11 @@ use bin::{bin_triangles, TileGrid, TILE};
 use crate::cancel::CancelToken;
 use crate::shadow::Shadows;
 use crate::{Error, Result};
-use frame::{Frame, Target};
+use crate::frame::{Frame, Target};
 use composite::composite_tile;
-use raster::{collect_fragments, rasterize_tested, rasterize_triangle, TileBuffers, TileRect};
+use buffers::TileBuffers;
+use raster::{collect_fragments, rasterize_tested, rasterize_triangle};
+use tile::{triangle_id, TileRect};
 use edges::{prepare_edges, ScreenEdges};
 use passes::{PassSet, Passes, TilePasses};
 use overlay::{decide_visibility, draw_lines, line_paths, settle_short_runs, LineCoverage, LinePath};
@@ -54,7 +59,8 @@ use sample_test::SampleTest;
 use rayon::prelude::*;
 use samples::SamplePattern;
 use setup::Viewport;
-use shade::{shade_tile, triangle_id, ShadeInputs};
+use shade::shade_tile;
+use triangle::ShadeInputs;
 use std::time::{Duration, Instant};
 use vertex::{run_vertex_stage, DrawVertices};
 

@@ -7,8 +7,9 @@
 //! dashed or faint as asked.
 
 use super::edges::{ScreenEdges, Segment, HIDDEN, OUTSIDE, VISIBLE};
-use super::raster::{TileBuffers, TileRect, NO_TRIANGLE};
-use super::shade::ShadeInputs;
+use super::buffers::TileBuffers;
+use super::tile::{TileRect, NO_TRIANGLE};
+use super::triangle::ShadeInputs;
 use crate::scene::{HiddenEdges, LineSettings};
 use glam::{Vec2, Vec3};
 use rayon::prelude::*;

@@ -10,11 +10,12 @@
 //! a pane of glass picks the glass. The surface point is where the
 //! sample's ray meets the plane of the original (unclipped) triangle.
 
-use super::frame::Frame;
-use super::raster::{TileBuffers, TileRect, NO_TRIANGLE};
+use crate::frame::Frame;
+use super::buffers::TileBuffers;
+use super::tile::{TileRect, NO_TRIANGLE};
 use super::samples::SUBPIXEL;
 use super::setup::TriSetup;
-use super::shade::ShadeInputs;
+use super::triangle::ShadeInputs;
 use crate::scene::Shading;
 use crate::{Error, Result};
 use glam::{DMat4, DVec3, DVec4, Vec3};

@@ -6,86 +6,8 @@
 
 use super::samples::SUBPIXEL;
 use super::setup::TriSetup;
-use super::shade::{PhongBatch, TriangleCache};
-
-/// Id of a sample no triangle covers.
-pub const NO_TRIANGLE: u32 = u32::MAX;
-/// Id of a sample whose colour transparency composited: it is its own.
-pub const COMPOSITED: u32 = u32::MAX - 1;
-
-/// Depth and triangle id per sample of one tile, `samples` per pixel, and
-/// the scratch lists of the tile's passes (kept from tile to tile, so they
-/// are allocated once per thread).
-pub struct TileBuffers {
-    pub depth: Vec<f32>,
-    pub ids: Vec<u32>,
-    /// Shaded intensity per sample (written by shading, for the first
-    /// sample of each triangle in a pixel).
-    pub colors: Vec<glam::Vec3>,
-    /// Resolved linear RGB per pixel, before encoding.
-    pub resolved: Vec<f32>,
-    /// Ids of the tile's triangles drawn after the opaque ones: tested, transparent.
-    pub tested: Vec<u32>,
-    pub transparent: Vec<u32>,
-    pub frags: Vec<Fragment>,
-    /// Intensity of each fragment as it is shaded.
-    pub frag_colors: Vec<glam::Vec3>,
-    pub batch: PhongBatch,
-    pub cache: TriangleCache,
-}
-
-/// A transparent triangle's sample in front of the opaque surface there.
-#[derive(Clone, Copy, Debug)]
-pub struct Fragment {
-    pub slot: u32,
-    pub id: u32,
-    pub z: f32,
-    /// Its intensity and opacity, once shaded.
-    pub color: glam::Vec3,
-    pub k: f32,
-}
-
-/// The most transparent fragments one tile keeps (the rest are dropped).
-pub const MAX_TILE_FRAGMENTS: usize = 1 << 22;
-
-impl TileBuffers {
-    pub fn new(tile_px: u32, samples: usize) -> TileBuffers {
-        let n = (tile_px * tile_px) as usize * samples;
-        TileBuffers {
-            depth: vec![0.0; n],
-            ids: vec![NO_TRIANGLE; n],
-            colors: vec![glam::Vec3::ZERO; n],
-            resolved: Vec::with_capacity((tile_px * tile_px * 3) as usize),
-            tested: Vec::new(),
-            transparent: Vec::new(),
-            frags: Vec::new(),
-            frag_colors: Vec::new(),
-            batch: PhongBatch::new(),
-            cache: TriangleCache::new(),
-        }
-    }
-
-    /// Depth 0 is the far plane: everything nearer passes.
-    pub fn clear(&mut self) {
-        self.depth.fill(0.0);
-        self.ids.fill(NO_TRIANGLE);
-        self.tested.clear();
-        self.transparent.clear();
-        self.frags.clear();
-    }
-}
-
-/// Where a tile lies and how its buffers are laid out.
-#[derive(Clone, Copy, Debug)]
-pub struct TileRect {
-    pub x0: u32,
-    pub y0: u32,
-    /// Exclusive ends.
-    pub x1: u32,
-    pub y1: u32,
-    /// Row pitch of the buffers, in pixels.
-    pub pitch: u32,
-}
+use super::buffers::{Fragment, TileBuffers, MAX_TILE_FRAGMENTS};
+use super::tile::TileRect;
 
 /// Rasterises `tri` (id `id`) into the tile: the depth test keeps the
 /// nearest (greatest) depth; ties go to the triangle drawn first.

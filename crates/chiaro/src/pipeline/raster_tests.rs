@@ -3,7 +3,8 @@
 //! sample exactly once (no cracks, no double hits), for every sample pattern.
 
 use super::bin::{bin_triangles, TileGrid, TILE};
-use super::raster::{cover_samples, TileRect};
+use super::raster::cover_samples;
+use super::tile::TileRect;
 use super::samples::{SamplePattern, SUBPIXEL};
 use super::setup::{project, setup_triangle, TriSetup, Viewport, NOT_CLIPPED};
 use glam::Vec4;

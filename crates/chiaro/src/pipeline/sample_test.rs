@@ -4,11 +4,11 @@
 //! where it blends). Consumes a set-up triangle and its material; decides
 //! for each sample it covers whether it counts.
 
-use super::frame::Layer;
-use super::raster::TileRect;
+use crate::frame::Layer;
+use super::tile::{sample_pos, TileRect};
 use super::samples::screen_door;
-use super::shade::{sample_pos, ShadeInputs, TriangleCache};
-use super::surface::AlphaUse;
+use super::triangle::{ShadeInputs, TriangleCache};
+use crate::frame::surface::AlphaUse;
 
 /// What one triangle's samples must pass.
 pub struct SampleTest {

@@ -4,10 +4,9 @@
 //! both sides of the surface. Runs in parallel over fixed chunks of vertices.
 
 use super::clip::ClipPlanes;
-use super::frame::{Draw, Frame};
+use crate::frame::{groups_of, Draw, Frame};
 use super::setup::{project, ScreenVertex};
 use crate::lanes::{F32x8, Vec3x8, LANES};
-use super::shade::groups_of;
 use crate::lighting::{illuminate, Terms};
 use crate::scene::Shading;
 use glam::{Mat4, Vec3, Vec4};

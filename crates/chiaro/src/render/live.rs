@@ -22,7 +22,7 @@ use super::{check_triangles, target_of, union_of_bounds, Renderer};
 use crate::camera::Camera;
 use crate::geometry::{flips_winding, normal_matrix};
 use crate::materials::Prepared;
-use crate::pipeline::frame::Draw;
+use crate::frame::Draw;
 use crate::scene::{EdgeModes, ImageSettings, LineSettings, Material, Object, RenderSettings, Scene, SectionPlane, Shading, ShadowSettings};
 use crate::section;
 use crate::texture::tangent_frames;
@@ -284,7 +284,7 @@ impl Renderer {
         for &i in reshaped.iter().chain(&rematerialed) {
             self.scene.objects[i] = objects[i].clone();
         }
-        let built = reshaped.par_iter().map(|&i| build_object(&self.scene, i)).collect::<Result<Vec<_>>>()?;
+        let built = self.in_pool(|| reshaped.par_iter().map(|&i| build_object(&self.scene, i)).collect::<Result<Vec<_>>>())?;
         for (&i, mesh) in reshaped.iter().zip(built) {
             self.objects[i].built = mesh;
         }
@@ -296,14 +296,17 @@ impl Renderer {
     /// shape did not change (by index), the textures, threads and cancel flag.
     fn rebuild(&mut self, scene: &Scene) -> Result<()> {
         let shaped = |a: &Object, b: &Object| (&a.shape, a.normals, a.crease_angle_deg) == (&b.shape, b.normals, b.crease_angle_deg);
-        let built = (0..scene.objects.len())
-            .into_par_iter()
-            .map(|i| match self.scene.objects.get(i) {
-                Some(old) if shaped(old, &scene.objects[i]) => Ok(self.objects[i].built.clone()),
-                _ => build_object(scene, i),
-            })
-            .collect::<Result<Vec<_>>>()?;
-        let mut fresh = Renderer::with_meshes(scene, built, std::mem::take(&mut self.textures))?;
+        let textures = std::mem::take(&mut self.textures);
+        let mut fresh = self.in_pool(|| {
+            let built = (0..scene.objects.len())
+                .into_par_iter()
+                .map(|i| match self.scene.objects.get(i) {
+                    Some(old) if shaped(old, &scene.objects[i]) => Ok(self.objects[i].built.clone()),
+                    _ => build_object(scene, i),
+                })
+                .collect::<Result<Vec<_>>>()?;
+            Renderer::with_meshes(scene, built, textures)
+        })?;
         fresh.pool = self.pool.take();
         fresh.cancel = self.cancel.clone();
         *self = fresh;
@@ -313,10 +316,7 @@ impl Renderer {
 
     /// Materials made again for `list`'s objects (all or none of them).
     fn refresh_materials(&mut self, list: &[usize]) -> Result<()> {
-        let refreshed = list
-            .par_iter()
-            .map(|&i| self.materials_of(i).map(|r| (i, r)))
-            .collect::<Result<Vec<_>>>()?;
+        let refreshed = self.in_pool(|| list.par_iter().map(|&i| self.materials_of(i).map(|r| (i, r))).collect::<Result<Vec<_>>>())?;
         for (i, refresh) in refreshed {
             match refresh {
                 Refresh::Materials(prepared) => {
@@ -351,10 +351,7 @@ impl Renderer {
 
     /// Places `list`'s objects again from their built meshes (all or none of them).
     fn place_again(&mut self, list: &[usize]) -> Result<()> {
-        let placed = list
-            .par_iter()
-            .map(|&i| place(&self.scene, i, self.objects[i].built.clone(), &self.textures))
-            .collect::<Result<Vec<_>>>()?;
+        let placed = self.in_pool(|| list.par_iter().map(|&i| place(&self.scene, i, self.objects[i].built.clone(), &self.textures)).collect::<Result<Vec<_>>>())?;
         for (&i, p) in list.iter().zip(placed) {
             self.put(i, p);
         }

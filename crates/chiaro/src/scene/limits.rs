@@ -46,8 +46,8 @@ pub const MAX_SHADOW_SAMPLES: u32 = 256;
 pub const MAX_LIGHT_ANGLE_DEG: f32 = 45.0;
 /// Section planes per scene: each one clips every triangle it applies to.
 pub const MAX_SECTIONS: usize = 64;
-/// Anisotropic filtering probes.
-pub use crate::texture::MAX_ANISOTROPY;
+/// The most probes one anisotropic texture sample takes.
+pub const MAX_ANISOTROPY: u32 = 16;
 
 /// The largest scene file read, in bytes (16 MiB): far more than a written
 /// scene needs, and loading one takes a bounded amount of memory.

@@ -9,7 +9,7 @@
 use crate::geometry::polygon::plane_axes;
 use crate::geometry::FileMaterial;
 use crate::materials::{prepare_file_material, prepare_scene_material, Prepared, TextureCache};
-use crate::pipeline::surface::{AlphaUse, SurfaceMaps};
+use crate::frame::surface::{AlphaUse, SurfaceMaps};
 use crate::scene::{Material, Object, Scene, SectionPlane, TextureFilter, TextureMapping, TextureWrap};
 use crate::texture::{Sampler, Texture};
 use crate::Result;

@@ -1,15 +1,18 @@
 //! Shadow maps: the depth of the casters as one light sees them, rendered by
-//! chiaro's own rasteriser (`pipeline::depth`), then looked up with
+//! the depth pass it is given (chiaro's own rasteriser, `pipeline::depth`), then looked up with
 //! percentage-closer filtering. A directional light gets one orthographic
 //! map fitted to the casters (not to the view, so camera moves keep it); a point light gets a cube map whose
 //! six faces are each cropped to where casters appear in them. Depth is kept
 //! as distance along the face's axis, so biases are lengths in the world.
 
 use crate::camera::{orthographic_reversed, perspective_reversed, Bounds};
-use crate::pipeline::depth::render_depth;
-use crate::pipeline::frame::Draw;
+use crate::frame::Draw;
 use glam::{Mat4, Vec2, Vec3, Vec4};
 use rayon::prelude::*;
+
+/// Renders the casters' nearest depth (reversed: 1 near, 0 far or empty)
+/// through `clip_from_world` onto a `width` × `height` map, rows top to bottom.
+pub type DepthPass<'a> = &'a dyn Fn(Mat4, u32, u32) -> Vec<f32>;
 
 /// One face of a map: a light view, its cropped projection and the depth.
 struct Face {
@@ -51,16 +54,16 @@ const FACE_MARGIN_TEXELS: f32 = 4.0;
 impl LightMap {
     /// A directional light's map over `window` (`directional_window`);
     /// None: no caster is seen, nothing is in shadow.
-    pub fn directional(casters: &[&Draw], window: Option<&DirectionalWindow>, softness: f32) -> LightMap {
-        let faces = vec![window.map(|w| directional_face(casters, w))];
+    pub fn directional(window: Option<&DirectionalWindow>, softness: f32, depth: DepthPass) -> LightMap {
+        let faces = vec![window.map(|w| directional_face(w, depth))];
         LightMap { position: None, faces, softness }
     }
 
     /// A point light at `position`: a cube map of `resolution` texels per
     /// 90°, each face cropped to the casters' boxes seen from the light.
-    pub fn point(casters: &[&Draw], position: Vec3, resolution: u32, softness: f32) -> LightMap {
+    pub fn point(casters: &[&Draw], position: Vec3, resolution: u32, softness: f32, depth: DepthPass) -> LightMap {
         let faces = match casters_box(casters) {
-            Some(all) => (0..6).map(|f| point_face(casters, all, position, f, resolution, softness)).collect(),
+            Some(all) => (0..6).map(|f| point_face(casters, all, (position, f), (resolution, softness), depth)).collect(),
             None => Vec::new(),
         };
         LightMap { position: Some(position), faces, softness }
@@ -143,10 +146,9 @@ pub fn directional_window(casters: &[&Draw], direction: Vec3, resolution: u32) -
     Some(DirectionalWindow { view, clip_from_world, width, height, near, far, texel })
 }
 
-fn directional_face(casters: &[&Draw], w: &DirectionalWindow) -> Face {
+fn directional_face(w: &DirectionalWindow, depth: DepthPass) -> Face {
     let (near, far) = (w.near, w.far);
-    let map = render_depth(casters, w.clip_from_world, w.width, w.height);
-    let depth = map.depth.iter().map(|&z| if z > 0.0 { far - z * (far - near) } else { f32::INFINITY }).collect();
+    let depth = depth(w.clip_from_world, w.width, w.height).iter().map(|&z| if z > 0.0 { far - z * (far - near) } else { f32::INFINITY }).collect();
     Face::new(w.view, w.clip_from_world, (w.width, w.height), depth, Vec3::ZERO, w.texel, false)
 }
 
@@ -169,7 +171,8 @@ fn face_axes(f: usize) -> (Vec3, Vec3) {
     }
 }
 
-fn point_face(casters: &[&Draw], all: Bounds, light: Vec3, f: usize, resolution: u32, softness: f32) -> Option<Face> {
+/// Face `f` of the cube map of a point light at `light`.
+fn point_face(casters: &[&Draw], all: Bounds, (light, f): (Vec3, usize), (resolution, softness): (u32, f32), depth_pass: DepthPass) -> Option<Face> {
     let (axis, up) = face_axes(f);
     let view = Mat4::look_at_rh(light, light + axis, up);
     let far = all.corners().iter().map(|c| c.distance(light)).fold(0.0f32, f32::max) * 1.01 + 1e-3;
@@ -209,10 +212,9 @@ fn point_face(casters: &[&Draw], all: Bounds, light: Vec3, f: usize, resolution:
     );
     let clip_from_world = crop * clip_from_face;
     let (width, height) = ((tx1 - tx0) as u32, (ty1 - ty0) as u32);
-    let map = render_depth(casters, clip_from_world, width, height);
+    let mut depth = depth_pass(clip_from_world, width, height);
     // Reversed perspective depth z = n(f − d) / (d(f − n)) ⇒ d = n·f / (z(f − n) + n);
     // the distance along the texel's ray is d·√(1 + tx² + ty²), t the tangents of its centre.
-    let mut depth = map.depth;
     depth.par_chunks_mut(width as usize).enumerate().for_each(|(j, row)| {
         let ty = from_texel(ty1 - j as f32 - 0.5) * half;
         for (i, z) in row.iter_mut().enumerate() {

@@ -5,7 +5,7 @@
 
 use super::ShadowPoint;
 use crate::lighting::SourceLight;
-use crate::pipeline::frame::Draw;
+use crate::frame::Draw;
 use crate::ray::{light_cone_samples, light_disk_samples, offset_origin, Occluders};
 use crate::scene::limits::MAX_SHADOW_SAMPLES;
 use glam::Vec3;

@@ -7,8 +7,7 @@ use super::Texture;
 use crate::scene::{TextureFilter, TextureWrap};
 use glam::{Vec2, Vec4};
 
-/// The most probes one anisotropic sample takes.
-pub const MAX_ANISOTROPY: u32 = 16;
+pub use crate::scene::limits::MAX_ANISOTROPY;
 
 /// How a texture is read: the same texture can be sampled several ways.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

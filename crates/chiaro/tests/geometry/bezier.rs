@@ -3,7 +3,7 @@
 
 use super::*;
 use chiaro::geometry::bezier::{parse_patches, read_patches, tessellate, BezierPatch};
-use chiaro::geometry::build_shape;
+use chiaro::shapes::build_shape;
 use chiaro::geometry::normals::weld_positions;
 use chiaro::geometry::teapot::{teapot, teapot_patches, z_up_to_y_up, TEAPOT_PATCH_COUNT};
 use chiaro::scene::{NormalMode, Shape};

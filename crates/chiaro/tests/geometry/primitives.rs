@@ -2,7 +2,7 @@
 //! winding, and volumes / areas that converge to their closed forms.
 
 use super::*;
-use chiaro::geometry::build_shape;
+use chiaro::shapes::build_shape;
 use chiaro::geometry::primitives::{self, revolution};
 use chiaro::scene::{NormalMode, Shape};
 use glam::{Vec2, Vec3};

@@ -2,8 +2,9 @@
 //! under non-uniform scale, and the winding flip of mirrors.
 
 use super::*;
-use chiaro::geometry::build::check_placement;
-use chiaro::geometry::{build_shape, flips_winding, normal_matrix, object_transform};
+use chiaro::geometry::check_placement;
+use chiaro::geometry::{flips_winding, normal_matrix, object_transform};
+use chiaro::shapes::build_shape;
 use chiaro::scene::{NormalMode, Shape};
 use glam::Vec3;
 

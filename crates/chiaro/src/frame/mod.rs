@@ -1,6 +1,10 @@
 //! The frame: everything one render reads, prepared once and shared by every
 //! stage: image settings, camera, lights, and the draws (object meshes placed
-//! in the world, with their materials and shading algorithm).
+//! in the world, with their materials and shading algorithm). The nouns
+//! the pipeline, shadows, materials and sections share; it depends on none
+//! of them.
+
+pub mod surface;
 
 use crate::camera::Camera;
 use crate::geometry::{flips_winding, normal_matrix, TriMesh};
@@ -8,7 +12,7 @@ use crate::lighting::{LightSet, ShadeMaterial};
 use crate::camera::Bounds;
 use crate::geometry::edges::EdgeGraph;
 use crate::scene::{EdgeModes, LineSettings, OutputEncoding, ShadowSettings, Shading, Transparency};
-use super::surface::SurfaceMaps;
+use surface::SurfaceMaps;
 use glam::{Affine3A, Mat3, Vec3, Vec4};
 use std::sync::Arc;
 
@@ -169,4 +173,14 @@ fn split_vertices_by_material(mesh: &TriMesh) -> (TriMesh, Vec<u32>) {
         out.triangles.push(new_tri);
     }
     (out, vertex_materials)
+}
+
+/// How many groups eq. 7 is split into for `draw`: one per shadow-casting
+/// light besides the rest, when the draw receives shadows.
+pub fn groups_of(frame: &Frame, draw: &Draw) -> usize {
+    if draw.receives_shadows && frame.lights.shadowed > 0 {
+        1 + frame.lights.shadowed
+    } else {
+        1
+    }
 }

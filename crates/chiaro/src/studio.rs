@@ -16,10 +16,9 @@
 //! (`ground`) is a matte mid grey plane just below the model, ten times its
 //! largest side, and the key light casts shadows.
 
-use super::model::{EdgeModes, LineStyle, Shading};
-use super::names::{EDGE_MODES, SHADINGS, STYLES};
 use crate::camera::{fitted, Bounds};
-use crate::scene::CameraSettings;
+use crate::scene::names::{EDGE_MODES, SHADINGS, STYLES};
+use crate::scene::{CameraSettings, EdgeModes, LineStyle, Shading};
 use crate::{Error, Result};
 use glam::Vec3;
 use std::fmt::Write;
