@@ -14,11 +14,11 @@ const CELL: u32 = 64;
 impl Texture {
     /// `p` baked into a texture that repeats `p.scale` times per unit of uv in
     /// u and v, whatever the sampler's wrap. With u' = s·u and v' = s·v:
-    /// * checker: colors[(⌊2u'⌋ + ⌊2v'⌋) mod 2], so the square at
-    ///   uv ∈ [0, 1/(2s))² is colors[0];
-    /// * stripes: colors[⌊2u'⌋ mod 2], bands across u;
-    /// * grid: colors[1] within line_width/2 of an integer u' or v' (lines
-    ///   centred on the cell borders, through uv (0, 0)), else colors[0].
+    /// * checker: `colors[(⌊2u'⌋ + ⌊2v'⌋) mod 2]`, so the square at
+    ///   uv ∈ `[0, 1/(2s))²` is `colors[0]`;
+    /// * stripes: `colors[⌊2u'⌋ mod 2]`, bands across u;
+    /// * grid: `colors[1]` within line_width/2 of an integer u' or v' (lines
+    ///   centred on the cell borders, through uv (0, 0)), else `colors[0]`.
     ///
     /// Colours are clamped to 0..=1.
     pub fn from_pattern(p: &Pattern) -> Texture {
