@@ -24,7 +24,11 @@ impl Refused {
 
     /// The error naming the file at `path`.
     pub fn at(self, path: &Path) -> Error {
-        Error::File { path: path.display().to_string(), why: self.why, source: self.source }
+        let mut e = Error::file(path, self.why);
+        if let Error::File { source, .. } = &mut e {
+            *source = self.source;
+        }
+        e
     }
 }
 

@@ -133,3 +133,25 @@ fn concave_polygon_faces_of_obj_and_ply_cover_exactly_their_area() {
         assert!((sum - 2.0).abs() < 1e-6 && smallest > 0.0, "{}: area {sum}, smallest triangle {smallest}", path.display());
     }
 }
+
+/// What a message echoes of the input is escaped and shortened: one line,
+/// no terminal codes, no 300-digit numbers, no 200 KB values.
+#[test]
+fn echoed_values_are_escaped_shortened_and_numbers_kept_short() {
+    let long = "a".repeat(200_000);
+    let cases: Vec<(String, &str)> = vec![
+        ("camera.fov=1\n2".into(), "`1\\n2` is not a valid value"),
+        ("camera.\u{1b}[31mfov=3".into(), "unknown key `\\u{1b}[31mfov`"),
+        ("camera.fov=1e300".into(), "`camera.fov` = 1e300 is too large"),
+        ("image.width=-1e-300".into(), "found the number -1e-300"),
+        ("materials.blue.ka=-1e-30".into(), "got -1e-30"),
+        (format!("camera.fov=\"{long}\""), "the string \"aaaa"),
+    ];
+    for (set, expected) in cases {
+        let e = chiaro::demo_scene(&[set.clone()]).expect_err("refused").to_string();
+        assert!(e.contains(expected), "{set:?}: {e}");
+        assert!(!e.chars().any(char::is_control), "{set:?}: control characters in {e:?}");
+        assert!(e.len() < 1000, "{set:?}: {} bytes", e.len());
+        assert!(!e.contains("00000000000"), "{set:?}: {e}");
+    }
+}

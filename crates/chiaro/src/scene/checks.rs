@@ -4,6 +4,7 @@
 //! `arrays` and the readers share them.
 
 use super::limits::*;
+use crate::error::show_number;
 use glam::Vec3;
 use std::fmt::Display;
 
@@ -115,7 +116,7 @@ pub(crate) fn number(key: &str, x: f32, bounds: Bounds) -> Checked {
         return Err(not_finite(key, x));
     }
     if !bounds.admits(x) {
-        return Err(Problem::new(key, format!("`{key}` must be {}, got {x}", bounds.describe())));
+        return Err(Problem::new(key, format!("`{key}` must be {}, got {}", bounds.describe(), show_number(x))));
     }
     Ok(())
 }
@@ -138,7 +139,7 @@ pub(crate) fn optional(key: &str, x: Option<f32>, bounds: Bounds) -> Checked {
 
 /// "[1, 0, 0]".
 pub(crate) fn show(v: Vec3) -> String {
-    format!("[{}, {}, {}]", v.x, v.y, v.z)
+    format!("[{}, {}, {}]", show_number(v.x), show_number(v.y), show_number(v.z))
 }
 
 /// A direction that must not be zero.

@@ -9,6 +9,7 @@
 //! writes is marked `At::Override`, so later errors name the override.
 
 use super::tree::{self, At, Node, Value};
+use crate::error::echo;
 
 /// Applies override number `index`, `text` = `PATH=VALUE`, to `root`.
 /// The error is the reason only; the caller adds which override it was.
@@ -18,7 +19,7 @@ pub(crate) fn apply_override(root: &mut Node, text: &str, index: usize) -> Resul
         .ok_or_else(|| "expected PATH=VALUE, e.g. camera.fov=30".to_string())?;
     let keys: Vec<&str> = path.trim().split('.').map(str::trim).collect();
     if keys.iter().any(|k| k.is_empty()) {
-        return Err(format!("`{}` is not a dotted path like camera.fov", path.trim()));
+        return Err(format!("`{}` is not a dotted path like camera.fov", echo(path.trim())));
     }
     let mut value = parse_value(value.trim())?;
     value.set_origin(At::Override(index));
@@ -39,7 +40,7 @@ fn parse_value(text: &str) -> Result<Node, String> {
     match tree::parse_toml_value(text) {
         Ok(node) => Ok(node),
         Err(_) if is_bare_word(text) => Ok(Node::new(Value::Str(text.to_string()), At::Unknown)),
-        Err(why) => Err(format!("`{text}` is not a valid value ({why}); write strings in quotes")),
+        Err(why) => Err(format!("`{}` is not a valid value ({why}); write strings in quotes", echo(text))),
     }
 }
 

@@ -9,6 +9,7 @@ use super::model::EdgeModes;
 use super::names::EDGE_MODES;
 use super::tree::{At, Node, SyntaxError, Value};
 use super::checks::{not_finite, Checked, Whole};
+use crate::error::{echo, show_number};
 use crate::{Error, Result};
 use glam::{Vec2, Vec3};
 
@@ -25,7 +26,7 @@ impl Ctx<'_> {
         let where_ = match at {
             At::Line(line) => format!("{} line {line}", self.origin),
             At::Override(i) => match self.overrides.get(i) {
-                Some(text) => format!("{}, --set {text}", self.origin),
+                Some(text) => format!("{}, --set {}", self.origin, echo(text)),
                 None => self.origin.to_string(),
             },
             At::Unknown => self.origin.to_string(),
@@ -147,13 +148,15 @@ impl<'a> Section<'a> {
             }
             let why = if known.contains(&key.as_str()) {
                 format!(
-                    "key `{key}` does not apply to {kind} in {}; it takes: {}",
+                    "key `{}` does not apply to {kind} in {}; it takes: {}",
+                    echo(key),
                     self.label(),
                     allowed.join(", ")
                 )
             } else {
                 format!(
-                    "unknown key `{key}` in {}, expected one of: {}",
+                    "unknown key `{}` in {}, expected one of: {}",
+                    echo(key),
                     self.label(),
                     allowed.join(", ")
                 )
@@ -314,7 +317,7 @@ pub(crate) fn number_in(ctx: &Ctx, node: &Node, key: &str) -> Result<f32> {
     }
     let x32 = x as f32;
     if !x32.is_finite() {
-        return Err(ctx.error(node.at, format!("`{key}` = {x} is too large for a 32-bit float")));
+        return Err(ctx.error(node.at, format!("`{key}` = {} is too large for a 32-bit float", show_number(x))));
     }
     Ok(x32)
 }

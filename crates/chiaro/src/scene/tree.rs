@@ -3,6 +3,7 @@
 //! override), so that every later error can say where. `overrides` edits this
 //! tree; `read` and the section readers turn it into the typed `Scene`.
 
+use crate::error::{echo, one_line, show_number};
 use std::ops::Range;
 
 /// Where a value came from, for error messages.
@@ -43,8 +44,8 @@ impl Value {
         match self {
             Value::Bool(b) => format!("the boolean {b}"),
             Value::Int(i) => format!("the integer {i}"),
-            Value::Float(f) => format!("the number {f}"),
-            Value::Str(s) => format!("the string \"{s}\""),
+            Value::Float(f) => format!("the number {}", show_number(*f)),
+            Value::Str(s) => format!("the string \"{}\"", echo(s)),
             Value::Date => "a date".to_string(),
             Value::Array(items) => format!("an array of {} items", items.len()),
             Value::Table(_) => "a table".to_string(),
@@ -92,12 +93,6 @@ pub(crate) fn parse_toml_value(text: &str) -> Result<Node, String> {
 fn toml_syntax_error(text: &str, error: &toml_edit::TomlError) -> SyntaxError {
     let line = error.span().map(|span| LineIndex::new(text).line_of(span.start));
     SyntaxError { line, message: format!("invalid TOML: {}", one_line(error.message())) }
-}
-
-/// Joins a multi-line library message into one line.
-pub(crate) fn one_line(message: &str) -> String {
-    let parts: Vec<&str> = message.lines().map(str::trim).filter(|l| !l.is_empty()).collect();
-    parts.join("; ")
 }
 
 fn table_value(table: &toml_edit::Table, lines: &LineIndex) -> Value {
