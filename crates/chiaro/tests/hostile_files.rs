@@ -155,3 +155,22 @@ fn echoed_values_are_escaped_shortened_and_numbers_kept_short() {
         assert!(!e.contains("00000000000"), "{set:?}: {e}");
     }
 }
+
+/// Deeply nested arrays are a clean error in JSON as in TOML, not a stack overflow.
+#[test]
+fn deeply_nested_scene_files_are_refused_with_one_line() {
+    use chiaro::scene::{parse_scene, SceneFormat};
+    let deep = 50_000;
+    let cases = [
+        (format!("{{\"a\": {}{}}}", "[".repeat(deep), "]".repeat(deep)), SceneFormat::Json, "nested deeper than 128"),
+        (format!("a = {}{}", "[".repeat(deep), "]".repeat(deep)), SceneFormat::Toml, "recursion limit"),
+    ];
+    for (text, format, expected) in cases {
+        let e = parse_scene(&text, format, Path::new("."), "deep", &[]).expect_err("refused").to_string();
+        assert!(e.contains(expected) && !e.contains('\n'), "{e}");
+    }
+    // 128 levels are still read (and then refused for what they say).
+    let fine = format!("{{\"a\": {}{}}}", "[".repeat(127), "]".repeat(127));
+    let e = parse_scene(&fine, SceneFormat::Json, Path::new("."), "deep", &[]).expect_err("no key a").to_string();
+    assert!(e.contains("unknown key `a`"), "{e}");
+}

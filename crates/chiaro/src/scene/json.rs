@@ -7,6 +7,7 @@
 //! `null` means "not given": an object member whose value is null is left
 //! out, so generated files may write `"near": null` for the default.
 
+use super::limits::MAX_NESTING;
 use super::tree::{At, Node, SyntaxError, Value};
 
 /// Parses a JSON document; its top level must be an object.
@@ -16,7 +17,7 @@ pub(crate) fn parse_json(text: &str) -> Result<Node, SyntaxError> {
         let message = format!("invalid JSON: {} at column {}", without_position(&e), e.column());
         return Err(SyntaxError { line, message });
     }
-    let mut scanner = Scanner { text, pos: 0, line: 1 };
+    let mut scanner = Scanner { text, pos: 0, line: 1, depth: 0 };
     match scanner.value()? {
         Some(root @ Node { value: Value::Table(_), .. }) => Ok(Node { at: At::Unknown, ..root }),
         _ => Err(SyntaxError {
@@ -40,6 +41,8 @@ struct Scanner<'a> {
     text: &'a str,
     pos: usize,
     line: u32,
+    /// Arrays and objects open around the cursor.
+    depth: usize,
 }
 
 impl Scanner<'_> {
@@ -64,19 +67,25 @@ impl Scanner<'_> {
     fn value(&mut self) -> Result<Option<Node>, SyntaxError> {
         self.skip_space();
         let at = At::Line(self.line);
+        if matches!(self.peek(), b'{' | b'[') && self.depth >= MAX_NESTING {
+            return Err(self.error(format!("arrays and objects are nested deeper than {MAX_NESTING} levels")));
+        }
+        self.depth += 1;
         let value = match self.peek() {
-            b'{' => self.object()?,
-            b'[' => self.array()?,
-            b'"' => Value::Str(self.string()?),
-            b't' => self.word("true", Value::Bool(true)),
-            b'f' => self.word("false", Value::Bool(false)),
+            b'{' => self.object(),
+            b'[' => self.array(),
+            b'"' => self.string().map(Value::Str),
+            b't' => Ok(self.word("true", Value::Bool(true))),
+            b'f' => Ok(self.word("false", Value::Bool(false))),
             b'n' => {
                 self.pos += "null".len();
+                self.depth -= 1;
                 return Ok(None);
             }
-            _ => self.number()?,
+            _ => self.number(),
         };
-        Ok(Some(Node::new(value, at)))
+        self.depth -= 1;
+        Ok(Some(Node::new(value?, at)))
     }
 
     fn word(&mut self, word: &str, value: Value) -> Value {

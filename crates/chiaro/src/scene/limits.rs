@@ -2,6 +2,10 @@
 //! docs/scene-format.md lists them. They keep a typo from asking for a
 //! terapixel image or a billion-triangle sphere.
 
+/// Arrays and tables inside one another in a JSON scene (TOML's parser
+/// stops at a limit of its own, below this).
+pub const MAX_NESTING: usize = 128;
+
 /// The most triangles one scene may hold.
 pub const MAX_SCENE_TRIANGLES: usize = 100_000_000;
 
