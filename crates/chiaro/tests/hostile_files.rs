@@ -174,3 +174,22 @@ fn deeply_nested_scene_files_are_refused_with_one_line() {
     let e = parse_scene(&fine, SceneFormat::Json, Path::new("."), "deep", &[]).expect_err("no key a").to_string();
     assert!(e.contains("unknown key `a`"), "{e}");
 }
+
+/// An object so far from the origin that f32 coordinates would collapse it
+/// is refused with a reason, placed or moved there, instead of rendering
+/// nothing; nearer, the same object renders.
+#[test]
+fn objects_too_far_for_32_bit_coordinates_are_refused() {
+    let scene = |x: &str| format!("[camera]\nfit = true\n[[lights]]\ntype = \"ambient\"\nintensity = [1, 1, 1]\n[[objects]]\nshape = \"sphere\"\nradius = 1.0\nposition = [{x}, 0, 0]\n");
+    let far = common::scene(&scene("1e8"), &[]);
+    let e = chiaro::Renderer::new(&far).err().expect("refused").to_string();
+    assert!(e.contains("objects.0") && e.contains("nearer the origin"), "{e}");
+    let near = common::scene(&scene("1e4"), &[]);
+    let mut r = chiaro::Renderer::new(&near).expect("renders at 1e4");
+    let image = r.render().expect("renders").0;
+    let lit = image.pixels.chunks(3).filter(|p| *p != &image.pixels[..3]).count();
+    assert!(lit > 10_000, "the sphere fills the fitted view: {lit} pixels");
+    let moved = r.set_object_transform(0, glam::Vec3::new(1e8, 0.0, 0.0), glam::Vec3::ZERO, glam::Vec3::ONE);
+    assert!(moved.is_err_and(|e| e.to_string().contains("nearer the origin")));
+    assert!(r.render().is_ok(), "the refused move left the renderer as it was");
+}

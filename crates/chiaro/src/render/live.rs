@@ -17,7 +17,7 @@
 //! and the rays' BVH are remade only after a change to a caster (its mesh,
 //! placement, visibility, opacity), or to the light or settings they came from.
 
-use super::place::{build_object, draw_bounds, object_materials, place, set_edges, set_materials, transform_of, Placed};
+use super::place::{build_object, check_precision, draw_bounds, world_bounds, object_materials, place, set_edges, set_materials, transform_of, Placed};
 use super::{check_triangles, target_of, union_of_bounds, Renderer};
 use crate::camera::Camera;
 use crate::geometry::{flips_winding, normal_matrix};
@@ -106,6 +106,11 @@ impl Renderer {
         }
         let (placed, draw, scene) = self.object_mut(i);
         let world_from_object = transform_of(&scene.objects[i]);
+        if let Err(e) = check_precision(i, world_bounds(&draw.mesh, &world_from_object).as_ref()) {
+            let object = &mut self.scene.objects[i];
+            (object.position, object.rotation_deg, object.scale) = previous;
+            return Err(e);
+        }
         draw.world_from_object = world_from_object;
         draw.normal_from_object = normal_matrix(&world_from_object);
         draw.flips_winding = flips_winding(&world_from_object);

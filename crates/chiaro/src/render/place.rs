@@ -14,6 +14,7 @@ use crate::frame::Draw;
 use crate::scene::{EdgeModes, Material, Object, Scene, UvProjection};
 use crate::section;
 use crate::texture::{project_uvs, tangent_frames};
+use crate::error::show_number;
 use crate::{Error, Result};
 use glam::{Affine3A, Vec3};
 use std::sync::Arc;
@@ -115,6 +116,7 @@ pub(super) fn place(scene: &Scene, index: usize, built: Arc<TriMesh>, textures: 
     draw.casts_shadows = object.casts_shadows;
     draw.receives_shadows = object.receives_shadows;
     draw.bounds = draw_bounds(&draw);
+    check_precision(index, draw.bounds.as_ref())?;
     set_edges(&mut placed, &mut draw, object.edges.unwrap_or(scene.render.lines.edges), Some(&topology));
     Ok((placed, draw))
 }
@@ -153,11 +155,40 @@ pub(super) fn set_edges(placed: &mut Placed, draw: &mut Draw, modes: EdgeModes, 
     draw.edges = if modes.is_empty() { None } else { placed.edges.clone() };
 }
 
+/// An object must span this many steps of the f32 grid where it lies (fewer,
+/// and its vertices fall on a handful of grid points: nothing recognisable).
+const MIN_PRECISION_STEPS: f32 = 4.0;
+
+/// Refuses object `index` when its world box `bounds` is so small for its
+/// distance from the origin that 32-bit coordinates would collapse it: the
+/// grid of f32 values near |x| is |x|·ε wide (ε = 2⁻²³), so an object of size
+/// s at distance d keeps about s / (d·ε) distinct coordinates across.
+pub(super) fn check_precision(index: usize, bounds: Option<&Bounds>) -> Result<()> {
+    let Some(b) = bounds else { return Ok(()) };
+    let distance = b.min.abs().max(b.max.abs()).max_element();
+    let size = (b.max - b.min).max_element();
+    let step = distance * f32::EPSILON;
+    if size >= MIN_PRECISION_STEPS * step {
+        return Ok(());
+    }
+    Err(Error::invalid(format!(
+        "objects.{index} is {} across but {} from the origin, where 32-bit coordinates are {} apart: it would collapse; move the scene nearer the origin",
+        show_number(size),
+        show_number(distance),
+        show_number(step)
+    )))
+}
+
 /// The box around one draw's world-space vertices.
 pub(super) fn draw_bounds(d: &Draw) -> Option<Bounds> {
-    let first = d.world_from_object.transform_point3(*d.mesh.positions.first()?);
-    Some(d.mesh.positions.iter().fold(Bounds { min: first, max: first }, |b, &p| {
-        let q = d.world_from_object.transform_point3(p);
+    world_bounds(&d.mesh, &d.world_from_object)
+}
+
+/// The world box of `mesh` placed by `world_from_object`.
+pub(super) fn world_bounds(mesh: &TriMesh, world_from_object: &Affine3A) -> Option<Bounds> {
+    let first = world_from_object.transform_point3(*mesh.positions.first()?);
+    Some(mesh.positions.iter().fold(Bounds { min: first, max: first }, |b, &p| {
+        let q = world_from_object.transform_point3(p);
         Bounds { min: b.min.min(q), max: b.max.max(q) }
     }))
 }
