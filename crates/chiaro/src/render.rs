@@ -26,7 +26,7 @@ use crate::shadow::Shadows;
 use crate::{Error, Result};
 use glam::{Vec2, Vec3};
 use crate::geometry::edges::EdgeGraph;
-use place::{build_object, place, Placed};
+use place::{build_object, place, Built, Placed};
 use rayon::prelude::*;
 use std::sync::{Arc, Mutex};
 use std::time::Instant;
@@ -91,7 +91,7 @@ impl Renderer {
     }
 
     /// A renderer of `scene` whose objects' meshes are already `built`.
-    fn with_meshes(scene: &Scene, built: Vec<Arc<TriMesh>>, textures: TextureCache) -> Result<Renderer> {
+    fn with_meshes(scene: &Scene, built: Vec<Built>, textures: TextureCache) -> Result<Renderer> {
         let target = target_of(scene)?;
         let (objects, draws): (Vec<Placed>, Vec<Draw>) = built
             .into_par_iter()
@@ -326,7 +326,7 @@ impl Renderer {
     }
 
     fn collect_warnings(&mut self) {
-        self.warnings = self.objects.iter().flat_map(|p| p.warnings.iter().cloned()).collect();
+        self.warnings = self.objects.iter().flat_map(|p| p.loaded.iter().chain(&p.warnings).cloned()).collect();
     }
 }
 

@@ -34,11 +34,13 @@ enum Surface {
 /// `compute_normals`). `Exact` keeps the analytic normals of primitives and
 /// patches (for meshes it means the file's, like `File`); `File` on a
 /// primitive means the same as `Exact`.
-pub fn build_shape(
-    shape: &Shape,
-    normals: NormalMode,
-    crease_angle_deg: Option<f32>,
-) -> Result<TriMesh> {
+pub fn build_shape(shape: &Shape, normals: NormalMode, crease_angle_deg: Option<f32>) -> Result<TriMesh> {
+    build_shape_reporting(shape, normals, crease_angle_deg, &mut Vec::new())
+}
+
+/// `build_shape`, adding to `warnings` what a mesh file's importer
+/// tolerated (a missing material library or texture, a bad colour ...).
+pub fn build_shape_reporting(shape: &Shape, normals: NormalMode, crease_angle_deg: Option<f32>, warnings: &mut Vec<String>) -> Result<TriMesh> {
     if let Some(deg) = crease_angle_deg {
         if !(0.0..=180.0).contains(&deg) {
             return Err(Error::invalid(format!(
@@ -46,7 +48,7 @@ pub fn build_shape(
             )));
         }
     }
-    let surface = tessellate_shape(shape)?;
+    let surface = tessellate_shape(shape, warnings)?;
     let finish = |mesh: &TriMesh| compute_normals(mesh, normals, crease_angle_deg);
     Ok(match surface {
         Surface::Whole(mesh) => finish(&mesh),
@@ -65,7 +67,7 @@ pub fn build_shape(
 }
 
 /// The tessellation of each shape, after checking its parameters.
-fn tessellate_shape(shape: &Shape) -> Result<Surface> {
+fn tessellate_shape(shape: &Shape, warnings: &mut Vec<String>) -> Result<Surface> {
     use primitives as p;
     check_shape(shape)?;
     Ok(match shape {
@@ -95,7 +97,8 @@ fn tessellate_shape(shape: &Shape) -> Result<Surface> {
         Shape::Teapot { segments } => Surface::Patches(teapot(*segments)?),
         Shape::Bezier { file, segments } => read_patch_surface(file, *segments)?,
         Shape::Mesh { file } => {
-            let mesh = crate::import::load_mesh(file)?;
+            let (mesh, tolerated) = crate::import::load_mesh_with_warnings(file)?;
+            warnings.extend(tolerated);
             check_mesh(file, &mesh)?;
             Surface::Whole(mesh)
         }

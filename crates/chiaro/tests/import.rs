@@ -841,3 +841,21 @@ fn a_mesh_of_only_degenerate_triangles_is_not_watertight() {
         assert!(!info.is_watertight(), "{what}: {info}");
     }
 }
+
+/// What an importer tolerates reaches the renderer's warnings, not only `info`.
+#[test]
+fn importer_warnings_reach_the_renderer() {
+    let dir = Scratch::new();
+    dir.write("part.obj", "mtllib missing.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl steel\nf 1 2 3\n");
+    let toml = "[camera]\nfit = true\n[[lights]]\ntype = \"ambient\"\nintensity = [1, 1, 1]\n[[objects]]\nshape = \"mesh\"\nfile = \"part.obj\"\n";
+    let scene = chiaro::parse_scene(toml, chiaro::SceneFormat::Toml, &dir.path(""), "warned", &[]).expect("parses");
+    let mut renderer = chiaro::Renderer::new(&scene).expect("loads");
+    let said = |r: &chiaro::Renderer| r.warnings().join("\n");
+    assert!(said(&renderer).contains("missing.mtl") && said(&renderer).contains("\"steel\""), "{}", said(&renderer));
+    // Kept when the object is placed again, and after a rebuild.
+    renderer.set_object_transform(0, Vec3::X, Vec3::ZERO, Vec3::ONE).expect("moves");
+    let mut changed = scene.clone();
+    changed.objects[0].crease_angle_deg = Some(10.0);
+    renderer.update(&changed).expect("rebuilds");
+    assert!(said(&renderer).contains("missing.mtl"), "{}", said(&renderer));
+}

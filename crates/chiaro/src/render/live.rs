@@ -290,8 +290,8 @@ impl Renderer {
             self.scene.objects[i] = objects[i].clone();
         }
         let built = self.in_pool(|| reshaped.par_iter().map(|&i| build_object(&self.scene, i)).collect::<Result<Vec<_>>>())?;
-        for (&i, mesh) in reshaped.iter().zip(built) {
-            self.objects[i].built = mesh;
+        for (&i, (mesh, loaded)) in reshaped.iter().zip(built) {
+            (self.objects[i].built, self.objects[i].loaded) = (mesh, loaded);
         }
         let again: Vec<usize> = reshaped.into_iter().chain(rematerialed).collect();
         self.place_again(&again)
@@ -306,7 +306,7 @@ impl Renderer {
             let built = (0..scene.objects.len())
                 .into_par_iter()
                 .map(|i| match self.scene.objects.get(i) {
-                    Some(old) if shaped(old, &scene.objects[i]) => Ok(self.objects[i].built.clone()),
+                    Some(old) if shaped(old, &scene.objects[i]) => Ok((self.objects[i].built.clone(), self.objects[i].loaded.clone())),
                     _ => build_object(scene, i),
                 })
                 .collect::<Result<Vec<_>>>()?;
@@ -346,7 +346,7 @@ impl Renderer {
         let placed = &self.objects[i];
         let (mut prepared, projection) = object_materials(&self.scene, i, &placed.built, &self.textures, &mut Vec::new())?;
         if projection != placed.projection {
-            return place(&self.scene, i, placed.built.clone(), &self.textures).map(|p| Refresh::Placed(Box::new(p)));
+            return place(&self.scene, i, (placed.built.clone(), placed.loaded.clone()), &self.textures).map(|p| Refresh::Placed(Box::new(p)));
         }
         for &s in &placed.capped {
             prepared.push(section::cap_material(&self.scene, i, &placed.built.materials, s, &self.textures)?);
@@ -356,7 +356,7 @@ impl Renderer {
 
     /// Places `list`'s objects again from their built meshes (all or none of them).
     fn place_again(&mut self, list: &[usize]) -> Result<()> {
-        let placed = self.in_pool(|| list.par_iter().map(|&i| place(&self.scene, i, self.objects[i].built.clone(), &self.textures)).collect::<Result<Vec<_>>>())?;
+        let placed = self.in_pool(|| list.par_iter().map(|&i| place(&self.scene, i, (self.objects[i].built.clone(), self.objects[i].loaded.clone()), &self.textures)).collect::<Result<Vec<_>>>())?;
         for (&i, p) in list.iter().zip(placed) {
             self.put(i, p);
         }

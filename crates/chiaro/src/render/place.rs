@@ -8,7 +8,7 @@ use crate::geometry::edges::EdgeGraph;
 use crate::geometry::solid::is_closed_solid;
 use crate::geometry::topology::Topology;
 use crate::geometry::{object_transform, TriMesh};
-use crate::shapes::build_shape;
+use crate::shapes::build_shape_reporting;
 use crate::materials::{prepare_file_material, prepare_scene_material, Prepared, TextureCache};
 use crate::frame::Draw;
 use crate::scene::{EdgeModes, Material, Object, Scene, UvProjection};
@@ -23,6 +23,8 @@ use std::sync::Arc;
 pub(super) struct Placed {
     /// The mesh built from the object's shape, before materials and sections change it.
     pub built: Arc<TriMesh>,
+    /// What the importer of its file tolerated.
+    pub loaded: Arc<[String]>,
     /// `built` with its UVs projected and cut by the sections (before Gouraud splits it).
     pub cut: Arc<TriMesh>,
     /// The projection `cut`'s UVs were made with (`Mesh`: its own).
@@ -36,12 +38,17 @@ pub(super) struct Placed {
 }
 
 /// Builds object `index`'s mesh from its shape (reading its file, if any).
-pub(super) fn build_object(scene: &Scene, index: usize) -> Result<Arc<TriMesh>> {
+pub(super) fn build_object(scene: &Scene, index: usize) -> Result<Built> {
     let object = &scene.objects[index];
-    build_shape(&object.shape, object.normals, object.crease_angle_deg)
-        .map(Arc::new)
-        .map_err(|e| Error::scene(format!("{} objects.{index}", scene.origin), e.to_string()))
+    let mut warnings = Vec::new();
+    let mesh = build_shape_reporting(&object.shape, object.normals, object.crease_angle_deg, &mut warnings)
+        .map_err(|e| Error::scene(format!("{} objects.{index}", scene.origin), e.to_string()))?;
+    Ok((Arc::new(mesh), warnings.into()))
 }
+
+/// An object's mesh as built from its shape, and what its file's importer
+/// tolerated (kept with it: the file is read once).
+pub(super) type Built = (Arc<TriMesh>, Arc<[String]>);
 
 /// The object's placement in the world.
 pub(super) fn transform_of(object: &Object) -> Affine3A {
@@ -87,7 +94,7 @@ pub(super) fn object_materials(
 
 /// Object `index`, whose mesh is `built`, placed with its materials and cut
 /// by the sections; what was tolerated goes to `Placed::warnings`.
-pub(super) fn place(scene: &Scene, index: usize, built: Arc<TriMesh>, textures: &TextureCache) -> Result<(Placed, Draw)> {
+pub(super) fn place(scene: &Scene, index: usize, (built, loaded): Built, textures: &TextureCache) -> Result<(Placed, Draw)> {
     let object = &scene.objects[index];
     let mut warnings = Vec::new();
     let (mut prepared, projection) = object_materials(scene, index, &built, textures, &mut warnings)?;
@@ -107,7 +114,7 @@ pub(super) fn place(scene: &Scene, index: usize, built: Arc<TriMesh>, textures: 
     } else {
         (built.clone(), Vec::new())
     };
-    let mut placed = Placed { built, cut, projection, capped, edges: None, warnings };
+    let mut placed = Placed { built, loaded, cut, projection, capped, edges: None, warnings };
     let shading = object.shading.unwrap_or(scene.render.shading);
     let mut draw = Draw::new(placed.cut.clone(), world_from_object, shading, Vec::new());
     let topology = Topology::new(&draw.mesh);
