@@ -30,7 +30,7 @@ fn median_ms(mut f: impl FnMut(usize, &mut dyn FnMut())) -> (f64, f64) {
 
 /// One of two values, alternating, so that every run is a change.
 fn pick<T: Clone>(k: usize, a: &T, b: &T) -> T {
-    if k % 2 == 0 { a.clone() } else { b.clone() }
+    if k.is_multiple_of(2) { a.clone() } else { b.clone() }
 }
 
 fn main() {

@@ -90,6 +90,8 @@ impl F32x8 {
         const ROUND_BITS: i32 = 0x4b40_0000; // the bits of ROUND
         let mut out = [0.0f32; LANES];
         for i in 0..LANES {
+            // max and min (unlike clamp) take NaN to a bound.
+            #[allow(clippy::manual_clamp)]
             let y = self.0[i].max(-126.0).min(127.0);
             let rounded = y + ROUND;
             let k = rounded - ROUND;

@@ -25,8 +25,8 @@ impl SourceLight {
 
     /// l: the unit vector from `p` towards the light.
     #[inline]
-    pub fn to_light(&self, p: Vec3) -> Vec3 {
-        match *self {
+    pub fn to_light(self, p: Vec3) -> Vec3 {
+        match self {
             SourceLight::Point { position, .. } => (position - p).normalize_or_zero(),
             SourceLight::Directional { to_light, .. } => to_light,
         }

@@ -39,6 +39,9 @@ pub fn write_png(image: &RgbImage, path: &Path) -> Result<()> {
     file.commit()
 }
 
+/// The colour of hidden lines and their dashes (on, off; None: solid).
+pub type HiddenLines = ([u8; 3], Option<(f32, f32)>);
+
 /// A line view as vectors: polylines in pixels and their 8-bit colours.
 #[derive(Clone, Debug, PartialEq)]
 pub struct LineDrawing {
@@ -47,8 +50,8 @@ pub struct LineDrawing {
     pub background: [u8; 3],
     pub color: [u8; 3],
     pub line_width: f32,
-    /// The colour of hidden lines and their dashes (on, off), when they are drawn.
-    pub hidden: Option<([u8; 3], Option<(f32, f32)>)>,
+    /// How hidden lines are drawn, when they are.
+    pub hidden: Option<HiddenLines>,
     pub paths: Vec<LinePath>,
 }
 

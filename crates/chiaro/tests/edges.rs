@@ -147,7 +147,7 @@ fn svg_of_the_cube_holds_exactly_its_visible_and_hidden_segments() {
 #[test]
 fn a_shaded_view_has_no_vector_drawing() {
     let r = load(UNIT_CUBE_ISO, &["render.style=\"shaded\""]);
-    let e = r.render_drawing().err().expect("refused").to_string();
+    let e = r.render_drawing().expect_err("refused").to_string();
     assert!(e.contains("render.style"), "{e}");
 }
 
@@ -378,7 +378,7 @@ fn bad_edge_settings_are_one_line_errors() {
         ("render.edge_angle=-5", "render.edge_angle"),
         ("objects.0.edges=\"wobbly\"", "objects.0.edges"),
     ] {
-        let e = common::parse(UNIT_CUBE_ISO, &[set]).err().expect(set).to_string();
+        let e = common::parse(UNIT_CUBE_ISO, &[set]).expect_err(set).to_string();
         assert!(e.contains(expect) && !e.contains('\n'), "{set}: {e}");
     }
 }

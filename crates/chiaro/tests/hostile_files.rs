@@ -148,7 +148,7 @@ fn echoed_values_are_escaped_shortened_and_numbers_kept_short() {
         (format!("camera.fov=\"{long}\""), "the string \"aaaa"),
     ];
     for (set, expected) in cases {
-        let e = chiaro::demo_scene(&[set.clone()]).expect_err("refused").to_string();
+        let e = chiaro::demo_scene(std::slice::from_ref(&set)).expect_err("refused").to_string();
         assert!(e.contains(expected), "{set:?}: {e}");
         assert!(!e.chars().any(char::is_control), "{set:?}: control characters in {e:?}");
         assert!(e.len() < 1000, "{set:?}: {} bytes", e.len());

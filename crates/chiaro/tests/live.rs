@@ -58,13 +58,18 @@ fn camera_moves_keep_every_shadow_map_and_the_bvh() {
     }
 }
 
+/// A change to the lights: what it is, how it is made, the maps it renders.
+type LightChange = (&'static str, fn(&mut Vec<Light>), usize);
+/// A change to the scene: what it is, how it is made.
+type SceneChange = (&'static str, fn(&mut Scene));
+
 #[test]
 fn moving_a_light_renders_only_its_map() {
     let mut scene = demo(&["lights.2.shadows=true"]);
     let mut r = Renderer::new(&scene).expect("loads");
     let (mut before, first) = frame(&r);
     assert_eq!(first.shadow_maps_rendered, 2);
-    let changes: [(&str, fn(&mut Vec<Light>), usize); 4] = [
+    let changes: [LightChange; 4] = [
         ("move the fill light", |l| if let Light::Point { position, .. } = &mut l[2] { *position += Vec3::new(-1.0, 1.0, 0.5) }, 1),
         ("dim the key light", |l| if let Light::Point { intensity, .. } = &mut l[1] { *intensity *= 0.5 }, 0),
         ("fill light's shadows off", |l| if let Light::Point { shadows, .. } = &mut l[2] { *shadows = false }, 0),
@@ -223,7 +228,7 @@ fn render_and_shadow_settings_change_between_frames() {
     let mut r = Renderer::new(&scene).expect("loads");
     let geometry = meshes(&r);
     let mut before = frame(&r).0;
-    let changes: [(&str, fn(&mut Scene)); 7] = [
+    let changes: [SceneChange; 7] = [
         ("x-ray", |s| s.render.xray = true),
         ("screen door", |s| s.render.transparency = Transparency::ScreenDoor),
         ("no specular term", |s| s.render.terms.specular = false),

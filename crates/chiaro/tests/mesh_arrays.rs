@@ -208,6 +208,6 @@ fn bad_inline_arrays_name_the_line_and_the_same_reason() {
     let (at, why) = parse_error(&format!("{head}file = \"a.obj\"\n"));
     assert_eq!(at, "s.toml line 3");
     assert!(why.contains("a mesh is a `file` or arrays"), "{why}");
-    let (_, why) = parse_error(&format!("{head}"));
+    let (_, why) = parse_error(head);
     assert!(why.contains("missing key `triangles`"), "{why}");
 }

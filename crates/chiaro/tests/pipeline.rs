@@ -55,7 +55,7 @@ fn triangles_crossing_the_near_plane_leave_no_holes() {
         // The horizon is the middle row; the far edge of the floor lies less than a pixel below it.
         for y in 0..img.height {
             for x in 0..img.width {
-                let expected = if y >= img.height / 2 + 1 { (255, 0) } else if y < img.height / 2 - 1 { (0, 255) } else { continue };
+                let expected = if y > img.height / 2 { (255, 0) } else if y < img.height / 2 - 1 { (0, 255) } else { continue };
                 assert_eq!(red(x, y), expected, "{shading}: pixel ({x}, {y})");
             }
         }

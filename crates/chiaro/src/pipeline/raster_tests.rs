@@ -116,7 +116,7 @@ fn random_triangles(rng: &mut Rng, count: usize, spread: i64) -> Vec<[(i64, i64)
             // Snap some coordinates to sample positions so ties are exercised.
             let mut v = || {
                 let mut p = (cx + rng.range(-spread, spread), cy + rng.range(-spread, spread));
-                if rng.next() % 3 == 0 {
+                if rng.next().is_multiple_of(3) {
                     p = (p.0 / SUBPIXEL * SUBPIXEL + SUBPIXEL / 2, p.1 / SUBPIXEL * SUBPIXEL + SUBPIXEL / 2);
                 }
                 p
@@ -150,7 +150,7 @@ fn shared_edge_mesh(rng: &mut Rng) -> Vec<[(i64, i64); 3]> {
             let (x, y) = ((i as i64 - 1) * step, (j as i64 - 1) * step);
             let jitter = if i == 0 || j == 0 || i == cells as usize || j == cells as usize { 0 } else { step / 3 };
             *v = (x + rng.range(-jitter - 1, jitter + 1), y + rng.range(-jitter - 1, jitter + 1));
-            if rng.next() % 4 == 0 {
+            if rng.next().is_multiple_of(4) {
                 *v = (v.0 / SUBPIXEL * SUBPIXEL + SUBPIXEL / 2, v.1 / SUBPIXEL * SUBPIXEL + SUBPIXEL / 2);
             }
         }

@@ -36,7 +36,7 @@ pub fn shade_tile<const N: usize>(inputs: &ShadeInputs, rect: &TileRect, offsets
                 x += LANES as u32;
                 continue;
             }
-            for s in 0..N {
+            for (s, &offset) in offsets.iter().enumerate() {
                 let id = buf.ids[base + s];
                 if id == NO_TRIANGLE || buf.ids[base..base + s].contains(&id) {
                     continue;
@@ -44,7 +44,7 @@ pub fn shade_tile<const N: usize>(inputs: &ShadeInputs, rect: &TileRect, offsets
                 if tri.id != id {
                     tri.load(inputs, id, origin);
                 }
-                let sample = sample_pos(rect, x, y, offsets[s]);
+                let sample = sample_pos(rect, x, y, offset);
                 if let (Some(c), _) = tri.shade(inputs, sample, base + s, &mut batch, &mut buf.colors) {
                     buf.colors[base + s] = c;
                 }

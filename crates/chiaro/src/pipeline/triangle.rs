@@ -47,6 +47,8 @@ pub struct PhongBatch {
     origin: Vec3x8,
     /// Eq. 7's groups, per lane (reused).
     terms: Vec<Terms<F32x8>>,
+    /// The visibility of each shadow-casting light, per lane (reused).
+    vis: Vec<F32x8>,
 }
 
 impl Default for PhongBatch {
@@ -67,6 +69,7 @@ impl PhongBatch {
             albedo: Vec3x8::default(),
             origin: Vec3x8::default(),
             terms: Vec::new(),
+            vis: Vec::new(),
         }
     }
 
@@ -94,7 +97,8 @@ impl PhongBatch {
             self.albedo.set_lane(i, self.albedo.lane(0));
             self.origin.set_lane(i, self.origin.lane(0));
         }
-        let lit = light_lanes(inputs, self.key, [self.p, self.n, self.ng, self.origin], self.albedo, &mut self.terms);
+        let key = self.key;
+        let lit = light_lanes(inputs, key, [self.p, self.n, self.ng, self.origin], self.albedo, self);
         for i in 0..self.len {
             out[self.slots[i]] = lit.lane(i);
         }
@@ -107,13 +111,14 @@ impl PhongBatch {
 /// (`terms`: room for its groups), with the visibility of every
 /// shadow-casting light found per lane when the draw receives shadows.
 #[inline(always)]
-fn light_lanes(inputs: &ShadeInputs, key: (u32, u32), [p, n, ng, origin]: [Vec3x8; 4], albedo: Vec3x8, terms: &mut Vec<Terms<F32x8>>) -> Vec3x8 {
+fn light_lanes(inputs: &ShadeInputs, key: (u32, u32), [p, n, ng, origin]: [Vec3x8; 4], albedo: Vec3x8, batch: &mut PhongBatch) -> Vec3x8 {
     let frame = inputs.frame;
     let draw = &frame.draws[key.0 as usize];
     let groups = groups_of(frame, draw);
-    terms.resize(groups, Terms::default());
-    illuminate(p, n, frame.camera.to_viewer(p), &draw.materials[key.1 as usize], &frame.lights, terms);
-    let visibility = |j: usize, _| {
+    batch.terms.resize(groups, Terms::default());
+    illuminate(p, n, frame.camera.to_viewer(p), &draw.materials[key.1 as usize], &frame.lights, &mut batch.terms);
+    batch.vis.clear();
+    for j in 0..groups - 1 {
         let source = frame.lights.shadow_source(j);
         let mut v = F32x8::ONE;
         for k in 0..LANES {
@@ -123,9 +128,10 @@ fn light_lanes(inputs: &ShadeInputs, key: (u32, u32), [p, n, ng, origin]: [Vec3x
                 v.0[k] = inputs.shadows.visibility(j, source, &at);
             }
         }
-        v
-    };
-    combine_groups(groups, |g| terms[g], albedo, visibility)
+        batch.vis.push(v);
+    }
+    let (terms, vis) = (&batch.terms, &batch.vis);
+    combine_groups(groups, |g| terms[g], albedo, |j, _| vis[j])
 }
 
 /// What shading needs of the triangle it is on, gathered once per run of
@@ -212,14 +218,14 @@ impl TriangleCache {
             x.0[k] += (k as i64 * SUBPIXEL) as f32;
         }
         let b = self.barycentrics(x, F32x8::splat(start.1));
-        let (p, n) = self.interpolate(b);
+        let (p, n) = (self.position(b), self.normal(b));
         let mut origin = p;
         if inputs.shadows.casts_rays() {
             for k in 0..LANES {
                 origin.set_lane(k, terminator_point(p.lane(k), Vec3::new(b[0].0[k], b[1].0[k], b[2].0[k]), self.p, self.n));
             }
         }
-        light_lanes(inputs, self.key, [p, n, Vec3x8::splat(self.ng), origin], Vec3x8::splat(Vec3::ONE), &mut batch.terms)
+        light_lanes(inputs, self.key, [p, n, Vec3x8::splat(self.ng), origin], Vec3x8::splat(Vec3::ONE), batch)
     }
 
     /// Gathers triangle `id`.
@@ -319,7 +325,8 @@ impl TriangleCache {
     /// q_i = λ_i / w_i at sample positions (x, y), one or eight.
     #[inline(always)]
     fn q_at<L: Lane>(&self, x: L, y: L) -> [L; 3] {
-        self.q.map(|q| L::splat(q[0]) * x + L::splat(q[1]) * y + L::splat(q[2]))
+        let plane = |q: [f32; 3]| L::splat(q[0]) * x + L::splat(q[1]) * y + L::splat(q[2]);
+        [plane(self.q[0]), plane(self.q[1]), plane(self.q[2])]
     }
 
     /// Perspective-correct barycentrics b_i = q_i / Σ_j q_j.
@@ -327,13 +334,19 @@ impl TriangleCache {
     fn barycentrics<L: Lane>(&self, x: L, y: L) -> [L; 3] {
         let q = self.q_at(x, y);
         let inv = L::splat(1.0) / (q[0] + q[1] + q[2]);
-        q.map(|q| q * inv)
+        [q[0] * inv, q[1] * inv, q[2] * inv]
     }
 
-    /// Phong's position and unit normal (interpolated, renormalised) at barycentrics `b`.
+    /// The position at barycentrics `b`.
     #[inline(always)]
-    fn interpolate<L: Lane>(&self, b: [L; 3]) -> (V3<L>, V3<L>) {
-        (V3::blend(&self.p, b), V3::blend(&self.n, b).normalize_or_zero())
+    fn position<L: Lane>(&self, b: [L; 3]) -> V3<L> {
+        V3::blend(&self.p, b)
+    }
+
+    /// Phong's unit normal at barycentrics `b`: interpolated, renormalised.
+    #[inline(always)]
+    fn normal<L: Lane>(&self, b: [L; 3]) -> V3<L> {
+        V3::blend(&self.n, b).normalize_or_zero()
     }
 
     /// uv at `sample` and its derivatives per pixel along x and y:
@@ -378,8 +391,7 @@ impl TriangleCache {
     pub fn shade(&self, inputs: &ShadeInputs, sample: SamplePos, slot: usize, batch: &mut PhongBatch, out: &mut [Vec3]) -> (Option<Vec3>, f32) {
         let [b0, b1, b2] = self.barycentrics(sample.0, sample.1);
         let b = Vec3::new(b0, b1, b2);
-        let (p, n) = self.interpolate([b0, b1, b2]);
-        let p = Vec3::from(p);
+        let p = Vec3::from(self.position([b0, b1, b2]));
         let maps = self.maps(inputs);
         let (uv, dx, dy) = if maps.is_some() { self.uv_at(sample) } else { (Vec2::ZERO, Vec2::ZERO, Vec2::ZERO) };
         let (albedo, alpha) = maps.map_or((Vec3::ONE, 1.0), |m| {
@@ -395,7 +407,7 @@ impl TriangleCache {
                     batch.flush(inputs, out);
                     batch.key = self.key;
                 }
-                let mut n = Vec3::from(n);
+                let mut n = Vec3::from(self.normal([b0, b1, b2]));
                 if let Some(m) = maps.filter(|m| m.perturbs_normal()) {
                     // Perturb the front side's normal, then turn it to the seen side.
                     let t = b.x * self.tangent[0] + b.y * self.tangent[1] + b.z * self.tangent[2];
