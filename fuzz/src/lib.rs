@@ -1,0 +1,70 @@
+//! Helpers shared by the fuzz targets: a fresh scratch folder per input (the
+//! library reads files), input splitting, one rayon thread, and shrinking a
+//! parsed scene so that one iteration stays fast.
+
+use chiaro::scene::{Scene, Shape};
+use std::path::{Path, PathBuf};
+use std::sync::Once;
+use tempfile::TempDir;
+
+/// Separates the parts of one input (OBJ text from MTL text, a scene from its
+/// overrides). A NUL never belongs in these text formats.
+pub const SEPARATOR: u8 = 0;
+
+/// A new, empty folder, removed with everything in it when dropped.
+pub fn scratch() -> TempDir {
+    one_thread();
+    tempfile::Builder::new().prefix("chiaro-fuzz-").tempdir().expect("scratch folder")
+}
+
+/// Writes `bytes` to `dir/name` and returns the path.
+pub fn write(dir: &Path, name: &str, bytes: &[u8]) -> PathBuf {
+    let path = dir.join(name);
+    std::fs::write(&path, bytes).expect("write fuzz input");
+    path
+}
+
+/// Writes `bytes` as `name` in a fresh scratch folder (kept alive by the
+/// returned guard) and returns both.
+pub fn input_file(name: &str, bytes: &[u8]) -> (TempDir, PathBuf) {
+    let dir = scratch();
+    let path = write(dir.path(), name, bytes);
+    (dir, path)
+}
+
+/// The input cut at `SEPARATOR` into at most `n` parts.
+pub fn split(data: &[u8], n: usize) -> Vec<&[u8]> {
+    data.splitn(n, |&b| b == SEPARATOR).collect()
+}
+
+/// Rayon's global pool with one thread: libFuzzer runs one input at a time.
+pub fn one_thread() {
+    static ONCE: Once = Once::new();
+    ONCE.call_once(|| {
+        let _ = rayon::ThreadPoolBuilder::new().num_threads(1).build_global();
+    });
+}
+
+/// A parsed scene made cheap to render: a tiny image, few samples, coarse
+/// tessellation and small shadow maps. Every value stays within the limits,
+/// so a valid scene stays valid.
+pub fn shrink(scene: &mut Scene) {
+    scene.image.width = scene.image.width.min(24);
+    scene.image.height = scene.image.height.min(24);
+    scene.image.samples = scene.image.samples.min(4);
+    scene.shadows.resolution = scene.shadows.resolution.min(32);
+    scene.shadows.samples = scene.shadows.samples.min(4);
+    for object in &mut scene.objects {
+        match &mut object.shape {
+            Shape::Sphere { segments, .. }
+            | Shape::Cylinder { segments, .. }
+            | Shape::Cone { segments, .. }
+            | Shape::Torus { segments, .. }
+            | Shape::Revolution { segments, .. } => *segments = (*segments).min(8),
+            Shape::Teapot { segments } | Shape::Bezier { segments, .. } => {
+                *segments = (*segments).min(2)
+            }
+            _ => {}
+        }
+    }
+}
