@@ -157,7 +157,7 @@ fn smooth_normals(
             out
         }
         Some(cos_max) => {
-            let adjacency = CornerAdjacency::new(mesh, &welded, groups);
+            let adjacency = CornerAdjacency::new(mesh, &faces, &welded, groups);
             let corner_normals: Vec<Vec3> = (0..mesh.triangles.len() * 3)
                 .into_par_iter()
                 .map(|c| crease_corner_normal(c, &faces, &adjacency, cos_max))
@@ -231,13 +231,21 @@ struct CornerAdjacency {
 }
 
 impl CornerAdjacency {
-    fn new(mesh: &TriMesh, welded: &[u32], groups: usize) -> Self {
+    /// Corners of zero-area faces weigh nothing, so they are left out of
+    /// the lists (in an extra group no one asks for): a point where many
+    /// degenerate faces meet costs nothing, instead of its degree squared.
+    fn new(mesh: &TriMesh, faces: &FaceData, welded: &[u32], groups: usize) -> Self {
         let group: Vec<u32> = mesh
             .triangles
             .iter()
             .flat_map(|t| t.map(|v| welded[v as usize]))
             .collect();
-        let (offsets, corners) = group_members(&group, groups);
+        let listed: Vec<u32> = group
+            .iter()
+            .enumerate()
+            .map(|(c, &g)| if faces.unit_normals[c / 3] == Vec3::ZERO { groups as u32 } else { g })
+            .collect();
+        let (offsets, corners) = group_members(&listed, groups + 1);
         CornerAdjacency {
             group,
             offsets,
