@@ -3,6 +3,7 @@
 //! parsed scene so that one iteration stays fast.
 
 use chiaro::scene::{Scene, Shape};
+use chiaro::{parse_scene, Renderer, SceneFormat};
 use std::path::{Path, PathBuf};
 use std::sync::Once;
 use tempfile::TempDir;
@@ -66,5 +67,23 @@ pub fn shrink(scene: &mut Scene) {
             }
             _ => {}
         }
+    }
+}
+
+/// The scene targets: `data` is the scene text in `format`, then up to two
+/// `--set` overrides (PATH=VALUE), each after a NUL. A scene that parses is
+/// shrunk (tiny image, coarse tessellation) and rendered.
+pub fn scene_input(data: &[u8], format: SceneFormat, name: &str) {
+    let parts = split(data, 3);
+    let text = String::from_utf8_lossy(parts[0]);
+    let overrides: Vec<String> = parts[1..].iter().map(|p| String::from_utf8_lossy(p).into_owned()).collect();
+    // An empty folder: relative model paths resolve here and find nothing.
+    let dir = scratch();
+    let Ok(mut scene) = parse_scene(&text, format, dir.path(), name, &overrides) else {
+        return;
+    };
+    shrink(&mut scene);
+    if let Ok(renderer) = Renderer::with_threads(&scene, 1) {
+        let _ = renderer.render();
     }
 }
