@@ -3,6 +3,8 @@
 //! compare images. Every failure is one line on stderr and a non-zero exit
 //! status; Ctrl-C stops between frames with status 130.
 
+#![forbid(unsafe_code)]
+
 mod animation;
 mod diff;
 mod label;
@@ -149,6 +151,10 @@ struct SceneArgs {
     /// Worker threads, 1 to 1024 (default: one per core).
     #[arg(long, value_parser = clap::value_parser!(u16).range(1..=chiaro::MAX_THREADS as i64))]
     threads: Option<u16>,
+    /// The most memory one frame may take, meshes and shadow maps included, e.g. 512M or 8G
+    /// (default: three quarters of the machine's memory); a frame that needs more is refused.
+    #[arg(long, value_name = "SIZE", value_parser = chiaro::memory::parse_bytes)]
+    memory_limit: Option<u64>,
     #[command(flatten)]
     studio: model::StudioArgs,
     #[arg(skip)]
@@ -247,6 +253,7 @@ fn main() -> ExitCode {
 
 fn run(mut command: Command) -> Result<(), Stop> {
     if let Some(scene) = command.scene_args() {
+        chiaro::memory::set_default_limit(scene.memory_limit);
         if !scene.prepare()? {
             return Ok(());
         }
@@ -358,6 +365,8 @@ fn bench(args: &SceneArgs, frames: u32, json: bool) -> Result<(), Stop> {
         "height": scene.image.height,
         "samples": scene.image.samples,
         "threads": rayon::current_num_threads(),
+        "simd": chiaro::simd::active().name(),
+        "memory_bytes": stats.iter().map(|s| s.memory_bytes).max().unwrap_or(0),
         "stages_median_ms": {
             "shadows": pick(|s| s.shadow_ms),
             "vertex": pick(|s| s.vertex_ms),
@@ -373,10 +382,10 @@ fn bench(args: &SceneArgs, frames: u32, json: bool) -> Result<(), Stop> {
     } else {
         let st = &report["stages_median_ms"];
         stop::say(format_args!(
-            "{} frames of {}x{} ({} samples, {} triangles, {} threads): median {:.2} ms, min {:.2}, max {:.2}\n  \
+            "{} frames of {}x{} ({} samples, {} triangles, {} threads, {}, memory {}): median {:.2} ms, min {:.2}, max {:.2}\n  \
              stages (median ms): shadows {:.2}, vertex {:.2}, setup+bin {:.2}, tiles {:.2} (CPU: raster {:.2}, shade {:.2}), edges {:.2}\n",
             stats.len(), scene.image.width, scene.image.height, scene.image.samples, renderer.triangle_count(),
-            rayon::current_num_threads(), report["median_ms"].as_f64().unwrap_or(0.0), min, max,
+            rayon::current_num_threads(), chiaro::simd::active().name(), chiaro::memory::show_bytes(report["memory_bytes"].as_u64().unwrap_or(0)), report["median_ms"].as_f64().unwrap_or(0.0), min, max,
             st["shadows"].as_f64().unwrap_or(0.0), st["vertex"].as_f64().unwrap_or(0.0), st["setup"].as_f64().unwrap_or(0.0), st["tiles"].as_f64().unwrap_or(0.0),
             st["raster_cpu"].as_f64().unwrap_or(0.0), st["shade_cpu"].as_f64().unwrap_or(0.0), st["edges"].as_f64().unwrap_or(0.0)
         ))

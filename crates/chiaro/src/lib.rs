@@ -1,4 +1,6 @@
 #![doc = include_str!("../../../docs/library.md")]
+// `unsafe` only where `simd` calls the code it compiled for the CPU it found.
+#![deny(unsafe_code)]
 
 mod camera;
 mod cancel;
@@ -10,6 +12,7 @@ pub mod import;
 mod lanes;
 mod lighting;
 mod materials;
+pub mod memory;
 pub mod output;
 mod pipeline;
 pub mod ray;
@@ -18,6 +21,7 @@ pub mod scene;
 mod section;
 mod shadow;
 pub mod shapes;
+pub mod simd;
 pub mod studio;
 pub mod texture;
 

@@ -12,13 +12,14 @@ use crate::cancel::CancelToken;
 use crate::geometry::TriMesh;
 use crate::lighting::LightSet;
 use crate::materials::TextureCache;
+use crate::memory::{self, Budget, Use};
 use crate::output::LineDrawing;
 use crate::frame::{Draw, Frame, Layer, Target};
 use crate::pipeline::overlay::{dash_lengths, hidden_line_color};
 use crate::pipeline::resolve::{clamp_sample, encode};
 use crate::pipeline::passes::{PassSet, Passes};
 use crate::pipeline::samples::SUPPORTED_SAMPLES;
-use crate::pipeline::{render_frame, render_frame_with_lines, render_frame_with_passes, FrameStats, RgbImage};
+use crate::pipeline::{render_frame, render_frame_with_lines, render_frame_with_passes, take_frame_memory, FrameStats, RgbImage};
 use crate::scene::limits::{MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE_PX as MAX_IMAGE_EDGE};
 use crate::scene::{CameraSettings, HiddenEdges, Light, LineStyle, Scene};
 use crate::pipeline::shadows::{build_shadows, ShadowCache, ShadowWork};
@@ -79,6 +80,8 @@ pub struct Renderer {
     /// The renderer's own threads (None: rayon's global pool).
     pool: Option<rayon::ThreadPool>,
     cancel: CancelToken,
+    /// The most bytes a frame may hold (`memory`).
+    memory_limit: u64,
 }
 
 impl Renderer {
@@ -117,6 +120,7 @@ impl Renderer {
             shadow_cache: Mutex::default(),
             pool: None,
             cancel: CancelToken::new(),
+            memory_limit: memory::default_limit(),
         };
         renderer.collect_warnings();
         renderer.cull_hidden_back_faces();
@@ -204,14 +208,37 @@ impl Renderer {
         }
     }
 
+    /// The most bytes one of its frames may hold, meshes included: a frame
+    /// that would need more fails before allocating (`memory`).
+    pub fn memory_limit(&self) -> u64 {
+        self.memory_limit
+    }
+
+    /// Sets `memory_limit` (`None`: the process's default, `memory::default_limit`).
+    pub fn set_memory_limit(&mut self, bytes: Option<u64>) {
+        self.memory_limit = bytes.unwrap_or_else(memory::default_limit);
+    }
+
+    /// The memory count of a frame with passes `set`: the meshes it draws
+    /// and its own buffers, before the shadows are counted.
+    fn budget(&self, set: PassSet) -> Result<Budget> {
+        let mut budget = Budget::new(self.memory_limit);
+        let draws = self.frame.draws.iter().chain(self.hidden.iter().flatten());
+        let (bytes, triangles) = draws.fold((0, 0), |(b, t), d| (b + d.mesh.bytes(), t + d.mesh.triangles.len()));
+        budget.take(Use::Geometry, bytes, || format!("the meshes of {triangles} triangles"))?;
+        take_frame_memory(&self.frame, set, &mut budget)?;
+        Ok(budget)
+    }
+
     /// Renders one frame; fails with `Error::Cancelled` when cancelled.
     pub fn render(&self) -> Result<(RgbImage, FrameStats)> {
         self.in_pool(|| {
             let start = Instant::now();
-            let (shadows, work) = self.shadows()?;
+            let mut budget = self.budget(PassSet::NONE)?;
+            let (shadows, work) = self.shadows(&mut budget)?;
             let shadow_ms = start.elapsed().as_secs_f64() * 1e3;
             let (image, stats) = render_frame(&self.frame, &shadows, &self.cancel)?;
-            Ok((image, with_shadow_stats(stats, shadow_ms, work)))
+            Ok((image, with_shadow_stats(stats, shadow_ms, work, &budget)))
         })
     }
 
@@ -221,11 +248,12 @@ impl Renderer {
     pub fn render_with_passes(&self, passes: PassSet) -> Result<(RgbImage, Passes, FrameStats)> {
         self.in_pool(|| {
             let start = Instant::now();
-            let (shadows, work) = self.shadows()?;
+            let mut budget = self.budget(passes)?;
+            let (shadows, work) = self.shadows(&mut budget)?;
             let shadow_ms = start.elapsed().as_secs_f64() * 1e3;
             let (image, mut extra, stats) = render_frame_with_passes(&self.frame, &shadows, &self.cancel, passes)?;
             self.draw_ids_to_object_ids(&mut extra);
-            Ok((image, extra, with_shadow_stats(stats, shadow_ms, work)))
+            Ok((image, extra, with_shadow_stats(stats, shadow_ms, work, &budget)))
         })
     }
 
@@ -243,7 +271,9 @@ impl Renderer {
         if lines.style == LineStyle::Shaded {
             return Err(Error::invalid("a vector drawing needs a line view: set render.style to \"wireframe\" or \"hidden-line\""));
         }
+        let budget = self.budget(PassSet::NONE)?;
         let (_, paths, stats) = self.in_pool(|| render_frame_with_lines(&self.frame, &Shadows::default(), &self.cancel))?;
+        let stats = FrameStats { memory_bytes: budget.used(), ..stats };
         let target = &self.frame.target;
         let bytes = |c: Vec3| {
             let mut out = [0u8; 3];
@@ -277,12 +307,12 @@ impl Renderer {
     }
 
     /// The shadows of this frame: kept maps and BVH, the others built.
-    fn shadows(&self) -> Result<(Shadows, ShadowWork)> {
+    fn shadows(&self, budget: &mut Budget) -> Result<(Shadows, ShadowWork)> {
         if self.frame.lines.style != LineStyle::Shaded {
             return Ok((Shadows::default(), ShadowWork::default()));
         }
         let mut cache = self.shadow_cache.lock().unwrap_or_else(|e| e.into_inner());
-        build_shadows(&self.frame, self.casters_version, &mut cache, &self.cancel)
+        build_shadows(&self.frame, self.casters_version, &mut cache, budget, &self.cancel)
     }
 
     /// Where world point `p` lands in the image, in pixels (pixel centres at
@@ -331,8 +361,9 @@ impl Renderer {
 }
 
 /// `stats` of a frame whose shadows took `shadow_ms` and `work`.
-fn with_shadow_stats(stats: FrameStats, shadow_ms: f64, work: ShadowWork) -> FrameStats {
+fn with_shadow_stats(stats: FrameStats, shadow_ms: f64, work: ShadowWork, budget: &Budget) -> FrameStats {
     FrameStats {
+        memory_bytes: budget.used(),
         shadow_ms,
         shadow_maps_rendered: work.maps_rendered,
         bvh_built: work.bvh_built,

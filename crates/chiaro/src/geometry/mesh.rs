@@ -92,6 +92,15 @@ pub struct TriMesh {
 }
 
 impl TriMesh {
+    /// The bytes its arrays hold.
+    pub fn bytes(&self) -> u64 {
+        use crate::memory::bytes_of;
+        bytes_of::<Vec3>(self.positions.capacity() + self.normals.capacity() + self.colors.capacity())
+            + bytes_of::<Vec2>(self.uvs.capacity())
+            + bytes_of::<[u32; 3]>(self.triangles.capacity())
+            + bytes_of::<u32>(self.triangle_materials.capacity())
+    }
+
     /// The geometric (unnormalised, area-weighted ×2) normal of triangle `t`.
     pub fn face_normal_area2(&self, t: usize) -> Vec3 {
         let [a, b, c] = self.triangles[t].map(|i| self.positions[i as usize]);

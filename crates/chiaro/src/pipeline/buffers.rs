@@ -58,6 +58,12 @@ impl TileBuffers {
         }
     }
 
+    /// The bytes `new(tile_px, samples)` allocates (and resolving fills).
+    pub fn bytes(tile_px: u32, samples: usize) -> u64 {
+        let n = (tile_px * tile_px) as usize;
+        crate::memory::bytes_of::<(f32, u32, glam::Vec3)>(n * samples) + crate::memory::bytes_of::<f32>(3 * n)
+    }
+
     /// Depth 0 is the far plane: everything nearer passes.
     pub fn clear(&mut self) {
         self.depth.fill(0.0);

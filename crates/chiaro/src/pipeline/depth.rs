@@ -8,6 +8,7 @@
 use super::assemble::{assemble_chunk, chunk_ranges, SetupChunk};
 use super::bin::TileGrid;
 use crate::frame::Draw;
+use crate::simd;
 use super::raster::cover_samples;
 use super::tile::TileRect;
 use super::samples::SamplePattern;
@@ -33,13 +34,13 @@ pub fn render_depth(casters: &[&Draw], clip_from_world: Mat4, width: u32, height
         .collect();
     let offsets: [(i32, i32); 1] = [pattern.offsets[0]];
     let tiles: Vec<Vec<f32>> =
-        (0..grid.count()).into_par_iter().map(|t| depth_tile(casters, &chunks, &grid, t, &offsets)).collect();
+        (0..grid.count()).into_par_iter().map(|t| simd::wide(#[inline(always)] || depth_tile(casters, &chunks, &grid, t, &offsets))).collect();
     grid.place(tiles.iter().map(Vec::as_slice), 1)
 }
 
-/// The depth of tile `t`: the greatest (nearest) depth per texel. Compiled
-/// for wider SIMD too, chosen at run time where the CPU has it.
-#[multiversion::multiversion(targets("x86_64+avx2+fma"))]
+/// The depth of tile `t`: the greatest (nearest) depth per texel. Inlined
+/// into each of `simd::wide`'s copies.
+#[inline(always)]
 fn depth_tile(casters: &[&Draw], chunks: &[SetupChunk], grid: &TileGrid, t: usize, offsets: &[(i32, i32); 1]) -> Vec<f32> {
     let [x0, y0, x1, y1] = grid.rect(t);
     let w = x1 - x0;

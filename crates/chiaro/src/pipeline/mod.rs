@@ -44,6 +44,8 @@ use assemble::{assemble_range, chunk_groups, chunk_ranges, ChunkRange, SetupChun
 use bin::{bin_triangles, TileGrid, TILE};
 use crate::cancel::CancelToken;
 use crate::shadow::Shadows;
+use crate::simd;
+use crate::memory::{bytes_of, Budget, Use};
 use crate::{Error, Result};
 use crate::frame::{Frame, Target};
 use composite::composite_tile;
@@ -51,7 +53,7 @@ use buffers::TileBuffers;
 use raster::{collect_fragments, rasterize_tested, rasterize_triangle};
 use tile::{triangle_id, TileRect};
 use edges::{prepare_edges, ScreenEdges};
-use passes::{PassSet, Passes, TilePasses};
+use passes::{PassSet, Passes, PixelId, TilePasses};
 use overlay::{decide_visibility, draw_lines, line_paths, settle_short_runs, LineCoverage, LinePath};
 use crate::scene::LineStyle;
 use resolve::{encode, resolve_background, resolve_tile};
@@ -86,6 +88,9 @@ pub struct FrameStats {
     /// Choosing and projecting edges, and drawing them over the tiles.
     pub edges_ms: f64,
     pub total_ms: f64,
+    /// The bytes the frame was counted to hold against its memory limit
+    /// (`memory`): its meshes, buffers and shadows, an upper bound of its peak.
+    pub memory_bytes: u64,
 }
 
 /// An 8-bit RGB image, rows top to bottom.
@@ -114,6 +119,36 @@ pub fn render_frame_with_passes(frame: &Frame, shadows: &Shadows, cancel: &Cance
 pub fn render_frame_with_lines(frame: &Frame, shadows: &Shadows, cancel: &CancelToken) -> Result<(RgbImage, Vec<LinePath>, FrameStats)> {
     let (image, paths, _, stats) = render(frame, shadows, cancel, true, PassSet::NONE)?;
     Ok((image, paths, stats))
+}
+
+/// Counts the frame's own buffers against `budget` before they are made:
+/// per vertex its transformed copies (and Gouraud's terms), per triangle
+/// its setup and a bin entry; per pixel the tiles' and the image's bytes,
+/// the linear copy edges are drawn over and the passes; per thread its
+/// tile buffers.
+pub fn take_frame_memory(frame: &Frame, set: PassSet, budget: &mut Budget) -> Result<()> {
+    let groups = 1 + frame.lights.shadowed;
+    let (mut vertex_bytes, mut triangles) = (0u64, 0usize);
+    for d in &frame.draws {
+        let terms = if d.shading == crate::scene::Shading::Gouraud { 2 * groups } else { 0 };
+        let per_vertex = bytes_of::<(glam::Vec3, glam::Vec3, glam::Vec4, setup::ScreenVertex, u8)>(1) + bytes_of::<crate::lighting::Terms>(terms);
+        vertex_bytes += per_vertex * d.mesh.positions.len() as u64;
+        triangles += d.mesh.triangles.len();
+    }
+    let setup = bytes_of::<(setup::TriSetup, u32)>(triangles);
+    budget.take(Use::Geometry, vertex_bytes + setup, || format!("the vertex and setup buffers of {triangles} triangles"))?;
+    let target = &frame.target;
+    let pixels = target.width as usize * target.height as usize;
+    let lines = if frame.draws.iter().any(|d| d.edges.is_some()) || frame.lines.style != LineStyle::Shaded { bytes_of::<f32>(3) } else { 0 };
+    let passes = set.rgba as u64 * bytes_of::<[f32; 4]>(1)
+        + set.depth as u64 * bytes_of::<f32>(1)
+        + set.ids as u64 * bytes_of::<PixelId>(1)
+        + set.normal as u64 * bytes_of::<[f32; 3]>(1);
+    // Tiles, then the whole image: each byte twice.
+    let per_pixel = 2 * (3 + passes) + lines;
+    let threads = TileBuffers::bytes(TILE, target.samples as usize) * rayon::current_num_threads() as u64;
+    let (w, h) = (target.width, target.height);
+    budget.take(Use::Image, per_pixel * pixels as u64 + threads, || format!("a {w}×{h} image"))
 }
 
 fn render(
@@ -214,9 +249,8 @@ struct TilePixels {
 
 /// Rasterises, shades and resolves tile `t` (deciding the visibility of the
 /// edge steps in it on the way): its pixels, and the time spent rasterising
-/// and shading. Compiled for wider SIMD too, chosen at run time where the
-/// CPU has it.
-#[multiversion::multiversion(targets("x86_64+avx2+fma"))]
+/// and shading. Inlined into each of `simd::wide`'s copies.
+#[inline(always)]
 fn render_tile<const N: usize>(
     inputs: &ShadeInputs,
     edges: Option<&ScreenEdges>,
@@ -301,7 +335,7 @@ fn render_tiles<const N: usize>(
         .into_par_iter()
         .map_init(
             || TileBuffers::new(TILE, N),
-            |buf, t| (!cancel.is_cancelled()).then(|| render_tile::<N>(inputs, edges, grid, t, &offsets, buf, set)),
+            |buf, t| (!cancel.is_cancelled()).then(|| simd::wide(#[inline(always)] || render_tile::<N>(inputs, edges, grid, t, &offsets, buf, set))),
         )
         .collect::<Option<_>>()?;
     let (mut raster, mut shade) = (Duration::ZERO, Duration::ZERO);

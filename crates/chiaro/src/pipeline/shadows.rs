@@ -12,8 +12,10 @@ use super::depth::render_depth;
 use crate::cancel::CancelToken;
 use crate::frame::{Draw, Frame};
 use crate::lighting::SourceLight;
+use crate::memory::{bytes_of, Budget, Use};
+use crate::ray::Occluders;
 use crate::scene::ShadowMethod;
-use crate::shadow::{directional_window, DirectionalWindow, LightMap, LightShadow, RayScene, Shadows};
+use crate::shadow::{cube_windows, directional_window, CubeWindows, DirectionalWindow, LightMap, LightShadow, RayScene, Shadows};
 use crate::Result;
 use glam::Vec3;
 use std::sync::Arc;
@@ -49,17 +51,40 @@ pub struct ShadowWork {
 }
 
 impl ShadowCache {
-    /// The map made from `key`, from this frame's maps or the cache.
-    fn find(&self, kept: &[(MapKey, Arc<LightMap>)], key: &MapKey) -> Option<Arc<LightMap>> {
-        kept.iter().chain(&self.maps).find(|(k, _)| k == key).map(|(_, m)| m.clone())
+    /// The map made from `key` in an earlier frame.
+    fn find(&self, key: &MapKey) -> Option<Arc<LightMap>> {
+        self.maps.iter().find(|(k, _)| k == key).map(|(_, m)| m.clone())
+    }
+}
+
+/// How a frame gets a light's map.
+enum Plan {
+    /// From an earlier frame.
+    Kept(Arc<LightMap>),
+    /// As an earlier light of this frame (the same key).
+    Same,
+    Directional(Option<DirectionalWindow>),
+    Point(CubeWindows),
+}
+
+impl Plan {
+    /// The bytes the map holds once made.
+    fn bytes(&self) -> u64 {
+        match self {
+            Plan::Kept(map) => map.bytes(),
+            Plan::Same => 0,
+            Plan::Directional(window) => window.as_ref().map_or(0, |w| LightMap::bytes_for(w.texels())),
+            Plan::Point(windows) => LightMap::bytes_for(windows.texels()),
+        }
     }
 }
 
 /// The maps (or rays' BVH) of every shadow-casting light of `frame`:
 /// those of `cache` whose light and casters (version `casters`) are
-/// unchanged, the others built (stopping when `cancel` is set). The
-/// cache then holds the maps this frame uses, and the last BVH.
-pub fn build_shadows(frame: &Frame, casters_version: u64, cache: &mut ShadowCache, cancel: &CancelToken) -> Result<(Shadows, ShadowWork)> {
+/// unchanged, the others built (stopping when `cancel` is set), each
+/// counted against `budget` before it is made. The cache then holds the
+/// maps this frame uses, and the last BVH.
+pub fn build_shadows(frame: &Frame, casters_version: u64, cache: &mut ShadowCache, budget: &mut Budget, cancel: &CancelToken) -> Result<(Shadows, ShadowWork)> {
     let (settings, lights) = (&frame.shadow_settings, &frame.lights);
     let mut work = ShadowWork::default();
     if frame.bounds.is_none() {
@@ -73,6 +98,8 @@ pub fn build_shadows(frame: &Frame, casters_version: u64, cache: &mut ShadowCach
             Some((k, scene)) if *k == key => scene.clone(),
             _ => {
                 cancel.check()?;
+                let triangles = casters.iter().map(|d| d.mesh.triangles.len()).sum();
+                budget.take(Use::Shadows, Occluders::bytes_for(triangles), || format!("the shadow rays' BVH of {triangles} triangles"))?;
                 work.bvh_built = true;
                 let scene = Arc::new(RayScene::build(&casters, settings.samples));
                 cache.occluders = Some((key, scene.clone()));
@@ -81,7 +108,8 @@ pub fn build_shadows(frame: &Frame, casters_version: u64, cache: &mut ShadowCach
         };
         out.occluders = Some(scene);
     }
-    let mut kept: Vec<(MapKey, Arc<LightMap>)> = Vec::new();
+    // Every map is planned, and counted against the budget, before any is rendered.
+    let mut plans: Vec<(MapKey, Plan)> = Vec::new();
     for ((source, shadow), &extent) in lights.sources.iter().zip(&lights.shadow_index).zip(&lights.extent) {
         if shadow.is_none() {
             continue;
@@ -100,16 +128,39 @@ pub fn build_shadows(frame: &Frame, casters_version: u64, cache: &mut ShadowCach
                 MapKey::Point { casters: casters_version, position, resolution, softness }
             }
         };
-        let map = match cache.find(&kept, &key) {
-            Some(map) => map,
-            None => {
+        let plan = match (cache.find(&key), key) {
+            (Some(map), _) => Plan::Kept(map),
+            _ if plans.iter().any(|(k, _)| *k == key) => Plan::Same,
+            (None, MapKey::Directional { window, .. }) => Plan::Directional(window),
+            (None, MapKey::Point { position, .. }) => Plan::Point(cube_windows(&casters, position, resolution, softness)),
+        };
+        plans.push((key, plan));
+    }
+    let bytes: u64 = plans.iter().map(|(_, plan)| plan.bytes()).sum();
+    budget.take(Use::Shadows, bytes, || format!("the shadow maps of {} lights", plans.len()))?;
+    let mut kept: Vec<(MapKey, Arc<LightMap>)> = Vec::new();
+    for (key, plan) in plans {
+        let softness = settings.softness;
+        // A face's tiles while its depth is rendered (the placed copy is counted above).
+        let mut depth = |clip_from_world, width: u32, height: u32| {
+            let tiles = bytes_of::<f32>(width as usize * height as usize);
+            budget.take(Use::Shadows, tiles, || format!("the tiles of a {width}×{height} shadow map face"))?;
+            let depth = render_depth(&casters, clip_from_world, width, height);
+            budget.release(Use::Shadows, tiles);
+            Ok(depth)
+        };
+        let map = match plan {
+            Plan::Kept(map) => map,
+            Plan::Same => kept.iter().find(|(k, _)| *k == key).map(|(_, m)| m.clone()).expect("planned before"),
+            Plan::Directional(window) => {
                 cancel.check()?;
                 work.maps_rendered += 1;
-                let depth = |clip_from_world, width, height| render_depth(&casters, clip_from_world, width, height);
-                Arc::new(match key {
-                    MapKey::Directional { window, .. } => LightMap::directional(window.as_ref(), softness, &depth),
-                    MapKey::Point { position, .. } => LightMap::point(&casters, position, resolution, softness, &depth),
-                })
+                Arc::new(LightMap::directional(window.as_ref(), softness, &mut depth)?)
+            }
+            Plan::Point(windows) => {
+                cancel.check()?;
+                work.maps_rendered += 1;
+                Arc::new(LightMap::point(&windows, softness, &mut depth)?)
             }
         };
         kept.push((key, map.clone()));

@@ -80,6 +80,13 @@ pub struct Occluders {
 }
 
 impl Occluders {
+    /// The most bytes building the BVH of `triangles` triangles takes: the
+    /// input corners and transmittances, the triangles in leaf order, and
+    /// at most one node per triangle.
+    pub fn bytes_for(triangles: usize) -> u64 {
+        crate::memory::bytes_of::<([Vec3; 3], f32)>(triangles) + crate::memory::bytes_of::<(Tri, Node)>(triangles)
+    }
+
     /// `tris`: world-space triangles; `transmittance[t]` = 1 − K of the
     /// triangle's material (0 for opaque), clamped to [0, 1], NaN as 0.
     /// Triangles that can never block are dropped: zero area, a corner not

@@ -7,12 +7,15 @@
 
 use crate::camera::{orthographic_reversed, perspective_reversed, Bounds};
 use crate::frame::Draw;
+use crate::memory::bytes_of;
+use crate::Result;
 use glam::{Mat4, Vec2, Vec3, Vec4};
 use rayon::prelude::*;
 
 /// Renders the casters' nearest depth (reversed: 1 near, 0 far or empty)
-/// through `clip_from_world` onto a `width` × `height` map, rows top to bottom.
-pub type DepthPass<'a> = &'a dyn Fn(Mat4, u32, u32) -> Vec<f32>;
+/// through `clip_from_world` onto a `width` × `height` map, rows top to
+/// bottom; fails when the map would not fit the frame's memory budget.
+pub type DepthPass<'a> = &'a mut dyn FnMut(Mat4, u32, u32) -> Result<Vec<f32>>;
 
 /// One face of a map: a light view, its cropped projection and the depth.
 struct Face {
@@ -54,19 +57,26 @@ const FACE_MARGIN_TEXELS: f32 = 4.0;
 impl LightMap {
     /// A directional light's map over `window` (`directional_window`);
     /// None: no caster is seen, nothing is in shadow.
-    pub fn directional(window: Option<&DirectionalWindow>, softness: f32, depth: DepthPass) -> LightMap {
-        let faces = vec![window.map(|w| directional_face(w, depth))];
-        LightMap { position: None, faces, softness }
+    pub fn directional(window: Option<&DirectionalWindow>, softness: f32, depth: DepthPass) -> Result<LightMap> {
+        let faces = vec![window.map(|w| directional_face(w, depth)).transpose()?];
+        Ok(LightMap { position: None, faces, softness })
     }
 
-    /// A point light at `position`: a cube map of `resolution` texels per
-    /// 90°, each face cropped to the casters' boxes seen from the light.
-    pub fn point(casters: &[&Draw], position: Vec3, resolution: u32, softness: f32, depth: DepthPass) -> LightMap {
-        let faces = match casters_box(casters) {
-            Some(all) => (0..6).map(|f| point_face(casters, all, (position, f), (resolution, softness), depth)).collect(),
-            None => Vec::new(),
-        };
-        LightMap { position: Some(position), faces, softness }
+    /// A point light's cube map over `windows` (`cube_windows`).
+    pub fn point(windows: &CubeWindows, softness: f32, depth: DepthPass) -> Result<LightMap> {
+        let faces = windows.faces.iter().map(|w| w.as_ref().map(|w| point_face(w, &mut *depth)).transpose()).collect::<Result<_>>()?;
+        Ok(LightMap { position: Some(windows.light), faces, softness })
+    }
+
+    /// About the bytes faces of `texels` texels in all hold: the depth and
+    /// the min/max of blocks of BLOCK × BLOCK texels (rounded up).
+    pub fn bytes_for(texels: u64) -> u64 {
+        (texels + 2 * texels.div_ceil((BLOCK * BLOCK) as u64) + 2 * 6 * BLOCK as u64) * 4
+    }
+
+    /// The bytes its faces hold.
+    pub fn bytes(&self) -> u64 {
+        self.faces.iter().flatten().map(Face::bytes).sum()
     }
 
     /// Fraction of the light reaching `p` (unit geometric normal `n` turned
@@ -146,10 +156,17 @@ pub fn directional_window(casters: &[&Draw], direction: Vec3, resolution: u32) -
     Some(DirectionalWindow { view, clip_from_world, width, height, near, far, texel })
 }
 
-fn directional_face(w: &DirectionalWindow, depth: DepthPass) -> Face {
+impl DirectionalWindow {
+    /// Texels of its map.
+    pub fn texels(&self) -> u64 {
+        self.width as u64 * self.height as u64
+    }
+}
+
+fn directional_face(w: &DirectionalWindow, depth: DepthPass) -> Result<Face> {
     let (near, far) = (w.near, w.far);
-    let depth = depth(w.clip_from_world, w.width, w.height).iter().map(|&z| if z > 0.0 { far - z * (far - near) } else { f32::INFINITY }).collect();
-    Face::new(w.view, w.clip_from_world, (w.width, w.height), depth, Vec3::ZERO, w.texel, false)
+    let depth = depth(w.clip_from_world, w.width, w.height)?.into_iter().map(|z| if z > 0.0 { far - z * (far - near) } else { f32::INFINITY }).collect();
+    Ok(Face::new(w.view, w.clip_from_world, (w.width, w.height), depth, Vec3::ZERO, w.texel, false))
 }
 
 fn extent(points: impl Iterator<Item = Vec3>) -> Option<(Vec3, Vec3)> {
@@ -171,8 +188,51 @@ fn face_axes(f: usize) -> (Vec3, Vec3) {
     }
 }
 
-/// Face `f` of the cube map of a point light at `light`.
-fn point_face(casters: &[&Draw], all: Bounds, (light, f): (Vec3, usize), (resolution, softness): (u32, f32), depth_pass: DepthPass) -> Option<Face> {
+/// Where the faces of a point light's cube map lie: `resolution` texels
+/// per 90°, each face cropped to the casters' boxes seen from the light
+/// (None: no caster in it). Everything the depth passes need, so their
+/// size is known before any is rendered.
+#[derive(Clone, Debug)]
+pub struct CubeWindows {
+    light: Vec3,
+    faces: Vec<Option<CubeWindow>>,
+}
+
+#[derive(Clone, Copy, Debug)]
+struct CubeWindow {
+    light: Vec3,
+    view: Mat4,
+    clip_from_world: Mat4,
+    width: u32,
+    height: u32,
+    near: f32,
+    far: f32,
+    /// tan of the face's half angle.
+    half: f32,
+    /// Texels across the whole (uncropped) face, and the crop's first column and last row end.
+    full: f32,
+    tx0: f32,
+    ty1: f32,
+}
+
+impl CubeWindows {
+    /// Texels of all faces.
+    pub fn texels(&self) -> u64 {
+        self.faces.iter().flatten().map(|w| w.width as u64 * w.height as u64).sum()
+    }
+}
+
+/// The cube map windows of a point light at `light` over `casters`.
+pub fn cube_windows(casters: &[&Draw], light: Vec3, resolution: u32, softness: f32) -> CubeWindows {
+    let faces = match casters_box(casters) {
+        Some(all) => (0..6).map(|f| cube_window(casters, all, (light, f), (resolution, softness))).collect(),
+        None => Vec::new(),
+    };
+    CubeWindows { light, faces }
+}
+
+/// Window of face `f` of the cube map of a point light at `light`.
+fn cube_window(casters: &[&Draw], all: Bounds, (light, f): (Vec3, usize), (resolution, softness): (u32, f32)) -> Option<CubeWindow> {
     let (axis, up) = face_axes(f);
     let view = Mat4::look_at_rh(light, light + axis, up);
     let far = all.corners().iter().map(|c| c.distance(light)).fold(0.0f32, f32::max) * 1.01 + 1e-3;
@@ -212,7 +272,14 @@ fn point_face(casters: &[&Draw], all: Bounds, (light, f): (Vec3, usize), (resolu
     );
     let clip_from_world = crop * clip_from_face;
     let (width, height) = ((tx1 - tx0) as u32, (ty1 - ty0) as u32);
-    let mut depth = depth_pass(clip_from_world, width, height);
+    Some(CubeWindow { light, view, clip_from_world, width, height, near, far, half, full, tx0, ty1 })
+}
+
+/// The face of a point light at `light` over window `w`.
+fn point_face(w: &CubeWindow, depth_pass: DepthPass) -> Result<Face> {
+    let CubeWindow { light, view, clip_from_world, width, height, near, far, half, full, tx0, ty1 } = *w;
+    let from_texel = |t: f32| t / full * 2.0 - 1.0;
+    let mut depth = depth_pass(clip_from_world, width, height)?;
     // Reversed perspective depth z = n(f − d) / (d(f − n)) ⇒ d = n·f / (z(f − n) + n);
     // the distance along the texel's ray is d·√(1 + tx² + ty²), t the tangents of its centre.
     depth.par_chunks_mut(width as usize).enumerate().for_each(|(j, row)| {
@@ -223,7 +290,7 @@ fn point_face(casters: &[&Draw], all: Bounds, (light, f): (Vec3, usize), (resolu
             *z = if *z > 0.0 { d * (1.0 + tx * tx + ty * ty).sqrt() } else { f32::INFINITY };
         }
     });
-    Some(Face::new(view, clip_from_world, (width, height), depth, light, 2.0 * half / full, true))
+    Ok(Face::new(view, clip_from_world, (width, height), depth, light, 2.0 * half / full, true))
 }
 
 /// NDC box of `b` ∩ {d ≥ near} seen through `clip_from_world`: the box's
@@ -272,6 +339,11 @@ impl Face {
             })
             .unzip();
         Face { view_from_world, clip_from_world, width, height, depth, block_min, block_max, blocks_x, origin, texel_at_1, perspective }
+    }
+
+    /// The bytes its depth and blocks hold.
+    fn bytes(&self) -> u64 {
+        bytes_of::<f32>(self.depth.len() + self.block_min.len() + self.block_max.len())
     }
 
     /// Percentage-closer filtered visibility at `p`: the fraction of a box of

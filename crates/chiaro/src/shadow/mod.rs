@@ -14,7 +14,7 @@ pub mod ray;
 
 use crate::lighting::SourceLight;
 use glam::Vec3;
-pub use map::{directional_window, DirectionalWindow, LightMap};
+pub use map::{cube_windows, directional_window, CubeWindows, DirectionalWindow, LightMap};
 pub use ray::RayScene;
 use std::sync::Arc;
 
