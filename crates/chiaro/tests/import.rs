@@ -807,20 +807,7 @@ fn mutated_files_never_panic() {
     for (k, (ext, original)) in sources.iter().enumerate() {
         for round in 0..40 {
             let mut bytes = original.clone();
-            let at = rng.below(bytes.len());
-            match rng.below(4) {
-                0 => (0..1 + rng.below(8)).for_each(|_| {
-                    let i = rng.below(bytes.len());
-                    bytes[i] ^= 1 << rng.below(8);
-                }),
-                1 => bytes.truncate(at),
-                2 => bytes[at] = b"-9e.0 /\n\xff"[rng.below(9)],
-                _ => {
-                    let chunk = bytes[at..(at + rng.below(64)).min(bytes.len())].to_vec();
-                    let to = rng.below(bytes.len());
-                    bytes.splice(to..to, chunk);
-                }
-            }
+            rng.mutate(&mut bytes);
             dir.write("default.mtl", &mtl[..rng.below(mtl.len())]);
             dir.write("CornellBox-Original.mtl", &mtl);
             let path = dir.write(&format!("mutant_{k}_{round}.{ext}"), &bytes);

@@ -164,4 +164,27 @@ impl Lcg {
     pub fn byte(&mut self) -> u8 {
         (self.step() >> 56) as u8
     }
+
+    /// `bytes` mutated once, as a fuzzer would: a few bits flipped, cut
+    /// short, one byte retyped as a number's or a line's, or a chunk of up
+    /// to 64 bytes copied elsewhere.
+    pub fn mutate(&mut self, bytes: &mut Vec<u8>) {
+        if bytes.is_empty() {
+            return;
+        }
+        let at = self.below(bytes.len());
+        match self.below(4) {
+            0 => (0..1 + self.below(8)).for_each(|_| {
+                let i = self.below(bytes.len());
+                bytes[i] ^= 1 << self.below(8);
+            }),
+            1 => bytes.truncate(at),
+            2 => bytes[at] = b"-9e.0 /\n\xff"[self.below(9)],
+            _ => {
+                let chunk = bytes[at..(at + self.below(64)).min(bytes.len())].to_vec();
+                let to = self.below(bytes.len());
+                bytes.splice(to..to, chunk);
+            }
+        }
+    }
 }
