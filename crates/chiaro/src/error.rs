@@ -2,7 +2,9 @@
 //! went wrong, where (file, key, line) and why; and the one way a message
 //! shows what it echoes of the input (`echo`, `one_line`, `show_number`).
 //! Every error is made through the constructors below, which escape control
-//! characters, so no message can break the line or print terminal codes.
+//! characters and shorten what is too long (`printable`), so no message can
+//! break the line, print terminal codes or run to kilobytes, whatever path
+//! a piece of the input took into it.
 
 use std::path::Path;
 
@@ -62,10 +64,32 @@ const MAX_ECHO_CHARS: usize = 120;
 /// The most characters of another library's message that an error carries.
 const MAX_MESSAGE_CHARS: usize = 300;
 
+/// The longest run of characters without a space a message keeps whole
+/// (a long path still fits); longer ones keep their two ends.
+const MAX_WORD_CHARS: usize = 240;
+/// The most characters of a whole message part (a `where`, a `why`).
+const MAX_PART_CHARS: usize = 1000;
+
 /// `text` with every control character escaped (`\n`, `\u{1b}`), so a
-/// message stays one line and prints no terminal codes.
+/// message stays one line and prints no terminal codes; each word longer
+/// than `MAX_WORD_CHARS` cut to its start, `…` and its end (a key path
+/// keeps its last key), and the whole to `MAX_PART_CHARS`.
 fn printable(text: &str) -> String {
-    text.chars().map(|c| if c.is_control() { c.escape_default().to_string() } else { c.to_string() }).collect()
+    let escaped: String = text.chars().map(|c| if c.is_control() { c.escape_default().to_string() } else { c.to_string() }).collect();
+    let words: Vec<String> = escaped.split(' ').map(|w| middle_cut(w, MAX_WORD_CHARS)).collect();
+    shortened(words.join(" "), MAX_PART_CHARS)
+}
+
+/// `word` when it has at most `max` characters, else its first two thirds
+/// of `max`, `…` and its last third.
+fn middle_cut(word: &str, max: usize) -> String {
+    let n = word.chars().count();
+    if n <= max {
+        return word.to_string();
+    }
+    let head: String = word.chars().take(max * 2 / 3).collect();
+    let tail: String = word.chars().skip(n - max / 3).collect();
+    format!("{head}…{tail}")
 }
 
 /// At most `max` characters of `text`, marked `…` where cut.
@@ -132,5 +156,17 @@ mod tests {
             let text = e.to_string();
             assert!(!text.chars().any(char::is_control), "{text:?}");
         }
+    }
+
+    #[test]
+    fn long_words_keep_their_ends_and_long_messages_are_cut() {
+        let key = format!("materials.{}.ks", "m".repeat(5000));
+        let text = Error::scene(format!("`{key}`"), "unknown material").to_string();
+        assert!(text.chars().count() < 300 && text.contains("mmm…mmm") && text.contains(".ks`"), "{text}");
+        let many = "word ".repeat(1000);
+        let text = Error::invalid(many).to_string();
+        assert_eq!(text.chars().count(), MAX_PART_CHARS + 1);
+        let path = format!("/{}/part.stl", "folder/".repeat(30));
+        assert!(Error::file(Path::new(&path), "missing").to_string().contains(&path), "a 220-character path is kept whole");
     }
 }

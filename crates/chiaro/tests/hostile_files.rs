@@ -135,7 +135,7 @@ fn concave_polygon_faces_of_obj_and_ply_cover_exactly_their_area() {
 }
 
 /// What a message echoes of the input is escaped and shortened: one line,
-/// no terminal codes, no 300-digit numbers, no 200 KB values.
+/// no terminal codes, no 300-digit numbers, no 200 KB values or names.
 #[test]
 fn echoed_values_are_escaped_shortened_and_numbers_kept_short() {
     let long = "a".repeat(200_000);
@@ -146,6 +146,9 @@ fn echoed_values_are_escaped_shortened_and_numbers_kept_short() {
         ("image.width=-1e-300".into(), "found the number -1e-300"),
         ("materials.blue.ka=-1e-30".into(), "got -1e-30"),
         (format!("camera.fov=\"{long}\""), "the string \"aaaa"),
+        // Long names inside key paths and references keep their two ends.
+        (format!("materials.{long}.ks=2"), "aaa…aaa"),
+        (format!("objects.0.material=\"{long}\""), "aaa…aaa"),
     ];
     for (set, expected) in cases {
         let e = chiaro::demo_scene(std::slice::from_ref(&set)).expect_err("refused").to_string();
