@@ -14,6 +14,7 @@ mod sheet;
 mod stop;
 mod sweep;
 mod turntable;
+mod view;
 
 use chiaro::output::{write_passes, write_png, write_svg};
 use chiaro::scene::{demo_scene, load_scene, parse_scene, Scene, SceneFormat};
@@ -95,6 +96,13 @@ enum Command {
         #[arg(short, long, default_value = "turntable.gif")]
         output: PathBuf,
     },
+    /// Open an interactive viewer in the browser: prints a URL, serves until Ctrl-C.
+    View {
+        #[command(flatten)]
+        scene: SceneArgs,
+        #[command(flatten)]
+        view: view::ViewArgs,
+    },
     /// Compare two images: print their differences and write a difference image.
     Diff {
         /// The first image (PNG or JPEG).
@@ -120,7 +128,8 @@ impl Command {
             Command::Render { scene, .. }
             | Command::Bench { scene, .. }
             | Command::Sweep { scene, .. }
-            | Command::Turntable { scene, .. } => Some(scene),
+            | Command::Turntable { scene, .. }
+            | Command::View { scene, .. } => Some(scene),
             Command::Info { .. } | Command::Diff { .. } => None,
         }
     }
@@ -273,6 +282,10 @@ fn run(mut command: Command) -> Result<(), Stop> {
             stop::catch_ctrl_c();
             let turn = turntable::Turn { axis, degrees, frames, moving, fps };
             with_threads(scene.threads, || turntable::turntable(&scene, &turn, &output))
+        }
+        Command::View { scene, view } => {
+            stop::catch_ctrl_c();
+            view::view(scene, &view)
         }
         Command::Diff { a, b, output, fail_above, json } => {
             diff::diff(&a, &b, &diff::DiffOptions { output: output.as_deref(), fail_above, json })
