@@ -145,6 +145,7 @@ new ResizeObserver(resize).observe(canvas.parentElement);
 // What tests and benchmarks read (and the status line shows).
 window.chiaro = {
   get stats() { return connection.stats; },
+  get lastSent() { return connection.seq; },
   get state() { return app.state; },
   get camera() { return app.cam; },
   get frame() { return app.frame; },

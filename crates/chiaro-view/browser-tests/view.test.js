@@ -1,0 +1,197 @@
+// chiaro view in headless Chromium: the page against `chiaro render` of the
+// same state, orbiting by a drag, Ks, flat shading, a section's cap, and
+// the saved TOML. Screenshots go to artefacts/ (git-ignored).
+
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { join } from 'node:path';
+import { existsSync } from 'node:fs';
+import {
+  ARTEFACTS, startViewer, launch, openPage, waitStill, stillPixels, canvasPixels, pngFilePixels, render, difference, scratch, writeScene,
+} from './lib.js';
+
+const SPHERE = `
+[image]
+width = 320
+height = 240
+samples = 4
+output = "srgb"
+
+[camera]
+eye = [0.0, 0.0, 4.0]
+target = [0.0, 0.0, 0.0]
+fov = 40.0
+
+[[lights]]
+type = "ambient"
+intensity = [0.1, 0.1, 0.1]
+
+[[lights]]
+type = "point"
+position = [2.0, 2.5, 4.0]
+intensity = [0.9, 0.9, 0.9]
+
+[materials.m]
+color = [0.75, 0.25, 0.15]
+ks = 0.0
+shininess = 30.0
+
+[[objects]]
+shape = "sphere"
+radius = 1.0
+segments = 16
+material = "m"
+`;
+
+let browser, demo, sphere, dir;
+
+before(async () => {
+  dir = scratch();
+  writeScene(dir, 'sphere.toml', SPHERE);
+  browser = await launch();
+  demo = await startViewer(['--save-dir', dir]);
+  sphere = await startViewer([join(dir, 'sphere.toml')]);
+});
+
+after(async () => {
+  await browser?.close();
+  for (const v of [demo, sphere]) if (v) assert.equal((await v.stop()).code, 0, 'chiaro view stops cleanly on Ctrl-C');
+});
+
+// Sets a panel control (data-knob = id): a slider or number to `value`, a select to it, a checkbox to it, a button clicked.
+async function knob(page, id, value) {
+  await page.evaluate(([id, value]) => {
+    const box = document.querySelector(`[data-knob="${id}"]`);
+    if (!box) throw new Error(`no control ${id}`);
+    const input = box.matches('input, select, button') ? box : box.querySelector('input');
+    if (input.tagName === 'BUTTON') return input.click();
+    if (input.type === 'checkbox') {
+      if (input.checked !== value) input.click();
+      return;
+    }
+    input.value = value;
+    input.dispatchEvent(new Event(input.tagName === 'SELECT' ? 'change' : 'input', { bubbles: true }));
+  }, [id, value]);
+  await waitStill(page);
+}
+
+const brightness = (img, i) => img.data[i] + img.data[i + 1] + img.data[i + 2];
+
+async function shot(page, name) {
+  await page.screenshot({ path: join(ARTEFACTS, name) });
+}
+
+test('the page shows what chiaro render makes of the same state', async () => {
+  const page = await openPage(browser, demo.url, 640, 400);
+  await shot(page, 'demo.png');
+  const still = await stillPixels(page);
+  assert.equal(still.width, 640);
+  assert.equal(still.height, 400);
+  const reference = await pngFilePixels(page, render(null, join(dir, 'demo-render.png'), ['--width', '640', '--height', '400', '--set', 'image.samples=4']));
+  const d = difference(still, reference);
+  assert.ok(d.mean < 0.5 && d.max <= 8, `still vs chiaro render: mean ${d.mean}, max ${d.max}`);
+  const canvas = await canvasPixels(page);
+  const c = difference(canvas, reference);
+  assert.ok(c.mean < 1.5, `canvas vs chiaro render: mean ${c.mean}, max ${c.max}`);
+  await page.close();
+});
+
+test('a drag orbits the camera', async () => {
+  const page = await openPage(browser, demo.url, 640, 400);
+  const before = await page.evaluate(() => window.chiaro.camera);
+  const image0 = await stillPixels(page);
+  const box = await page.locator('#overlay').boundingBox();
+  const [x, y] = [box.x + box.width / 2, box.y + box.height / 2];
+  await page.mouse.move(x, y);
+  await page.mouse.down();
+  for (let k = 1; k <= 10; k++) await page.mouse.move(x + 10 * k, y, { steps: 1 });
+  await page.mouse.up();
+  await waitStill(page);
+  await shot(page, 'orbit.png');
+  const after = await page.evaluate(() => window.chiaro.camera);
+  const azimuth = (c) => Math.atan2(c.eye[0] - c.target[0], c.eye[2] - c.target[2]);
+  const turned = azimuth(after) - azimuth(before);
+  // Turntable: 100 px to the right turn the eye by −100 × 0.008 rad about the up axis.
+  assert.ok(Math.abs(turned + 0.8) < 0.05, `azimuth turned by ${turned}`);
+  const dist = (c) => Math.hypot(...c.eye.map((e, i) => e - c.target[i]));
+  assert.ok(Math.abs(dist(after) - dist(before)) < 1e-3, 'the distance to the target stays');
+  assert.ok(difference(image0, await stillPixels(page)).mean > 3, 'the image changed');
+  const server = await page.evaluate(() => window.chiaro.frame);
+  assert.equal(server.still, true);
+  await page.close();
+});
+
+test('raising Ks brightens the highlight', async () => {
+  const page = await openPage(browser, sphere.url, 320, 240);
+  const dull = await stillPixels(page);
+  await knob(page, 'material-m-ks', 0.9);
+  await shot(page, 'ks.png');
+  const shiny = await stillPixels(page);
+  // The highlight region: the 1 % brightest pixels of the shiny image.
+  const order = [...Array(shiny.width * shiny.height).keys()].sort((a, b) => brightness(shiny, 4 * b) - brightness(shiny, 4 * a));
+  const top = order.slice(0, Math.floor(order.length / 100));
+  const mean = (img) => top.reduce((s, p) => s + brightness(img, 4 * p), 0) / top.length;
+  assert.ok(mean(shiny) > mean(dull) + 90, `highlight ${mean(dull)} → ${mean(shiny)}`);
+  await page.close();
+});
+
+test('flat shading shows the facets', async () => {
+  const page = await openPage(browser, sphere.url, 320, 240);
+  await knob(page, 'shading-all', 'phong');
+  const smooth = await stillPixels(page);
+  await knob(page, 'shading-all', 'flat');
+  await shot(page, 'flat.png');
+  const flat = await stillPixels(page);
+  // Inside the sphere: how often a pixel equals its right neighbour exactly.
+  const flatness = (img) => {
+    let same = 0, n = 0;
+    for (let y = 80; y < 160; y++) for (let x = 120; x < 200; x++) {
+      const i = 4 * (y * img.width + x);
+      n++;
+      if (brightness(img, i) === brightness(img, i + 4)) same++;
+    }
+    return same / n;
+  };
+  assert.ok(flatness(flat) > 0.7 && flatness(smooth) < 0.5, `equal neighbours: flat ${flatness(flat)}, phong ${flatness(smooth)}`);
+  await page.close();
+});
+
+test('a section plane shows its cap', async () => {
+  const page = await openPage(browser, sphere.url, 320, 240);
+  await knob(page, 'add-section-z', true);
+  await shot(page, 'section.png');
+  const capped = await stillPixels(page);
+  const state = await page.evaluate(() => window.chiaro.state);
+  assert.equal(state.sections.length, 1);
+  await knob(page, 'section-0-cap', false);
+  const open = await stillPixels(page);
+  const region = (img) => {
+    const values = [];
+    for (let y = 100; y < 140; y++) for (let x = 140; x < 180; x++) values.push(brightness(img, 4 * (y * img.width + x)));
+    const mean = values.reduce((a, b) => a + b) / values.length;
+    return { mean, spread: Math.max(...values) - Math.min(...values) };
+  };
+  const cap = region(capped);
+  // The cap is a flat disc facing the camera, lit by the light in front: one even colour.
+  assert.ok(cap.spread < 25 && cap.mean > 60, `cap region ${JSON.stringify(cap)}`);
+  // Without it the inside of the sphere shows, shaded across the region.
+  assert.ok(region(open).spread > cap.spread + 20, `without the cap: ${JSON.stringify(region(open))}, with: ${JSON.stringify(cap)}`);
+  await page.close();
+});
+
+test('a saved TOML renders to the same image', async () => {
+  const page = await openPage(browser, demo.url, 480, 300);
+  await knob(page, 'material-red_plastic-ks', 0.9);
+  await knob(page, 'shading-all', 'gouraud');
+  await knob(page, 'add-section-x', true);
+  await knob(page, 'save-scene', true);
+  await page.waitForFunction(() => document.getElementById('info').textContent.startsWith('saved'));
+  const saved = join(dir, 'view.toml');
+  assert.ok(existsSync(saved));
+  await shot(page, 'saved.png');
+  const still = await stillPixels(page);
+  const rendered = await pngFilePixels(page, render(saved, join(dir, 'saved-render.png')));
+  const d = difference(still, rendered);
+  assert.ok(d.mean === 0 && d.max === 0, `saved scene vs still: mean ${d.mean}, max ${d.max}`);
+  await page.close();
+});
