@@ -10,7 +10,7 @@
 use crate::encode::{encode, frame_message, split_view};
 use crate::protocol::{self, ClientMessage};
 use crate::save;
-use crate::state::ViewState;
+use crate::state::{ViewState, DEFAULT_PREVIEW_SCALE};
 use crate::Shared;
 use chiaro::scene::{Scene, Shape, TextureSpec};
 use chiaro::{PassSet, Renderer, RgbImage};
@@ -22,7 +22,7 @@ use tungstenite::protocol::{Role, WebSocketConfig};
 use tungstenite::{Message, WebSocket};
 
 /// Quiet time after the last change before the still frame is rendered.
-pub const STILL_DELAY: Duration = Duration::from_millis(200);
+pub const STILL_DELAY: Duration = Duration::from_millis(150);
 /// A frame the page has not acked by then no longer holds the next one back.
 const ACK_TIMEOUT: Duration = Duration::from_secs(2);
 /// A blocked write (a page that stopped reading) ends the view after this.
@@ -38,6 +38,10 @@ const RENDER_POLL: Duration = Duration::from_millis(4);
 const MAX_READ_BYTES: usize = 16 << 20;
 /// Picks, saves and reloads waiting for the renderer at most.
 const MAX_REQUESTS: usize = 16;
+/// Moving frames aim at this render time: their size follows it.
+const MOVING_FRAME_MS: f64 = 25.0;
+/// The smallest fraction of the canvas a moving frame is rendered at.
+const MIN_MOVING_SCALE: f32 = 0.2;
 
 type Socket = WebSocket<TcpStream>;
 
@@ -65,6 +69,8 @@ struct Session<'a> {
     frames: u64,
     /// The page's number of the latest change applied.
     seq: u64,
+    /// The fraction of the canvas the next moving frame is rendered at.
+    moving_scale: f32,
     /// Picks, saves, reloads: done between frames.
     requests: Vec<ClientMessage>,
     triangles: Vec<usize>,
@@ -75,7 +81,7 @@ struct Session<'a> {
 /// Serves one view until the page closes it or the server shuts down.
 pub fn run(mut ws: Socket, shared: &Shared) {
     let opened = (shared.options.load)().map_err(|e| e.to_string()).and_then(|scene| {
-        let renderer = Renderer::new(&ViewState::new(scene.clone()).frame_scene(true)).map_err(|e| e.to_string())?;
+        let renderer = Renderer::new(&ViewState::new(scene.clone()).frame_scene(None)).map_err(|e| e.to_string())?;
         Ok((scene, renderer))
     });
     let (scene, mut renderer) = match opened {
@@ -108,6 +114,7 @@ impl<'a> Session<'a> {
             in_flight: None,
             frames: 0,
             seq: 0,
+            moving_scale: DEFAULT_PREVIEW_SCALE,
             requests: Vec::new(),
             triangles,
             watch,
@@ -254,6 +261,9 @@ impl<'a> Session<'a> {
             return Ok(()); // cancelled by a newer change: its frame comes next
         };
         let render_ms = start.elapsed().as_secs_f64() * 1e3;
+        if !still {
+            self.adapt_moving_scale(render_ms);
+        }
         let encoded = match encode(&image, !still) {
             Ok(bytes) => bytes,
             Err(e) => return self.error(&e),
@@ -273,13 +283,20 @@ impl<'a> Session<'a> {
         Ok(())
     }
 
+    /// The next moving frame's size from this one's time: pixels ∝ time,
+    /// so the side scales by √(MOVING_FRAME_MS / render_ms).
+    fn adapt_moving_scale(&mut self, render_ms: f64) {
+        let factor = (MOVING_FRAME_MS / render_ms.max(1.0)).sqrt().clamp(0.5, 1.25) as f32;
+        self.moving_scale = (self.moving_scale * factor).clamp(MIN_MOVING_SCALE, self.state.preview_scale);
+    }
+
     /// The frame's image (both halves in compare) and its samples; None when cancelled.
     fn render_view(&mut self, renderer: &mut Renderer, still: bool) -> Result<Option<(RgbImage, u32)>, Closed> {
         let left = self.state.clone();
         let Some(image) = self.render_state(renderer, &left, still)? else {
             return Ok(None);
         };
-        let samples = left.frame_scene(still).image.samples;
+        let samples = left.frame_scene(self.moving(still)).image.samples;
         let Some(changes) = self.compare.as_ref() else {
             return Ok(Some((image, samples)));
         };
@@ -294,7 +311,7 @@ impl<'a> Session<'a> {
     /// `state` rendered as a still or a moving frame, reading messages
     /// meanwhile; None when a change (or shutdown) cancelled it.
     fn render_state(&mut self, renderer: &mut Renderer, state: &ViewState, still: bool) -> Result<Option<RgbImage>, Closed> {
-        if let Err(e) = sync(renderer, &state.frame_scene(still), &state.visible) {
+        if let Err(e) = sync(renderer, &state.frame_scene(self.moving(still)), &state.visible) {
             self.error(&e)?;
             return Ok(None);
         }
@@ -324,6 +341,11 @@ impl<'a> Session<'a> {
         }
     }
 
+    /// The moving scale of a frame (None: a still).
+    fn moving(&self, still: bool) -> Option<f32> {
+        (!still).then_some(self.moving_scale)
+    }
+
     /// A pick, save or reload, done between frames.
     fn answer(&mut self, request: ClientMessage, renderer: &mut Renderer) -> Result<(), Closed> {
         let reply = match request {
@@ -341,7 +363,7 @@ impl<'a> Session<'a> {
 
     /// What is seen at canvas pixel (x, y): from the id pass of a one-sample full-size frame.
     fn pick(&mut self, renderer: &mut Renderer, x: f32, y: f32) -> Result<Value, String> {
-        let mut scene = self.state.frame_scene(true);
+        let mut scene = self.state.frame_scene(None);
         scene.image.samples = 1;
         let (w, h) = (scene.image.width, scene.image.height);
         if !(x >= 0.0 && y >= 0.0 && x < w as f32 && y < h as f32) {
@@ -367,7 +389,7 @@ impl<'a> Session<'a> {
     /// The still as PNG (a line view also as SVG), or the state as a scene TOML, in the save folder.
     fn save(&mut self, renderer: &mut Renderer, what: &str, name: &str) -> Result<Value, String> {
         let dir = &self.shared.options.save_dir;
-        let scene = self.state.frame_scene(true);
+        let scene = self.state.frame_scene(None);
         let path = match what {
             "scene" => {
                 let path = save::target(dir, name, &["toml"])?;
@@ -404,7 +426,7 @@ impl<'a> Session<'a> {
         if state.visible.len() == old.visible.len() {
             state.visible.clone_from(&old.visible);
         }
-        renderer.update(&state.frame_scene(true)).map_err(|e| format!("reload: {e}"))?;
+        renderer.update(&state.frame_scene(None)).map_err(|e| format!("reload: {e}"))?;
         self.watch = watched_files(&self.shared.options.watch, &state.scene);
         self.state = state;
         self.compare = None;

@@ -8,7 +8,7 @@ use std::collections::BTreeMap;
 
 /// Anti-aliasing samples of the still frame unless the scene asks for more.
 pub const DEFAULT_STILL_SAMPLES: u32 = 4;
-/// Moving frames are rendered at this fraction of the canvas size.
+/// Moving frames are rendered at most at this fraction of the canvas size.
 pub const DEFAULT_PREVIEW_SCALE: f32 = 0.5;
 
 /// The state of one view.
@@ -18,7 +18,7 @@ pub struct ViewState {
     pub scene: Scene,
     /// By object: shown or hidden.
     pub visible: Vec<bool>,
-    /// Moving frames: this fraction of the canvas size, 1 sample.
+    /// Moving frames: at most this fraction of the canvas size, 1 sample.
     pub preview_scale: f32,
     /// The textures the scene's materials came with, for turning them back on.
     pub textures: BTreeMap<String, TextureSpec>,
@@ -33,12 +33,13 @@ impl ViewState {
         ViewState { visible: vec![true; scene.objects.len()], scene, preview_scale: DEFAULT_PREVIEW_SCALE, textures }
     }
 
-    /// The scene of a frame: the still's, or for a moving frame the canvas
-    /// scaled by `preview_scale` with one sample.
-    pub fn frame_scene(&self, still: bool) -> Scene {
+    /// The scene of a frame: the still's (`moving` None), or for a moving
+    /// frame the canvas scaled by `moving` (at most `preview_scale`) with one sample.
+    pub fn frame_scene(&self, moving: Option<f32>) -> Scene {
         let mut scene = self.scene.clone();
-        if !still {
-            let scale = |side: u32| ((side as f32 * self.preview_scale).round() as u32).max(1);
+        if let Some(fraction) = moving {
+            let fraction = fraction.min(self.preview_scale);
+            let scale = |side: u32| ((side as f32 * fraction).round() as u32).max(1);
             scene.image.width = scale(scene.image.width);
             scene.image.height = scale(scene.image.height);
             scene.image.samples = 1;
