@@ -15,10 +15,12 @@ cd "$here"
 if [ ! -d node_modules/playwright-core ]; then
   npm ci --no-audit --no-fund
 fi
-export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$root/target}"
-export CHIARO="${CHIARO:-$CARGO_TARGET_DIR/release/chiaro}"
-if [ ! -x "$CHIARO" ] || [ -n "$(find "$root/crates" -newer "$CHIARO" -name '*.rs' -o -newer "$CHIARO" -path '*/page/*' | head -1)" ]; then
+# CHIARO names the binary to test (the Rust test that runs this script
+# passes its own); otherwise chiaro is built (a no-op when up to date).
+if [ -z "${CHIARO:-}" ]; then
+  export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$root/target}"
   (cd "$root" && cargo build --release -p chiaro-cli)
+  export CHIARO="$CARGO_TARGET_DIR/release/chiaro"
 fi
 mkdir -p artefacts
 node --test "$@"

@@ -5,8 +5,8 @@
 
 use crate::state::ViewState;
 use chiaro::scene::{
-    CameraSettings, EdgeModes, HiddenEdges, LineStyle, Light, Projection, Scene, SectionPlane, ShadowMethod,
-    Shading, SpecularWeight, TermSet, Transparency,
+    CameraSettings, EdgeModes, HiddenEdges, Light, Projection, Scene, SectionPlane, ShadowMethod, SpecularWeight,
+    TermSet, Transparency,
 };
 use chiaro::studio::{name_of, value_of, EDGE_NAMES, SHADING_NAMES, STYLE_NAMES, VIEW_NAMES};
 use glam::Vec3;
@@ -404,14 +404,4 @@ pub fn object_label(scene: &Scene, i: usize) -> String {
         Shape::Arrays(_) => "mesh".into(),
     };
     format!("{i}: {kind}")
-}
-
-/// Whether a line view is shown (so an image is saved as SVG).
-pub fn is_line_view(scene: &Scene) -> bool {
-    scene.render.lines.style != LineStyle::Shaded
-}
-
-/// The scene's shading name for object `i` (its own or the scene's).
-pub fn shading_of(scene: &Scene, i: usize) -> Shading {
-    scene.objects[i].shading.unwrap_or(scene.render.shading)
 }

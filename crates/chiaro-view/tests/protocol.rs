@@ -451,3 +451,33 @@ fn eight_clients_at_once_each_get_their_own_view() {
         t.join().unwrap();
     }
 }
+
+#[test]
+fn a_changed_scene_file_is_read_again() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("scene.toml");
+    std::fs::write(&path, SCENE).unwrap();
+    let file = path.clone();
+    let options = Options {
+        host: "127.0.0.1".into(),
+        port: 0,
+        save_dir: dir.path().to_path_buf(),
+        watch: vec![path.clone()],
+        load: Box::new(move || chiaro::load_scene(&file, &[])),
+    };
+    let stop = CancelToken::new();
+    let server = Server::bind(options, stop.clone()).unwrap();
+    let url = server.url();
+    let thread = std::thread::spawn(move || server.run());
+    let running = Running { url, stop, thread: Some(thread), dir: dir.path().to_path_buf(), _dir: tempfile::tempdir().unwrap() };
+    let mut ws = open(&running);
+    until_still(&mut ws, 0);
+    std::thread::sleep(Duration::from_millis(1100)); // a file time that surely differs
+    std::fs::write(&path, SCENE.replace("color = [0.8, 0.2, 0.1]", "color = [0.1, 0.2, 0.8]")).unwrap();
+    let state = until_json(&mut ws, "state");
+    assert_eq!(state["materials"][0]["color"][2].as_f64().map(|b| (b * 10.0).round()), Some(8.0));
+    until_json(&mut ws, "reloaded");
+    let (_, png) = until_still(&mut ws, 0);
+    let centre = decode(&png).get_pixel(80, 60).0;
+    assert!(centre[2] > centre[0], "the sphere is blue now: {centre:?}");
+}
