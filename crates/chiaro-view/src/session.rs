@@ -415,7 +415,8 @@ impl<'a> Session<'a> {
         Ok(json!({"type": "saved", "what": what, "name": name, "bytes": bytes}))
     }
 
-    /// The scene read again from its files; camera, canvas and (same objects) visibility kept.
+    /// The scene read again from its files (every mesh built again); camera,
+    /// canvas and (same objects) visibility kept.
     fn reload(&mut self, renderer: &mut Renderer) -> Result<Value, String> {
         let scene = (self.shared.options.load)().map_err(|e| format!("reload: {e}"))?;
         let mut state = ViewState::new(scene);
@@ -426,7 +427,9 @@ impl<'a> Session<'a> {
         if state.visible.len() == old.visible.len() {
             state.visible.clone_from(&old.visible);
         }
-        renderer.update(&state.frame_scene(None)).map_err(|e| format!("reload: {e}"))?;
+        // Built again: a model file may have changed under the same name.
+        *renderer = Renderer::new(&state.frame_scene(None)).map_err(|e| format!("reload: {e}"))?;
+        sync(renderer, &state.frame_scene(None), &state.visible).map_err(|e| format!("reload: {e}"))?;
         self.watch = watched_files(&self.shared.options.watch, &state.scene);
         self.state = state;
         self.compare = None;

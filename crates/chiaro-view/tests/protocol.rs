@@ -456,7 +456,10 @@ fn eight_clients_at_once_each_get_their_own_view() {
 fn a_changed_scene_file_is_read_again() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("scene.toml");
-    std::fs::write(&path, SCENE).unwrap();
+    let obj = dir.path().join("part.obj");
+    std::fs::write(&obj, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").unwrap();
+    let with_part = format!("{SCENE}\n[[objects]]\nshape = \"mesh\"\nfile = \"part.obj\"\nposition = [-2.0, 0.0, 0.0]\n");
+    std::fs::write(&path, &with_part).unwrap();
     let file = path.clone();
     let options = Options {
         host: "127.0.0.1".into(),
@@ -473,10 +476,15 @@ fn a_changed_scene_file_is_read_again() {
     let mut ws = open(&running);
     until_still(&mut ws, 0);
     std::thread::sleep(Duration::from_millis(1100)); // a file time that surely differs
-    std::fs::write(&path, SCENE.replace("color = [0.8, 0.2, 0.1]", "color = [0.1, 0.2, 0.8]")).unwrap();
+    std::fs::write(&path, with_part.replace("color = [0.8, 0.2, 0.1]", "color = [0.1, 0.2, 0.8]")).unwrap();
     let state = until_json(&mut ws, "state");
     assert_eq!(state["materials"][0]["color"][2].as_f64().map(|b| (b * 10.0).round()), Some(8.0));
+    assert_eq!(state["objects"][2]["triangles"], 1);
     until_json(&mut ws, "reloaded");
+    // The model changes under the same name: its mesh is read again.
+    std::thread::sleep(Duration::from_millis(1100));
+    std::fs::write(&obj, "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 3\n").unwrap();
+    assert_eq!(until_json(&mut ws, "state")["objects"][2]["triangles"], 2);
     let (_, png) = until_still(&mut ws, 0);
     let centre = decode(&png).get_pixel(80, 60).0;
     assert!(centre[2] > centre[0], "the sphere is blue now: {centre:?}");
