@@ -195,3 +195,63 @@ test('a saved TOML renders to the same image', async () => {
   assert.ok(d.mean === 0 && d.max === 0, `saved scene vs still: mean ${d.mean}, max ${d.max}`);
   await page.close();
 });
+
+test('a click picks the object under the cursor', async () => {
+  const page = await openPage(browser, sphere.url, 320, 240);
+  const box = await page.locator('#overlay').boundingBox();
+  await page.mouse.click(box.x + 160, box.y + 120);
+  await page.waitForFunction(() => window.chiaro.picked);
+  const hit = await page.evaluate(() => window.chiaro.picked);
+  assert.equal(hit.object, 0);
+  assert.equal(hit.label, '0: sphere');
+  assert.equal(hit.material, 'm');
+  assert.ok(hit.triangles > 100, `${hit.triangles} triangles`);
+  assert.match(await page.locator('#info').textContent(), /sphere: material m, \d+ triangles/);
+  await page.evaluate(() => { window.chiaro.picked.x = -1; });
+  await page.mouse.click(box.x + 5, box.y + 5);
+  await page.waitForFunction(() => window.chiaro.picked.x === 5);
+  assert.equal(await page.evaluate(() => window.chiaro.picked.object), null);
+  await page.close();
+});
+
+test('the wheel zooms towards the cursor', async () => {
+  const page = await openPage(browser, sphere.url, 320, 240);
+  const before = await page.evaluate(() => window.chiaro.camera);
+  const box = await page.locator('#overlay').boundingBox();
+  await page.mouse.move(box.x + 240, box.y + 120);
+  await page.mouse.wheel(0, -200);
+  await waitStill(page);
+  const after = await page.evaluate(() => window.chiaro.camera);
+  const dist = (c) => Math.hypot(...c.eye.map((e, i) => e - c.target[i]));
+  assert.ok(dist(after) < 0.9 * dist(before), `closer: ${dist(before)} → ${dist(after)}`);
+  assert.ok(after.target[0] > before.target[0] + 0.05, `towards the cursor on the right: target x ${after.target[0]}`);
+  await page.close();
+});
+
+test("dragging a point light's handle moves the light", async () => {
+  const page = await openPage(browser, sphere.url, 320, 240);
+  // As the lights panel does: the page's list changed, then sent whole.
+  await page.evaluate(() => {
+    const state = window.chiaro.state;
+    state.lights = [{ kind: 'ambient', intensity: [0.1, 0.1, 0.1] }, { kind: 'point', position: [1.2, 0.9, 1.5], intensity: [0.9, 0.9, 0.9] }];
+    window.chiaro.send({ type: 'lights', lights: state.lights });
+  });
+  await waitStill(page);
+  const lit = await stillPixels(page);
+  const [handle] = await page.evaluate(() => window.chiaro.handles());
+  assert.equal(handle.light, 1);
+  const box = await page.locator('#overlay').boundingBox();
+  await page.mouse.move(box.x + handle.x, box.y + handle.y);
+  await page.mouse.down();
+  for (let k = 1; k <= 8; k++) await page.mouse.move(box.x + handle.x - 20 * k, box.y + handle.y);
+  await page.mouse.up();
+  await waitStill(page);
+  await shot(page, 'light-drag.png');
+  const moved = await page.evaluate(() => window.chiaro.state.lights[1].position);
+  assert.ok(moved[0] < 0, `the light moved left: ${moved}`);
+  assert.ok(Math.abs(moved[2] - 1.5) < 0.3 && Math.abs(moved[1] - 0.9) < 0.05, `in the plane facing the camera: ${moved}`);
+  const camera = await page.evaluate(() => window.chiaro.camera);
+  assert.deepEqual(camera.eye, [0, 0, 4], 'the camera did not orbit');
+  assert.ok(difference(lit, await stillPixels(page)).mean > 2, 'the lighting changed');
+  await page.close();
+});

@@ -151,6 +151,7 @@ window.chiaro = {
   get frame() { return app.frame; },
   get stills() { return app.stills; },
   get picked() { return app.picked; },
+  handles: () => app.handles().map((h) => ({ light: h.i, x: h.p.x, y: h.p.y })),
   get errors() { return app.messages; },
   send: (m) => app.send(m),
   setCamera: (cam) => app.setCamera(cam),
