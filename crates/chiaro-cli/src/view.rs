@@ -20,6 +20,13 @@ pub struct ViewArgs {
 }
 
 pub fn view(scene: SceneArgs, args: &ViewArgs) -> Result<(), Stop> {
+    if let Some(n) = scene.threads {
+        // Every view renders on rayon's global pool: --threads sizes it.
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n as usize)
+            .build_global()
+            .map_err(|e| chiaro::Error::invalid(format!("cannot start {n} threads: {e}")))?;
+    }
     let file = scene.scene.clone();
     let save_dir = match (&args.save_dir, &file) {
         (Some(dir), _) => dir.clone(),

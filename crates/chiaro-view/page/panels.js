@@ -98,7 +98,11 @@ export class Panels {
     return el('div', {},
       el('div', { className: 'buttons' }, button('fit', () => this.app.fit(), 'fit'), ...views.map((v) => button(v, () => this.app.fit(v), 'view-' + v))),
       row('orbit', select(['turntable', 'trackball'], this.app.orbitMode, (m) => (this.app.orbitMode = m)), 'orbit'),
-      row('projection', select(['perspective', 'orthographic'], cam.projection, (p) => this.app.setCamera({ ...this.app.camera(), projection: p })), 'projection'),
+      row('projection', select(['perspective', 'orthographic'], cam.projection, (p) => {
+        // Orthographic frames what perspective showed at the target: h = 2 d tan(fov / 2).
+        const c = this.app.camera(), d = Math.hypot(...c.eye.map((e, k) => e - c.target[k]));
+        this.app.setCamera({ ...c, projection: p, view_height: p === 'orthographic' ? 2 * d * Math.tan((c.fov * Math.PI) / 360) : c.view_height });
+      }), 'projection'),
       row('fov', slider(cam.fov, 5, 120, 1, (f) => this.app.setCamera({ ...this.app.camera(), fov: f })), 'fov'),
     );
   }

@@ -40,12 +40,15 @@ export class Connection {
     const view = new DataView(data);
     const length = view.getUint32(0, true);
     const header = JSON.parse(new TextDecoder().decode(new Uint8Array(data, 4, length)));
+    // Acked on arrival: the server renders the next frame while this one decodes.
+    this.send({ type: 'ack', frame: header.frame });
     const type = header.format === 'png' ? 'image/png' : 'image/jpeg';
     const blob = new Blob([new Uint8Array(data, 4 + length)], { type });
     const bitmap = await createImageBitmap(blob);
+    if (header.frame < (this.shown ?? 0)) return; // a newer frame was decoded first
+    this.shown = header.frame;
     this.count(header);
     await this.handlers.frame?.(header, bitmap, blob);
-    this.send({ type: 'ack', frame: header.frame });
   }
 
   // Event-to-frame latency: from sending change `seq` to the first frame showing it.

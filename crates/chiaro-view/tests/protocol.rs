@@ -489,3 +489,20 @@ fn a_changed_scene_file_is_read_again() {
     let centre = decode(&png).get_pixel(80, 60).0;
     assert!(centre[2] > centre[0], "the sphere is blue now: {centre:?}");
 }
+
+#[test]
+fn a_line_view_is_saved_as_svg() {
+    let running = start();
+    let mut ws = open(&running);
+    until_still(&mut ws, 0);
+    send(&mut ws, json!({"type": "render", "style": "hidden-line", "edges": ["feature", "silhouette"], "hidden": "dashed", "seq": 1}));
+    until_still(&mut ws, 1);
+    send(&mut ws, json!({"type": "save", "what": "image", "name": "drawing.svg"}));
+    assert_eq!(until_json(&mut ws, "saved")["name"], "drawing.svg");
+    let svg = std::fs::read_to_string(running.dir.join("drawing.svg")).unwrap();
+    assert!(svg.starts_with("<?xml") && svg.contains("<svg") && svg.matches("<path").count() + svg.matches("<line").count() + svg.matches("<polyline").count() > 0, "{}", &svg[..svg.len().min(400)]);
+    send(&mut ws, json!({"type": "render", "style": "shaded", "seq": 2}));
+    until_still(&mut ws, 2);
+    send(&mut ws, json!({"type": "save", "what": "image", "name": "shaded.svg"}));
+    assert!(until_json(&mut ws, "error")["message"].as_str().unwrap().contains("line view"));
+}

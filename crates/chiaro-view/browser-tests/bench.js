@@ -1,0 +1,43 @@
+// A benchmark of the page itself (not a test): headless Chromium at a
+// 1280 × 720 canvas, a scripted mouse drag orbiting for 3 s (a move every
+// 16 ms), then the page's own counters (window.chiaro.stats: frames,
+// event-to-frame latency including the browser's decode) and the still's delay.
+//
+//   node bench.js [SCENE | MODEL ...]     (default: the demo)
+
+import { startViewer, launch, openPage, waitStill } from './lib.js';
+
+const DRAG_MS = 3000, STEP_MS = 16, STEP_PX = 4;
+
+const viewer = await startViewer(process.argv.slice(2));
+const browser = await launch();
+try {
+  const page = await openPage(browser, viewer.url, 1280, 720);
+  const box = await page.locator('#overlay').boundingBox();
+  const [x0, y0] = [box.x + 300, box.y + 360];
+  const frames0 = await page.evaluate(() => window.chiaro.stats.frames);
+  await page.mouse.move(x0, y0);
+  await page.mouse.down();
+  const start = Date.now();
+  let x = x0;
+  while (Date.now() - start < DRAG_MS) {
+    x += STEP_PX;
+    await page.mouse.move(x, y0);
+    await page.waitForTimeout(STEP_MS);
+  }
+  await page.mouse.up();
+  const dragMs = Date.now() - start;
+  const moving = await page.evaluate(() => ({ ...window.chiaro.stats }));
+  const released = Date.now();
+  await waitStill(page);
+  const stillMs = Date.now() - released;
+  console.log(JSON.stringify({
+    fps_orbiting: ((moving.frames - frames0) / dragMs) * 1000,
+    median_latency_ms: moving.median_latency_ms,
+    last_latency_ms: moving.last_latency_ms,
+    still_after_release_ms: stillMs,
+  }));
+} finally {
+  await browser.close();
+  await viewer.stop();
+}
