@@ -32,7 +32,7 @@ const WATCH_PERIOD: Duration = Duration::from_millis(500);
 /// How long one wait for a message lasts when nothing else is due.
 const IDLE_WAIT: Duration = Duration::from_millis(100);
 /// Wait while a frame renders, between looks at the socket.
-const RENDER_POLL: Duration = Duration::from_millis(4);
+const RENDER_POLL: Duration = Duration::from_millis(2);
 /// Messages larger than the limit are still read (and answered with an
 /// error) up to this size; larger ones end the connection.
 const MAX_READ_BYTES: usize = 16 << 20;
@@ -372,7 +372,6 @@ impl<'a> Session<'a> {
         sync(renderer, &scene, &self.state.visible)?;
         let passes = PassSet { ids: true, ..PassSet::NONE };
         let (_, extra, _) = renderer.render_with_passes(passes).map_err(|e| e.to_string())?;
-        self.dirty = true; // the renderer now holds the pick's frame
         let id = extra.ids.as_ref().map(|ids| ids[y as usize * w as usize + x as usize]);
         let object = id.filter(|id| id.object != u32::MAX).map(|id| id.object as usize);
         let s = &self.state.scene;
@@ -399,7 +398,6 @@ impl<'a> Session<'a> {
             "image" => {
                 let path = save::target(dir, name, &["png", "svg"])?;
                 sync(renderer, &scene, &self.state.visible)?;
-                self.dirty = true;
                 if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("svg")) {
                     let (drawing, _) = renderer.render_drawing().map_err(|e| e.to_string())?;
                     chiaro::output::write_svg(&drawing, &path).map_err(|e| e.to_string())?;

@@ -345,6 +345,11 @@ fn a_pick_names_the_object_under_the_pixel() {
     assert!(pick["triangles"].as_u64().unwrap() > 100);
     send(&mut ws, json!({"type": "pick", "x": 2, "y": 2}));
     assert_eq!(until_json(&mut ws, "pick")["object"], Value::Null);
+    // A pick changes nothing on screen: no frame follows it.
+    if let MaybeTlsStream::Plain(s) = ws.get_ref() {
+        s.set_read_timeout(Some(Duration::from_millis(600))).unwrap();
+    }
+    assert!(matches!(ws.read(), Err(tungstenite::Error::Io(_))), "no frame after a pick");
 }
 
 #[test]
