@@ -84,7 +84,7 @@ pub enum ClientMessage {
     Pick { x: f32, y: f32 },
     Save { what: String, name: String },
     Reload {},
-    /// The page has shown frame `frame`: the next may be sent.
+    /// The page has received frame `frame`: the next may be sent.
     Ack { frame: u64 },
 }
 

@@ -490,6 +490,11 @@ fn a_changed_scene_file_is_read_again() {
     std::thread::sleep(Duration::from_millis(1100));
     std::fs::write(&obj, "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 3\n").unwrap();
     assert_eq!(until_json(&mut ws, "state")["objects"][2]["triangles"], 2);
+    until_json(&mut ws, "reloaded");
+    // And when the page asks.
+    send(&mut ws, json!({"type": "reload"}));
+    until_json(&mut ws, "state");
+    until_json(&mut ws, "reloaded");
     let (_, png) = until_still(&mut ws, 0);
     let centre = decode(&png).get_pixel(80, 60).0;
     assert!(centre[2] > centre[0], "the sphere is blue now: {centre:?}");
