@@ -42,6 +42,11 @@ pub fn serve(stream: &mut TcpStream, token: &str) -> std::io::Result<Route> {
     };
     let prefix = format!("/{token}/");
     let path = request.path.split('?').next().unwrap_or("");
+    if path == prefix.trim_end_matches('/') {
+        let head = format!("HTTP/1.1 308 Permanent Redirect\r\nLocation: {prefix}\r\nContent-Length: 0\r\nConnection: close\r\n\r\n");
+        stream.write_all(head.as_bytes())?;
+        return Ok(Route::Done);
+    }
     let Some(rest) = path.strip_prefix(&prefix) else {
         respond(stream, "403 Forbidden", "text/plain", b"forbidden: the URL needs the token chiaro view printed\n")?;
         return Ok(Route::Done);

@@ -184,6 +184,7 @@ fn every_request_needs_the_token_and_only_embedded_assets_are_served() {
     let (_, token) = parts(&running.url);
     assert!(http_status(&running.url, &format!("/{token}/")).contains("200"));
     assert!(http_status(&running.url, &format!("/{token}/app.js")).contains("200"));
+    assert!(http_status(&running.url, &format!("/{token}")).contains("308"), "to the page's folder");
     assert!(http_status(&running.url, "/").contains("403"));
     assert!(http_status(&running.url, "/app.js").contains("403"));
     assert!(http_status(&running.url, "/0000/app.js").contains("403"));
