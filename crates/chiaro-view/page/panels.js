@@ -88,7 +88,16 @@ export class Panels {
     return el('details', { open: true, className: 'panel', id: 'panel-' + title.toLowerCase().replace(/ /g, '-') }, el('summary', { textContent: title }), ...content);
   }
 
+  // Sends a change, and keeps it in the page's copy of the state, so panels built again show it.
   send(message) {
+    const { type, name, index, ...change } = message;
+    const target = {
+      render: this.state.render,
+      shadows: this.state.shadows,
+      material: this.state.materials.find((m) => m.name === name),
+      object: this.state.objects[index],
+    }[type];
+    if (target) Object.assign(target, change);
     this.app.send(message);
   }
 
