@@ -50,7 +50,8 @@ pub struct Options {
 pub(crate) struct Shared {
     pub options: Options,
     pub shutdown: CancelToken,
-    pub views: AtomicUsize,
+    /// Views open now.
+    pub views: Arc<AtomicUsize>,
 }
 
 /// A bound server, not yet accepting.
@@ -70,11 +71,16 @@ impl Server {
             .map_err(|e| chiaro::Error::invalid(format!("cannot listen on {address}: {e}")))?;
         listener.set_nonblocking(true).map_err(|e| chiaro::Error::invalid(format!("cannot listen on {address}: {e}")))?;
         let token = new_token()?;
-        Ok(Server { listener, token, shared: Arc::new(Shared { options, shutdown, views: AtomicUsize::new(0) }) })
+        Ok(Server { listener, token, shared: Arc::new(Shared { options, shutdown, views: Arc::default() }) })
     }
 
     pub fn local_addr(&self) -> SocketAddr {
         self.listener.local_addr().expect("a bound listener has an address")
+    }
+
+    /// A counter of the views open, kept up to date while the server runs.
+    pub fn open_views(&self) -> Arc<AtomicUsize> {
+        self.shared.views.clone()
     }
 
     /// The URL of the page, token included.

@@ -58,6 +58,7 @@ type Client = WebSocket<MaybeTlsStream<TcpStream>>;
 
 struct Running {
     url: String,
+    views: std::sync::Arc<std::sync::atomic::AtomicUsize>,
     stop: CancelToken,
     thread: Option<std::thread::JoinHandle<()>>,
     _dir: tempfile::TempDir,
@@ -88,9 +89,9 @@ fn start() -> Running {
     };
     let stop = CancelToken::new();
     let server = Server::bind(options, stop.clone()).unwrap();
-    let url = server.url();
+    let (url, views) = (server.url(), server.open_views());
     let thread = std::thread::spawn(move || server.run());
-    Running { url, stop, thread: Some(thread), dir: dir.path().to_path_buf(), _dir: dir }
+    Running { url, views, stop, thread: Some(thread), dir: dir.path().to_path_buf(), _dir: dir }
 }
 
 /// host:port and the token of a server URL.
@@ -424,6 +425,12 @@ fn a_disconnect_mid_frame_frees_the_view() {
         std::thread::sleep(Duration::from_millis(30));
         drop(ws); // mid-frame: the still of 1600 × 1200 × 4 samples is rendering
     }
+    let open_views = || running.views.load(std::sync::atomic::Ordering::SeqCst);
+    let freed = Instant::now();
+    while open_views() > 0 && freed.elapsed() < Duration::from_secs(5) {
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    assert_eq!(open_views(), 0, "every view closed mid-frame was freed");
     let mut ws = open(&running);
     until_still(&mut ws, 0);
     let start = Instant::now();
@@ -476,9 +483,9 @@ fn a_changed_scene_file_is_read_again() {
     };
     let stop = CancelToken::new();
     let server = Server::bind(options, stop.clone()).unwrap();
-    let url = server.url();
+    let (url, views) = (server.url(), server.open_views());
     let thread = std::thread::spawn(move || server.run());
-    let running = Running { url, stop, thread: Some(thread), dir: dir.path().to_path_buf(), _dir: tempfile::tempdir().unwrap() };
+    let running = Running { url, views, stop, thread: Some(thread), dir: dir.path().to_path_buf(), _dir: tempfile::tempdir().unwrap() };
     let mut ws = open(&running);
     until_still(&mut ws, 0);
     std::thread::sleep(Duration::from_millis(1100)); // a file time that surely differs
