@@ -187,61 +187,79 @@ fn change(state: &mut ViewState, message: &ClientMessage) -> Result<(), String> 
         ClientMessage::Lights { lights } => {
             scene.lights = lights.iter().map(light_of).collect::<Result<_, _>>()?;
         }
-        ClientMessage::Material { name, color, ka, kd, ks, shininess, specular_weight, opacity, texture } => {
-            let original = state.textures.get(name).cloned();
-            let m = scene.materials.get_mut(name).ok_or_else(|| format!("no material named `{name}`"))?;
-            set_vec(&mut m.color, color, "color")?;
-            m.ka = ka.unwrap_or(m.ka);
-            m.kd = kd.unwrap_or(m.kd);
-            m.ks = ks.unwrap_or(m.ks);
-            m.shininess = shininess.unwrap_or(m.shininess);
-            m.opacity = opacity.unwrap_or(m.opacity);
-            set_name(&mut m.specular_weight, specular_weight, &WEIGHT_NAMES, "specular_weight")?;
-            if let Some(on) = texture {
-                m.texture = if *on { original } else { None };
-            }
-        }
-        ClientMessage::Render { shading, terms, xray, transparency, style, edges, hidden } => {
-            let r = &mut scene.render;
-            set_name(&mut r.shading, shading, &SHADING_NAMES, "shading")?;
-            if let Some([ambient, diffuse, specular]) = *terms {
-                r.terms = TermSet { ambient, diffuse, specular };
-            }
-            r.xray = xray.unwrap_or(r.xray);
-            set_name(&mut r.transparency, transparency, &TRANSPARENCY_NAMES, "transparency")?;
-            set_name(&mut r.lines.style, style, &STYLE_NAMES, "style")?;
-            set_name(&mut r.lines.hidden, hidden, &HIDDEN_NAMES, "hidden")?;
-            if let Some(list) = edges {
-                r.lines.edges = edge_modes(list)?;
-            }
-        }
+        ClientMessage::Material { .. } => change_material(state, message)?,
+        ClientMessage::Render { .. } => change_render(scene, message)?,
         ClientMessage::Shadows { method, softness, samples } => {
             let s = &mut scene.shadows;
             set_name(&mut s.method, method, &METHOD_NAMES, "method")?;
             s.softness = softness.unwrap_or(s.softness);
             s.samples = samples.unwrap_or(s.samples);
         }
-        ClientMessage::Object { index, visible, shading, position, rotation, scale, casts_shadows, receives_shadows } => {
-            let count = scene.objects.len();
-            let o = scene.objects.get_mut(*index).ok_or_else(|| format!("objects.{index} does not exist: the scene has {count}"))?;
-            if let Some(name) = shading {
-                o.shading = match name.as_str() {
-                    "default" => None,
-                    _ => Some(value_of(&SHADING_NAMES, name).ok_or_else(|| unknown("shading", name, &SHADING_NAMES))?),
-                };
-            }
-            set_vec(&mut o.position, position, "position")?;
-            set_vec(&mut o.rotation_deg, rotation, "rotation")?;
-            set_vec(&mut o.scale, scale, "scale")?;
-            o.casts_shadows = casts_shadows.unwrap_or(o.casts_shadows);
-            o.receives_shadows = receives_shadows.unwrap_or(o.receives_shadows);
-            state.visible[*index] = visible.unwrap_or(state.visible[*index]);
-        }
+        ClientMessage::Object { .. } => change_object(state, message)?,
         ClientMessage::Sections { sections } => {
             scene.sections = sections.iter().map(section_of).collect::<Result<_, _>>()?;
         }
         _ => {}
     }
+    Ok(())
+}
+
+fn change_material(state: &mut ViewState, message: &ClientMessage) -> Result<(), String> {
+    let ClientMessage::Material { name, color, ka, kd, ks, shininess, specular_weight, opacity, texture } = message else {
+        return Ok(());
+    };
+    let original = state.textures.get(name).cloned();
+    let m = state.scene.materials.get_mut(name).ok_or_else(|| format!("no material named `{name}`"))?;
+    set_vec(&mut m.color, color, "color")?;
+    m.ka = ka.unwrap_or(m.ka);
+    m.kd = kd.unwrap_or(m.kd);
+    m.ks = ks.unwrap_or(m.ks);
+    m.shininess = shininess.unwrap_or(m.shininess);
+    m.opacity = opacity.unwrap_or(m.opacity);
+    set_name(&mut m.specular_weight, specular_weight, &WEIGHT_NAMES, "specular_weight")?;
+    if let Some(on) = texture {
+        m.texture = if *on { original } else { None };
+    }
+    Ok(())
+}
+
+fn change_render(scene: &mut Scene, message: &ClientMessage) -> Result<(), String> {
+    let ClientMessage::Render { shading, terms, xray, transparency, style, edges, hidden } = message else {
+        return Ok(());
+    };
+    let r = &mut scene.render;
+    set_name(&mut r.shading, shading, &SHADING_NAMES, "shading")?;
+    if let Some([ambient, diffuse, specular]) = *terms {
+        r.terms = TermSet { ambient, diffuse, specular };
+    }
+    r.xray = xray.unwrap_or(r.xray);
+    set_name(&mut r.transparency, transparency, &TRANSPARENCY_NAMES, "transparency")?;
+    set_name(&mut r.lines.style, style, &STYLE_NAMES, "style")?;
+    set_name(&mut r.lines.hidden, hidden, &HIDDEN_NAMES, "hidden")?;
+    if let Some(list) = edges {
+        r.lines.edges = edge_modes(list)?;
+    }
+    Ok(())
+}
+
+fn change_object(state: &mut ViewState, message: &ClientMessage) -> Result<(), String> {
+    let ClientMessage::Object { index, visible, shading, position, rotation, scale, casts_shadows, receives_shadows } = message else {
+        return Ok(());
+    };
+    let count = state.scene.objects.len();
+    let o = state.scene.objects.get_mut(*index).ok_or_else(|| format!("objects.{index} does not exist: the scene has {count}"))?;
+    if let Some(name) = shading {
+        o.shading = match name.as_str() {
+            "default" => None,
+            _ => Some(value_of(&SHADING_NAMES, name).ok_or_else(|| unknown("shading", name, &SHADING_NAMES))?),
+        };
+    }
+    set_vec(&mut o.position, position, "position")?;
+    set_vec(&mut o.rotation_deg, rotation, "rotation")?;
+    set_vec(&mut o.scale, scale, "scale")?;
+    o.casts_shadows = casts_shadows.unwrap_or(o.casts_shadows);
+    o.receives_shadows = receives_shadows.unwrap_or(o.receives_shadows);
+    state.visible[*index] = visible.unwrap_or(state.visible[*index]);
     Ok(())
 }
 
