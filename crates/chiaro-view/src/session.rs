@@ -277,7 +277,8 @@ impl<'a> Session<'a> {
         });
         self.ws.send(Message::binary(frame_message(&header, &encoded))).map_err(|_| Closed)?;
         self.in_flight = Some((self.frames, Instant::now()));
-        if still {
+        if still && !self.dirty {
+            // Done, unless a change came while it rendered (its still is due then).
             self.still_due = None;
         }
         Ok(())

@@ -524,3 +524,19 @@ fn a_line_view_is_saved_as_svg() {
     send(&mut ws, json!({"type": "save", "what": "image", "name": "shaded.svg"}));
     assert!(until_json(&mut ws, "error")["message"].as_str().unwrap().contains("line view"));
 }
+
+#[test]
+fn a_change_during_a_still_gets_a_still_of_its_own() {
+    let running = start();
+    for round in 0..12 {
+        let mut ws = open(&running);
+        if let MaybeTlsStream::Plain(s) = ws.get_ref() {
+            s.set_read_timeout(Some(Duration::from_secs(5))).unwrap();
+        }
+        // The first still renders as soon as the view opens; the change lands while it does.
+        std::thread::sleep(Duration::from_millis(round));
+        send(&mut ws, json!({"type": "camera", "eye": [0.5, 1.0, 5.0], "seq": 1}));
+        let (header, _) = until_still(&mut ws, 1);
+        assert_eq!(header["seq"], 1);
+    }
+}
