@@ -255,3 +255,32 @@ test("dragging a point light's handle moves the light", async () => {
   assert.ok(difference(lit, await stillPixels(page)).mean > 2, 'the lighting changed');
   await page.close();
 });
+
+test('the trackball turns the up vector with the view, the turntable keeps it', async () => {
+  const page = await openPage(browser, sphere.url, 320, 240);
+  const box = await page.locator('#overlay').boundingBox();
+  const dragDown = async () => {
+    const [x, y] = [box.x + 160, box.y + 60];
+    await page.mouse.move(x, y);
+    await page.mouse.down();
+    for (let k = 1; k <= 10; k++) await page.mouse.move(x, y + 10 * k);
+    await page.mouse.up();
+    await waitStill(page);
+    return page.evaluate(() => window.chiaro.camera);
+  };
+  const angle = (a, b) => Math.acos(Math.min(1, a.reduce((s, x, i) => s + x * b[i], 0) / (Math.hypot(...a) * Math.hypot(...b))));
+  const start = await page.evaluate(() => window.chiaro.camera);
+  const turntable = await dragDown();
+  assert.deepEqual(turntable.up, start.up, 'the turntable keeps the scene up');
+  assert.ok(turntable.eye[1] > start.eye[1] + 1, `a drag down lifts the eye: ${turntable.eye}`);
+  await knob(page, 'orbit', 'trackball');
+  const trackball = await dragDown();
+  // The image's true up before: u = r × f with r = f × up.
+  const cross = (a, b) => [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]];
+  const f = turntable.target.map((t, i) => t - turntable.eye[i]);
+  const trueUp = cross(cross(f, turntable.up), f);
+  // 100 px at 0.008 rad per px: the view, its up included, turns by 0.8 rad.
+  assert.ok(Math.abs(angle(trackball.up, trueUp) - 0.8) < 0.05, `up turned by ${angle(trackball.up, trueUp)}`);
+  assert.ok(angle(trackball.up, start.up) > 1, 'no longer the scene up');
+  await page.close();
+});
