@@ -6,7 +6,7 @@
 use chiaro::geometry::compute_normals;
 use chiaro::import::{load_mesh_with_warnings, mesh_info};
 use chiaro::scene::NormalMode;
-use chiaro_fuzz::{split, write, scratch};
+use chiaro_fuzz::{scratch, split, write};
 use libfuzzer_sys::fuzz_target;
 
 fn mtl_name(obj: &[u8]) -> Option<String> {

@@ -54,8 +54,7 @@ fuzz_target!(|data: &[u8]| {
     }
     if bit(5) {
         scene.render.lines.edges = EdgeModes::ALL.union(EdgeModes::FEATURE).union(EdgeModes::SILHOUETTE);
-        scene.render.lines.style =
-            [LineStyle::Shaded, LineStyle::Wireframe, LineStyle::HiddenLine][(choices >> 5) as usize % 3];
+        scene.render.lines.style = [LineStyle::Shaded, LineStyle::Wireframe, LineStyle::HiddenLine][(choices >> 5) as usize % 3];
     }
     if bit(6) {
         let mut plane = SectionPlane::new(floats.vec3(), floats.vec3());

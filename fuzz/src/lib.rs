@@ -62,9 +62,7 @@ pub fn shrink(scene: &mut Scene) {
             | Shape::Cone { segments, .. }
             | Shape::Torus { segments, .. }
             | Shape::Revolution { segments, .. } => *segments = (*segments).min(8),
-            Shape::Teapot { segments } | Shape::Bezier { segments, .. } => {
-                *segments = (*segments).min(2)
-            }
+            Shape::Teapot { segments } | Shape::Bezier { segments, .. } => *segments = (*segments).min(2),
             _ => {}
         }
     }

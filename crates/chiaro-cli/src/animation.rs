@@ -23,7 +23,11 @@ pub enum Kind {
     Gif,
     Apng,
     /// The name split around its `%0Nd`: before, digits N, after.
-    Sequence { before: String, digits: usize, after: String },
+    Sequence {
+        before: String,
+        digits: usize,
+        after: String,
+    },
 }
 
 impl Kind {
@@ -65,10 +69,20 @@ fn sequence(path: &Path, name: &str, at: usize) -> Result<Kind> {
 
 /// Frames on their way into the output file(s).
 pub enum Frames {
-    Gif { file: PendingFile, encoder: gif::Encoder<BufWriter<File>>, delay_cs: u16 },
-    Apng { file: PendingFile, writer: png::Writer<BufWriter<File>> },
+    Gif {
+        file: PendingFile,
+        encoder: gif::Encoder<BufWriter<File>>,
+        delay_cs: u16,
+    },
+    Apng {
+        file: PendingFile,
+        writer: png::Writer<BufWriter<File>>,
+    },
     /// Each frame's file, written (`written`) or still to come (`to_come`).
-    Sequence { written: Vec<PendingFile>, to_come: VecDeque<PendingFile> },
+    Sequence {
+        written: Vec<PendingFile>,
+        to_come: VecDeque<PendingFile>,
+    },
 }
 
 impl Frames {
@@ -79,9 +93,7 @@ impl Frames {
             Kind::Apng => start_apng(path, width, height, count, fps),
             Kind::Sequence { before, digits, after } => {
                 // Every frame's file is started now: a missing folder fails before any rendering.
-                let to_come = (0..count)
-                    .map(|k| pending_png(Path::new(&format!("{before}{k:0digits$}{after}"))))
-                    .collect::<Result<_>>()?;
+                let to_come = (0..count).map(|k| pending_png(Path::new(&format!("{before}{k:0digits$}{after}")))).collect::<Result<_>>()?;
                 Ok(Frames::Sequence { written: Vec::new(), to_come })
             }
         }
@@ -103,9 +115,9 @@ impl Frames {
                 };
                 encoder.write_frame(&f).map_err(|e| Error::file(file.path(), format!("cannot encode GIF: {e}")))
             }
-            Frames::Apng { file, writer } => writer
-                .write_image_data(&frame.pixels)
-                .map_err(|e| Error::file(file.path(), format!("cannot encode APNG: {e}"))),
+            Frames::Apng { file, writer } => {
+                writer.write_image_data(&frame.pixels).map_err(|e| Error::file(file.path(), format!("cannot encode APNG: {e}")))
+            }
             Frames::Sequence { written, to_come } => {
                 let file = to_come.pop_front().ok_or_else(|| Error::invalid("more frames than the sequence was started with"))?;
                 write_png_into(&file, frame)?;

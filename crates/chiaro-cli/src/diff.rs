@@ -10,8 +10,8 @@
 
 use crate::output::{finish_png, pending_png};
 use crate::stop::{self, Stop};
-use chiaro::RgbImage;
 use chiaro::Error;
+use chiaro::RgbImage;
 use std::path::Path;
 
 /// What `compare` finds.
@@ -71,7 +71,11 @@ pub fn difference_image(a: &RgbImage, b: &RgbImage) -> RgbImage {
         .zip(b.pixels.chunks_exact(3))
         .flat_map(|(p, q)| {
             let d = (0..3).map(|c| p[c].abs_diff(q[c])).max().unwrap_or(0);
-            if d == 0 { ghost(p) } else { false_colour(d) }
+            if d == 0 {
+                ghost(p)
+            } else {
+                false_colour(d)
+            }
         })
         .collect();
     RgbImage { width: a.width, height: a.height, pixels }
@@ -90,7 +94,10 @@ fn refuse_overwriting(output: &Path, inputs: &[&Path]) -> Result<(), Error> {
         return Ok(()); // It does not exist yet, so it is no input.
     };
     match inputs.iter().find(|i| i.canonicalize().is_ok_and(|i| i == out)) {
-        Some(input) => Err(Error::file(output, format!("is the input {}: the difference image would write over it; choose another -o", input.display()))),
+        Some(input) => Err(Error::file(
+            output,
+            format!("is the input {}: the difference image would write over it; choose another -o", input.display()),
+        )),
         None => Ok(()),
     }
 }
@@ -98,10 +105,10 @@ fn refuse_overwriting(output: &Path, inputs: &[&Path]) -> Result<(), Error> {
 /// The colour ramp for a difference of `d` ≥ 1 levels, in log2(d).
 fn false_colour(d: u8) -> [u8; 3] {
     const STOPS: [(f32, [f32; 3]); 5] = [
-        (0.0, [0.0, 64.0, 255.0]),     // d = 1: blue
-        (2.0, [0.0, 224.0, 255.0]),    // d = 4: cyan
-        (4.0, [255.0, 224.0, 0.0]),    // d = 16: yellow
-        (6.0, [255.0, 32.0, 0.0]),     // d = 64: red
+        (0.0, [0.0, 64.0, 255.0]),      // d = 1: blue
+        (2.0, [0.0, 224.0, 255.0]),     // d = 4: cyan
+        (4.0, [255.0, 224.0, 0.0]),     // d = 16: yellow
+        (6.0, [255.0, 32.0, 0.0]),      // d = 64: red
         (7.994, [255.0, 255.0, 255.0]), // d = 255: white
     ];
     let t = (d.max(1) as f32).log2();
@@ -135,7 +142,12 @@ pub fn diff(a_path: &Path, b_path: &Path, options: &DiffOptions) -> Result<(), S
     if (a.width, a.height) != (b.width, b.height) {
         let why = format!(
             "{} is {}×{} px but {} is {}×{} px: only images of one size can be compared",
-            a_path.display(), a.width, a.height, b_path.display(), b.width, b.height
+            a_path.display(),
+            a.width,
+            a.height,
+            b_path.display(),
+            b.width,
+            b.height
         );
         return Err(Error::invalid(why).into());
     }
@@ -151,7 +163,9 @@ pub fn diff(a_path: &Path, b_path: &Path, options: &DiffOptions) -> Result<(), S
     match options.fail_above {
         Some(limit) if stats.max() > limit => Err(Error::invalid(format!(
             "{} and {} differ by up to {} levels, more than --fail-above {limit}",
-            a_path.display(), b_path.display(), stats.max()
+            a_path.display(),
+            b_path.display(),
+            stats.max()
         ))
         .into()),
         _ => Ok(()),
@@ -169,7 +183,12 @@ fn text_report(s: &Stats, a: &Path, b: &Path, width: u32, height: u32) -> String
          max difference: {} levels (R {xr}, G {xg}, B {xb})\n\
          PSNR: {psnr}\n\
          differing pixels: {} of {} ({share:.2}%)\n",
-        a.display(), b.display(), s.mean(), s.max(), s.differing, s.pixels
+        a.display(),
+        b.display(),
+        s.mean(),
+        s.max(),
+        s.differing,
+        s.pixels
     )
 }
 

@@ -241,11 +241,7 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    let command = cli.command.unwrap_or(Command::Render {
-        scene: SceneArgs::default(),
-        output: PathBuf::from("out.png"),
-        passes: None,
-    });
+    let command = cli.command.unwrap_or(Command::Render { scene: SceneArgs::default(), output: PathBuf::from("out.png"), passes: None });
     match run(command) {
         Ok(()) => ExitCode::SUCCESS,
         Err(Stop::Failed(e)) => {
@@ -397,10 +393,24 @@ fn bench(args: &SceneArgs, frames: u32, json: bool) -> Result<(), Stop> {
         stop::say(format_args!(
             "{} frames of {}x{} ({} samples, {} triangles, {} threads, {}, memory {}): median {:.2} ms, min {:.2}, max {:.2}\n  \
              stages (median ms): shadows {:.2}, vertex {:.2}, setup+bin {:.2}, tiles {:.2} (CPU: raster {:.2}, shade {:.2}), edges {:.2}\n",
-            stats.len(), scene.image.width, scene.image.height, scene.image.samples, renderer.triangle_count(),
-            rayon::current_num_threads(), chiaro::simd::active().name(), chiaro::memory::show_bytes(report["memory_bytes"].as_u64().unwrap_or(0)), report["median_ms"].as_f64().unwrap_or(0.0), min, max,
-            st["shadows"].as_f64().unwrap_or(0.0), st["vertex"].as_f64().unwrap_or(0.0), st["setup"].as_f64().unwrap_or(0.0), st["tiles"].as_f64().unwrap_or(0.0),
-            st["raster_cpu"].as_f64().unwrap_or(0.0), st["shade_cpu"].as_f64().unwrap_or(0.0), st["edges"].as_f64().unwrap_or(0.0)
+            stats.len(),
+            scene.image.width,
+            scene.image.height,
+            scene.image.samples,
+            renderer.triangle_count(),
+            rayon::current_num_threads(),
+            chiaro::simd::active().name(),
+            chiaro::memory::show_bytes(report["memory_bytes"].as_u64().unwrap_or(0)),
+            report["median_ms"].as_f64().unwrap_or(0.0),
+            min,
+            max,
+            st["shadows"].as_f64().unwrap_or(0.0),
+            st["vertex"].as_f64().unwrap_or(0.0),
+            st["setup"].as_f64().unwrap_or(0.0),
+            st["tiles"].as_f64().unwrap_or(0.0),
+            st["raster_cpu"].as_f64().unwrap_or(0.0),
+            st["shade_cpu"].as_f64().unwrap_or(0.0),
+            st["edges"].as_f64().unwrap_or(0.0)
         ))
     }
 }

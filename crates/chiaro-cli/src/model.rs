@@ -4,11 +4,11 @@
 //! turned into `--set` overrides for a scene file or the demo.
 
 use chiaro::scene::limits::SAMPLE_COUNTS;
-use chiaro::studio::{
-    is_model_file, knob_overrides, studio_scene_toml, value_of, view_overrides, Knobs, ModelFacts,
-    StudioOptions, UpAxis, View, EDGE_NAMES, SHADING_NAMES, STYLE_NAMES, UP_NAMES, VIEW_NAMES,
-};
 use chiaro::scene::{CameraSettings, EdgeModes, LineStyle, Shading};
+use chiaro::studio::{
+    is_model_file, knob_overrides, studio_scene_toml, value_of, view_overrides, Knobs, ModelFacts, StudioOptions, UpAxis, View, EDGE_NAMES,
+    SHADING_NAMES, STYLE_NAMES, UP_NAMES, VIEW_NAMES,
+};
 use chiaro::Error;
 use clap::Args;
 use std::path::{Path, PathBuf};
@@ -107,16 +107,12 @@ impl Source {
         let toml = studio_scene_toml(path, &options, &ModelFacts::read(path)?)?;
         Ok(Source::Model { path: path.to_path_buf(), toml })
     }
-
 }
 
 /// The overrides the flags make on a scene file or the demo, to go before
 /// its `--set`s: the knobs, then the view (`view_overrides` of the camera
 /// that `camera_of` reads from the scene as it is).
-pub fn flag_overrides(
-    args: &StudioArgs,
-    camera_of: impl FnOnce() -> chiaro::Result<CameraSettings>,
-) -> chiaro::Result<Vec<String>> {
+pub fn flag_overrides(args: &StudioArgs, camera_of: impl FnOnce() -> chiaro::Result<CameraSettings>) -> chiaro::Result<Vec<String>> {
     let mut overrides = knob_overrides(&args.knobs());
     if let Some(view) = args.view {
         overrides.extend(view_overrides(&camera_of()?, view));
@@ -128,9 +124,9 @@ pub fn flag_overrides(
 fn refuse_model_flags(args: &StudioArgs, what: &str) -> chiaro::Result<()> {
     let given = [("--up", args.up.is_some()), ("--ground", args.ground), ("--print-scene", args.print_scene)];
     match given.iter().find(|(_, on)| *on) {
-        Some((flag, _)) => Err(Error::invalid(format!(
-            "{flag} applies to a model file (.obj, .stl, .ply, .gltf, .glb) only, not to {what}"
-        ))),
+        Some((flag, _)) => {
+            Err(Error::invalid(format!("{flag} applies to a model file (.obj, .stl, .ply, .gltf, .glb) only, not to {what}")))
+        }
         None => Ok(()),
     }
 }

@@ -74,12 +74,20 @@ impl Moments {
     /// Summed squared distance of the box's pixels to their mean.
     fn error(&self, c: &Cube) -> f64 {
         let [w, r, g, b] = self.totals(c);
-        if w == 0.0 { 0.0 } else { Self::sum(&self.m2, c) - (r * r + g * g + b * b) / w }
+        if w == 0.0 {
+            0.0
+        } else {
+            Self::sum(&self.m2, c) - (r * r + g * g + b * b) / w
+        }
     }
 
     /// Σ|c|²/w of a part: what a cut maximises, summed over both halves.
     fn score([w, r, g, b]: [f64; 4]) -> f64 {
-        if w == 0.0 { 0.0 } else { (r * r + g * g + b * b) / w }
+        if w == 0.0 {
+            0.0
+        } else {
+            (r * r + g * g + b * b) / w
+        }
     }
 
     /// The best cut of `c`: the two halves, or None when it cannot be cut.

@@ -11,9 +11,9 @@ use crate::progress::Progress;
 use crate::sheet::{compose, Layout, LABEL_PX};
 use crate::stop::{self, check, Stop};
 use crate::SceneArgs;
-use chiaro::Renderer;
 use chiaro::scene::{RenderSettings, Scene};
 use chiaro::Error;
+use chiaro::Renderer;
 use std::path::Path;
 
 /// One `--vary`: a scene path and the values it takes, as typed.
@@ -85,7 +85,11 @@ fn label_names(varies: &[Vary]) -> Vec<String> {
         .map(|v| {
             let name = last(&v.path);
             let shared = varies.iter().filter(|o| last(&o.path) == name).count() > 1;
-            if shared || name.parse::<usize>().is_ok() { v.path.clone() } else { name }
+            if shared || name.parse::<usize>().is_ok() {
+                v.path.clone()
+            } else {
+                name
+            }
         })
         .collect()
 }
@@ -170,11 +174,8 @@ fn render_cells(scenes: &[Scene]) -> Result<Vec<chiaro::RgbImage>, Stop> {
 /// name makes a new, unused material) is an error: it would sweep nothing.
 fn check_varies_change_something(varies: &[Vary], scenes: &[Scene], cols: usize) -> chiaro::Result<()> {
     for (k, vary) in varies.iter().enumerate() {
-        let along: Vec<&Scene> = if k + 1 == varies.len() {
-            scenes[..cols].iter().collect()
-        } else {
-            scenes.iter().step_by(cols).collect()
-        };
+        let along: Vec<&Scene> =
+            if k + 1 == varies.len() { scenes[..cols].iter().collect() } else { scenes.iter().step_by(cols).collect() };
         let first = drawn(along[0]);
         if along.len() > 1 && along[1..].iter().all(|s| drawn(s) == first) {
             let why = format!(

@@ -9,9 +9,9 @@ use crate::animation::Frames;
 use crate::progress::Progress;
 use crate::stop::{self, check, Stop};
 use crate::SceneArgs;
-use chiaro::Renderer;
 use chiaro::scene::{CameraSettings, Light, Projection};
 use chiaro::Error;
+use chiaro::Renderer;
 use clap::ValueEnum;
 use glam::{Quat, Vec3};
 use std::path::Path;
@@ -49,7 +49,10 @@ pub fn parse_axis(text: &str) -> Result<Vec3, String> {
         "y" | "Y" => Vec3::Y,
         "z" | "Z" => Vec3::Z,
         other => {
-            let parts: Vec<f32> = other.split(',').map(|p| p.trim().parse::<f32>()).collect::<Result<_, _>>()
+            let parts: Vec<f32> = other
+                .split(',')
+                .map(|p| p.trim().parse::<f32>())
+                .collect::<Result<_, _>>()
                 .map_err(|_| format!("`{other}` is not x, y, z or a vector X,Y,Z"))?;
             match parts[..] {
                 [x, y, z] => Vec3::new(x, y, z),

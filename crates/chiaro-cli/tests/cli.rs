@@ -246,12 +246,7 @@ fn info_prints_the_true_counts_of_stl_and_ply_parts() {
     );
     assert_info(
         &model("cad/trimesh_parts/1002_tray_bottom.STL"),
-        &[
-            "triangles 4,520",
-            "vertices 2,216 (2,216 distinct positions)",
-            "size (355.6, 3.175, 355.6)",
-            "watertight yes",
-        ],
+        &["triangles 4,520", "vertices 2,216 (2,216 distinct positions)", "size (355.6, 3.175, 355.6)", "watertight yes"],
     );
     for ply in ["tests/data/ply/angle_block_ascii.ply", "tests/data/ply/angle_block_binary.ply"] {
         assert_info(
@@ -329,12 +324,7 @@ fn unknown_key_shape_and_material_are_named() {
     let dir = Scratch::new();
     render_fails(&dir, "scene.toml", "[camera]\nfov = 30\nfovv = 30\n", &["scene.toml", "line 3", "fovv"]);
     render_fails(&dir, "scene.toml", "[[objects]]\nshape = \"blob\"\n", &["scene.toml", "objects.0.shape", "blob"]);
-    render_fails(
-        &dir,
-        "scene.toml",
-        "[[objects]]\nshape = \"sphere\"\nmaterial = \"chrome\"\n",
-        &["scene.toml", "line 3", "chrome"],
-    );
+    render_fails(&dir, "scene.toml", "[[objects]]\nshape = \"sphere\"\nmaterial = \"chrome\"\n", &["scene.toml", "line 3", "chrome"]);
     render_fails(&dir, "scene.toml", "[[objects]]\nshape = \"sphere\"\ntube = 0.2\n", &["scene.toml", "tube"]);
     render_fails(&dir, "scene.toml", "[shadows]\non = true\n", &["scene.toml", "shadows"]);
 }
@@ -345,12 +335,7 @@ fn nan_and_infinite_numbers_are_rejected() {
     render_fails(&dir, "scene.toml", "[camera]\nfov = nan\n", &["scene.toml", "line 2", "camera.fov", "NaN"]);
     render_fails(&dir, "scene.toml", "[camera]\nfov = inf\n", &["scene.toml", "camera.fov", "inf"]);
     render_fails(&dir, "scene.toml", "[camera]\neye = [1.0, -inf, 2.0]\n", &["scene.toml", "camera.eye"]);
-    render_fails(
-        &dir,
-        "scene.toml",
-        "[[lights]]\ntype = \"point\"\nposition = [0, nan, 0]\n",
-        &["scene.toml", "lights.0.position"],
-    );
+    render_fails(&dir, "scene.toml", "[[lights]]\ntype = \"point\"\nposition = [0, nan, 0]\n", &["scene.toml", "lights.0.position"]);
 }
 
 #[test]

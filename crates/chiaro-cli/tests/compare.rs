@@ -111,7 +111,10 @@ fn sweep_cells_are_the_separate_renders_in_the_documented_layout() {
     let dir = Scratch::new();
     dir.write("s.toml", SCENE);
     let (shininess, shading) = (["5", "60"], ["flat", "gouraud", "phong"]);
-    succeed(&dir, &["sweep", "s.toml", "--vary", "materials.m.shininess=5,60", "--vary", "render.shading=flat,gouraud,phong", "-o", "sheet.png"]);
+    succeed(
+        &dir,
+        &["sweep", "s.toml", "--vary", "materials.m.shininess=5,60", "--vary", "render.shading=flat,gouraud,phong", "-o", "sheet.png"],
+    );
     let sheet = decode(&dir.path("sheet.png"));
     let (w, h, cols, rows) = (64, 48, 3, 2);
     assert_eq!(sheet.height(), HEADER + rows * (h + PAD), "sheet height");
@@ -166,7 +169,8 @@ fn sweep_labels_are_anti_aliased_text_that_names_each_value() {
 fn one_vary_gives_one_row_with_a_column_per_value() {
     let dir = Scratch::new();
     dir.write("s.toml", SCENE);
-    let out = succeed(&dir, &["sweep", "s.toml", "--vary", "materials.m.ks=0,0.3,0.6,0.9", "--width", "40", "--height", "30", "-o", "row.png"]);
+    let out =
+        succeed(&dir, &["sweep", "s.toml", "--vary", "materials.m.ks=0,0.3,0.6,0.9", "--width", "40", "--height", "30", "-o", "row.png"]);
     assert!(out.contains("1 × 4 cells of 40×30 px"), "stdout: {out}");
     let sheet = decode(&dir.path("row.png"));
     assert_eq!(sheet.dimensions(), (PAD + 4 * (40 + PAD), HEADER + 30 + PAD));
@@ -549,7 +553,10 @@ fn sigterm_cancels_a_long_render_mid_frame_and_leaves_no_file() {
 fn a_closed_standard_output_ends_the_command_quietly() {
     let dir = Scratch::new();
     dir.write("s.toml", SCENE);
-    for args in [&["render", "s.toml", "--width", "32", "--height", "32", "-o", "x.png"][..], &["bench", "s.toml", "--width", "32", "--height", "32", "--frames", "1"]] {
+    for args in [
+        &["render", "s.toml", "--width", "32", "--height", "32", "-o", "x.png"][..],
+        &["bench", "s.toml", "--width", "32", "--height", "32", "--frames", "1"],
+    ] {
         let mut child = dir.command(args).stdout(std::process::Stdio::piped()).stderr(std::process::Stdio::piped()).spawn().unwrap();
         drop(child.stdout.take()); // the reader goes away before anything is printed
         let out = child.wait_with_output().unwrap();

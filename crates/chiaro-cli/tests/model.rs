@@ -7,8 +7,8 @@
 mod common;
 
 use chiaro::scene::{parse_scene, EdgeModes, Light, LineStyle, Scene, SceneFormat, Shading, Shape};
-use glam::Vec3;
 use common::{repo, Scratch};
+use glam::Vec3;
 use std::ffi::OsStr;
 use std::path::Path;
 
@@ -223,7 +223,10 @@ fn the_studio_is_a_camera_fitted_from_iso_a_key_a_fill_an_ambient_and_a_neutral_
     assert!(scene.camera.fit);
     let along = (scene.camera.eye - scene.camera.target).normalize();
     assert!(along.distance(Vec3::ONE.normalize()) < 1e-4, "iso: {along}");
-    assert!(matches!(scene.lights[..], [Light::Ambient { .. }, Light::Directional { shadows: false, .. }, Light::Directional { shadows: false, .. }]));
+    assert!(matches!(
+        scene.lights[..],
+        [Light::Ambient { .. }, Light::Directional { shadows: false, .. }, Light::Directional { shadows: false, .. }]
+    ));
     assert_eq!(scene.objects.len(), 1);
     let cube = &scene.objects[0];
     assert_eq!(cube.material.as_deref(), Some("studio"));

@@ -35,10 +35,7 @@ fn every_pass_is_written_beside_the_image_and_reads_back_to_the_librarys_values(
     let args = ["render", "--width", "96", "--height", "64", "--pass", "depth,id,normal,rgba", "-o", "out.png"];
     let out = run(dir.path(), &args);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    assert_eq!(
-        listing(dir.path()),
-        ["out.depth.tiff", "out.id.png", "out.normal.exr", "out.png", "out.rgba.exr", "out.triangle.tiff"]
-    );
+    assert_eq!(listing(dir.path()), ["out.depth.tiff", "out.id.png", "out.normal.exr", "out.png", "out.rgba.exr", "out.triangle.tiff"]);
 
     let scene = chiaro::scene::demo_scene(&["image.width=96".into(), "image.height=64".into()]).expect("demo");
     let (image, p, _) = Renderer::new(&scene).expect("loads").render_with_passes(PassSet::ALL).expect("renders");

@@ -13,10 +13,7 @@ fn the_viewer_passes_its_browser_tests() {
         return;
     }
     let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("../chiaro-view/browser-tests/run.sh");
-    let status = Command::new("bash")
-        .arg(&script)
-        .env("CHIARO", env!("CARGO_BIN_EXE_chiaro"))
-        .status()
-        .expect("bash runs the browser tests");
+    let status =
+        Command::new("bash").arg(&script).env("CHIARO", env!("CARGO_BIN_EXE_chiaro")).status().expect("bash runs the browser tests");
     assert!(status.success(), "the browser tests failed (screenshots in crates/chiaro-view/browser-tests/artefacts/)");
 }

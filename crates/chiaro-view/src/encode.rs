@@ -18,7 +18,12 @@ pub fn encode(image: &RgbImage, lossy: bool) -> Result<Vec<u8>, String> {
     let result = if lossy {
         JpegEncoder::new_with_quality(&mut bytes, JPEG_QUALITY).write_image(&image.pixels, w, h, ExtendedColorType::Rgb8)
     } else {
-        PngEncoder::new_with_quality(&mut bytes, CompressionType::Fast, FilterType::Sub).write_image(&image.pixels, w, h, ExtendedColorType::Rgb8)
+        PngEncoder::new_with_quality(&mut bytes, CompressionType::Fast, FilterType::Sub).write_image(
+            &image.pixels,
+            w,
+            h,
+            ExtendedColorType::Rgb8,
+        )
     };
     result.map_err(|e| format!("cannot encode the frame: {e}"))?;
     Ok(bytes)

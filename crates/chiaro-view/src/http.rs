@@ -78,11 +78,7 @@ fn read_request(stream: &mut TcpStream) -> std::io::Result<Option<Request>> {
                 if parsed.method != Some("GET") {
                     return Ok(None);
                 }
-                let headers = parsed
-                    .headers
-                    .iter()
-                    .map(|h| (h.name.to_string(), String::from_utf8_lossy(h.value).into_owned()))
-                    .collect();
+                let headers = parsed.headers.iter().map(|h| (h.name.to_string(), String::from_utf8_lossy(h.value).into_owned())).collect();
                 let path = parsed.path.unwrap_or("").to_string();
                 return Ok(Some(Request { path, headers, rest: buffer[len..].to_vec() }));
             }
@@ -104,9 +100,8 @@ fn handshake(stream: &mut TcpStream, request: Request) -> std::io::Result<Route>
         return Ok(Route::Done);
     }
     let accept = derive_accept_key(key.as_bytes());
-    let head = format!(
-        "HTTP/1.1 101 Switching Protocols\r\nUpgrade: websocket\r\nConnection: Upgrade\r\nSec-WebSocket-Accept: {accept}\r\n\r\n"
-    );
+    let head =
+        format!("HTTP/1.1 101 Switching Protocols\r\nUpgrade: websocket\r\nConnection: Upgrade\r\nSec-WebSocket-Accept: {accept}\r\n\r\n");
     stream.write_all(head.as_bytes())?;
     Ok(Route::WebSocket(request.rest))
 }

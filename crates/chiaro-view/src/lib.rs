@@ -67,8 +67,7 @@ impl Server {
     pub fn bind(options: Options, shutdown: CancelToken) -> chiaro::Result<Server> {
         (options.load)()?;
         let address = format!("{}:{}", options.host, options.port);
-        let listener = TcpListener::bind(&address)
-            .map_err(|e| chiaro::Error::invalid(format!("cannot listen on {address}: {e}")))?;
+        let listener = TcpListener::bind(&address).map_err(|e| chiaro::Error::invalid(format!("cannot listen on {address}: {e}")))?;
         listener.set_nonblocking(true).map_err(|e| chiaro::Error::invalid(format!("cannot listen on {address}: {e}")))?;
         let token = new_token()?;
         Ok(Server { listener, token, shared: Arc::new(Shared { options, shutdown, views: Arc::default() }) })

@@ -5,8 +5,7 @@
 
 use crate::state::ViewState;
 use chiaro::scene::{
-    CameraSettings, EdgeModes, HiddenEdges, Light, Projection, Scene, SectionPlane, ShadowMethod, SpecularWeight,
-    TermSet, Transparency,
+    CameraSettings, EdgeModes, HiddenEdges, Light, Projection, Scene, SectionPlane, ShadowMethod, SpecularWeight, TermSet, Transparency,
 };
 use chiaro::studio::{name_of, value_of, EDGE_NAMES, SHADING_NAMES, STYLE_NAMES, VIEW_NAMES};
 use glam::Vec3;
@@ -20,12 +19,10 @@ pub const MAX_CANVAS_SIDE: u32 = 4096;
 
 pub const PROJECTION_NAMES: [(&str, Projection); 2] =
     [("perspective", Projection::Perspective), ("orthographic", Projection::Orthographic)];
-pub const TRANSPARENCY_NAMES: [(&str, Transparency); 2] =
-    [("sorted", Transparency::Sorted), ("screen-door", Transparency::ScreenDoor)];
+pub const TRANSPARENCY_NAMES: [(&str, Transparency); 2] = [("sorted", Transparency::Sorted), ("screen-door", Transparency::ScreenDoor)];
 pub const HIDDEN_NAMES: [(&str, HiddenEdges); 3] =
     [("none", HiddenEdges::None), ("dashed", HiddenEdges::Dashed), ("faint", HiddenEdges::Faint)];
-pub const WEIGHT_NAMES: [(&str, SpecularWeight); 2] =
-    [("constant", SpecularWeight::Constant), ("fresnel", SpecularWeight::Fresnel)];
+pub const WEIGHT_NAMES: [(&str, SpecularWeight); 2] = [("constant", SpecularWeight::Constant), ("fresnel", SpecularWeight::Fresnel)];
 pub const METHOD_NAMES: [(&str, ShadowMethod); 2] = [("map", ShadowMethod::Map), ("ray", ShadowMethod::Ray)];
 
 /// One message of the page.
@@ -33,7 +30,11 @@ pub const METHOD_NAMES: [(&str, ShadowMethod); 2] = [("map", ShadowMethod::Map),
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum ClientMessage {
     /// The canvas in device pixels; the fraction of it moving frames use.
-    Viewport { width: u32, height: u32, preview: Option<f32> },
+    Viewport {
+        width: u32,
+        height: u32,
+        preview: Option<f32>,
+    },
     Camera {
         eye: Option<[f32; 3]>,
         target: Option<[f32; 3]>,
@@ -43,8 +44,12 @@ pub enum ClientMessage {
         view_height: Option<f32>,
     },
     /// Frame everything, from a standard view's direction or the current one.
-    Fit { view: Option<String> },
-    Lights { lights: Vec<LightMessage> },
+    Fit {
+        view: Option<String>,
+    },
+    Lights {
+        lights: Vec<LightMessage>,
+    },
     Material {
         name: String,
         color: Option<[f32; 3]>,
@@ -65,7 +70,11 @@ pub enum ClientMessage {
         edges: Option<Vec<String>>,
         hidden: Option<String>,
     },
-    Shadows { method: Option<String>, softness: Option<f32>, samples: Option<u32> },
+    Shadows {
+        method: Option<String>,
+        softness: Option<f32>,
+        samples: Option<u32>,
+    },
     Object {
         index: usize,
         visible: Option<bool>,
@@ -77,15 +86,29 @@ pub enum ClientMessage {
         casts_shadows: Option<bool>,
         receives_shadows: Option<bool>,
     },
-    Sections { sections: Vec<SectionMessage> },
+    Sections {
+        sections: Vec<SectionMessage>,
+    },
     /// A split view: the left half as the view is, the right half with
     /// `right` (change messages) applied on top.
-    Compare { on: bool, #[serde(default)] right: Vec<Value> },
-    Pick { x: f32, y: f32 },
-    Save { what: String, name: String },
+    Compare {
+        on: bool,
+        #[serde(default)]
+        right: Vec<Value>,
+    },
+    Pick {
+        x: f32,
+        y: f32,
+    },
+    Save {
+        what: String,
+        name: String,
+    },
     Reload {},
     /// The page has received frame `frame`: the next may be sent.
-    Ack { frame: u64 },
+    Ack {
+        frame: u64,
+    },
 }
 
 /// A light as the page lists it.
@@ -307,12 +330,9 @@ fn light_of(l: &LightMessage) -> Result<Light, String> {
     match l.kind.as_str() {
         "ambient" => Ok(Light::Ambient { intensity }),
         "point" => Ok(Light::Point { position: vector(l.position, "position")?, intensity, shadows: l.shadows, radius: l.radius }),
-        "directional" => Ok(Light::Directional {
-            direction: vector(l.direction, "direction")?,
-            intensity,
-            shadows: l.shadows,
-            angle_deg: l.angle,
-        }),
+        "directional" => {
+            Ok(Light::Directional { direction: vector(l.direction, "direction")?, intensity, shadows: l.shadows, angle_deg: l.angle })
+        }
         other => Err(format!("light kind \"{other}\": expected ambient, point or directional")),
     }
 }
@@ -395,8 +415,7 @@ fn light_json(l: &Light) -> Value {
 fn render_json(s: &Scene) -> Value {
     let r = &s.render;
     let t = r.terms;
-    let edges: Vec<&str> =
-        EDGE_NAMES.iter().filter(|(_, m)| !m.is_empty() && r.lines.edges.contains(*m)).map(|(n, _)| *n).collect();
+    let edges: Vec<&str> = EDGE_NAMES.iter().filter(|(_, m)| !m.is_empty() && r.lines.edges.contains(*m)).map(|(n, _)| *n).collect();
     json!({
         "shading": name_of(&SHADING_NAMES, r.shading), "terms": [t.ambient, t.diffuse, t.specular], "xray": r.xray,
         "transparency": name_of(&TRANSPARENCY_NAMES, r.transparency), "style": name_of(&STYLE_NAMES, r.lines.style),

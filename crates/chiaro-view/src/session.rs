@@ -501,10 +501,13 @@ fn watched_files(extra: &[PathBuf], scene: &Scene) -> Vec<(PathBuf, Option<Syste
     }
     files.sort();
     files.dedup();
-    files.into_iter().map(|f| {
-        let time = modified(&f);
-        (f, time)
-    }).collect()
+    files
+        .into_iter()
+        .map(|f| {
+            let time = modified(&f);
+            (f, time)
+        })
+        .collect()
 }
 
 fn modified(path: &std::path::Path) -> Option<SystemTime> {

@@ -518,7 +518,13 @@ fn a_line_view_is_saved_as_svg() {
     send(&mut ws, json!({"type": "save", "what": "image", "name": "drawing.svg"}));
     assert_eq!(until_json(&mut ws, "saved")["name"], "drawing.svg");
     let svg = std::fs::read_to_string(running.dir.join("drawing.svg")).unwrap();
-    assert!(svg.starts_with("<?xml") && svg.contains("<svg") && svg.matches("<path").count() + svg.matches("<line").count() + svg.matches("<polyline").count() > 0, "{}", &svg[..svg.len().min(400)]);
+    assert!(
+        svg.starts_with("<?xml")
+            && svg.contains("<svg")
+            && svg.matches("<path").count() + svg.matches("<line").count() + svg.matches("<polyline").count() > 0,
+        "{}",
+        &svg[..svg.len().min(400)]
+    );
     send(&mut ws, json!({"type": "render", "style": "shaded", "seq": 2}));
     until_still(&mut ws, 2);
     send(&mut ws, json!({"type": "save", "what": "image", "name": "shaded.svg"}));

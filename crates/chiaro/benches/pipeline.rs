@@ -15,8 +15,8 @@
 //!   cargo bench -p chiaro --bench pipeline -- --quick          (a fast look)
 //!   cargo bench -p chiaro --bench pipeline -- frame/sphere-100k  (one group)
 
-use chiaro::{FrameStats, Renderer};
 use chiaro::scene::{demo_scene, parse_scene, Scene, SceneFormat};
+use chiaro::{FrameStats, Renderer};
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 use std::path::{Path, PathBuf};

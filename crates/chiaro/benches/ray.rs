@@ -30,8 +30,7 @@ const SUN: Vec3 = Vec3::new(0.4, 1.0, -0.3);
 fn sphere_on_floor() -> Vec<[Vec3; 3]> {
     let mesh = sphere(1.0, SEGMENTS_100K).remove(0);
     let lift = Vec3::Y;
-    let mut tris: Vec<[Vec3; 3]> =
-        mesh.triangles.iter().map(|t| t.map(|i| mesh.positions[i as usize] + lift)).collect();
+    let mut tris: Vec<[Vec3; 3]> = mesh.triangles.iter().map(|t| t.map(|i| mesh.positions[i as usize] + lift)).collect();
     let [a, b, c, d] = [(-4.0, -4.0), (4.0, -4.0), (4.0, 4.0), (-4.0, 4.0)].map(|(x, z)| Vec3::new(x, 0.0, z));
     tris.extend([[a, b, c], [a, c, d]]);
     tris
@@ -48,12 +47,7 @@ fn origins() -> (Vec<Vec3>, Vec<Vec3>) {
         })
         .collect();
     let mesh = sphere(1.0, SEGMENTS_100K).remove(0);
-    let lit = mesh
-        .positions
-        .iter()
-        .filter(|p| p.dot(LIGHT - Vec3::Y - **p) > 0.0)
-        .map(|&p| offset_origin(p + Vec3::Y, p))
-        .collect();
+    let lit = mesh.positions.iter().filter(|p| p.dot(LIGHT - Vec3::Y - **p) > 0.0).map(|&p| offset_origin(p + Vec3::Y, p)).collect();
     (floor, lit)
 }
 

@@ -29,13 +29,8 @@ impl Bounds {
 
     pub fn corners(&self) -> [Vec3; 8] {
         let (a, b) = (self.min, self.max);
-        [0, 1, 2, 3, 4, 5, 6, 7].map(|i| {
-            Vec3::new(
-                if i & 1 == 0 { a.x } else { b.x },
-                if i & 2 == 0 { a.y } else { b.y },
-                if i & 4 == 0 { a.z } else { b.z },
-            )
-        })
+        [0, 1, 2, 3, 4, 5, 6, 7]
+            .map(|i| Vec3::new(if i & 1 == 0 { a.x } else { b.x }, if i & 2 == 0 { a.y } else { b.y }, if i & 4 == 0 { a.z } else { b.z }))
     }
 }
 
@@ -180,12 +175,7 @@ pub fn perspective_reversed(fov_y: f32, aspect: f32, near: f32, far: f32) -> Mat
     let fx = fy / aspect;
     let a = near / (far - near);
     let b = near * far / (far - near);
-    Mat4::from_cols(
-        Vec4::new(fx, 0.0, 0.0, 0.0),
-        Vec4::new(0.0, fy, 0.0, 0.0),
-        Vec4::new(0.0, 0.0, a, -1.0),
-        Vec4::new(0.0, 0.0, b, 0.0),
-    )
+    Mat4::from_cols(Vec4::new(fx, 0.0, 0.0, 0.0), Vec4::new(0.0, fy, 0.0, 0.0), Vec4::new(0.0, 0.0, a, -1.0), Vec4::new(0.0, 0.0, b, 0.0))
 }
 
 /// Reversed-depth orthographic: z_ndc = (f − d) / (f − n), w = 1.

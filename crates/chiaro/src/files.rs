@@ -106,7 +106,10 @@ pub fn inside_folder(folder: &Path, name: &str) -> Result<PathBuf, String> {
     let escapes = relative.is_absolute()
         || relative.components().any(|c| matches!(c, std::path::Component::ParentDir | std::path::Component::Prefix(_)));
     if escapes {
-        return Err(format!("{:?} is not a relative path inside the model's folder; only such files are read", crate::error::one_line(name)));
+        return Err(format!(
+            "{:?} is not a relative path inside the model's folder; only such files are read",
+            crate::error::one_line(name)
+        ));
     }
     Ok(folder.join(relative))
 }

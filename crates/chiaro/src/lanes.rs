@@ -146,7 +146,9 @@ impl AddAssign for F32x8 {
 
 /// What the shading formulas need of a number, so that each is written once
 /// and runs on one value (`f32`) or on eight lanes (`F32x8`).
-pub trait Lane: Copy + Default + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self> + Neg<Output = Self> {
+pub trait Lane:
+    Copy + Default + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self> + Neg<Output = Self>
+{
     fn splat(v: f32) -> Self;
     fn max(self, o: Self) -> Self;
     fn sqrt(self) -> Self;
@@ -163,7 +165,11 @@ impl Lane for f32 {
     }
     #[inline(always)]
     fn max(self, o: f32) -> f32 {
-        if self > o { self } else { o }
+        if self > o {
+            self
+        } else {
+            o
+        }
     }
     #[inline(always)]
     fn sqrt(self) -> f32 {
@@ -171,11 +177,19 @@ impl Lane for f32 {
     }
     #[inline(always)]
     fn where_positive(self, a: f32, b: f32) -> f32 {
-        if self > 0.0 { a } else { b }
+        if self > 0.0 {
+            a
+        } else {
+            b
+        }
     }
     #[inline(always)]
     fn pow_positive(self, n: f32) -> f32 {
-        if self > 0.0 { self.powf(n) } else { 0.0 }
+        if self > 0.0 {
+            self.powf(n)
+        } else {
+            0.0
+        }
     }
 }
 

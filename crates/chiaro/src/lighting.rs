@@ -3,16 +3,22 @@
 //! `ShadeMaterial`, the forms the vertex and shading stages evaluate.
 
 use crate::geometry::FileMaterial;
-use crate::scene::{Light, Material, SpecularModel, SpecularWeight};
 use crate::lanes::{F32x8, Lane, V3};
+use crate::scene::{Light, Material, SpecularModel, SpecularWeight};
 use glam::Vec3;
 
 /// A light that has a direction: a point light, or a directional one.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum SourceLight {
-    Point { position: Vec3, intensity: Vec3 },
+    Point {
+        position: Vec3,
+        intensity: Vec3,
+    },
     /// `to_light` is the unit vector towards the light (−direction).
-    Directional { to_light: Vec3, intensity: Vec3 },
+    Directional {
+        to_light: Vec3,
+        intensity: Vec3,
+    },
 }
 
 impl SourceLight {
@@ -126,7 +132,12 @@ impl Terms<F32x8> {
 /// `illuminate` (`group(g)`), with vis_0 = 1 and vis_(1+j) = `vis(j, light)`
 /// the visibility of the j-th shadow-casting light, `light` its share.
 #[inline(always)]
-pub fn combine_groups<L: Lane>(count: usize, group: impl Fn(usize) -> Terms<L>, albedo: V3<L>, mut vis: impl FnMut(usize, V3<L>) -> L) -> V3<L> {
+pub fn combine_groups<L: Lane>(
+    count: usize,
+    group: impl Fn(usize) -> Terms<L>,
+    albedo: V3<L>,
+    mut vis: impl FnMut(usize, V3<L>) -> L,
+) -> V3<L> {
     let mut c = group(0).combine(albedo);
     for j in 0..count - 1 {
         let light = group(1 + j).combine(albedo);
@@ -274,13 +285,26 @@ mod tests {
         vec![
             Light::Ambient { intensity: Vec3::new(0.2, 0.25, 0.3) },
             Light::Point { position: Vec3::new(2.0, 3.0, 4.0), intensity: Vec3::new(0.9, 0.8, 0.7), shadows: true, radius: 0.0 },
-            Light::Directional { direction: Vec3::new(-1.0, -0.5, -2.0), intensity: Vec3::new(0.4, 0.5, 0.6), shadows: false, angle_deg: 0.0 },
+            Light::Directional {
+                direction: Vec3::new(-1.0, -0.5, -2.0),
+                intensity: Vec3::new(0.4, 0.5, 0.6),
+                shadows: false,
+                angle_deg: 0.0,
+            },
             Light::Point { position: Vec3::new(-3.0, 0.5, 1.0), intensity: Vec3::new(0.3, 0.3, 0.5), shadows: true, radius: 0.0 },
         ]
     }
 
     fn materials() -> Vec<Material> {
-        let base = Material { color: Vec3::new(0.8, 0.5, 0.3), ka: 0.3, kd: 0.6, ks: 0.5, shininess: 20.0, specular_color: Vec3::new(1.0, 0.9, 0.8), ..Material::DEFAULT };
+        let base = Material {
+            color: Vec3::new(0.8, 0.5, 0.3),
+            ka: 0.3,
+            kd: 0.6,
+            ks: 0.5,
+            shininess: 20.0,
+            specular_color: Vec3::new(1.0, 0.9, 0.8),
+            ..Material::DEFAULT
+        };
         let mut all = Vec::new();
         for specular in [SpecularModel::Phong, SpecularModel::Blinn] {
             for specular_weight in [SpecularWeight::Constant, SpecularWeight::Fresnel] {
@@ -310,7 +334,12 @@ mod tests {
                 illuminate(p.into(), n.into(), v.into(), &m, &set, &mut one);
                 let got = Vec3::from(one[0].combine(V3::splat(Vec3::ONE)));
                 let want = closed_form(p, n, v, &material, &lights);
-                assert!((got - want).abs().max_element() < 1e-5, "{:?} {:?} at n = {n}: {got} ≠ {want}", material.specular, material.specular_weight);
+                assert!(
+                    (got - want).abs().max_element() < 1e-5,
+                    "{:?} {:?} at n = {n}: {got} ≠ {want}",
+                    material.specular,
+                    material.specular_weight
+                );
             }
         }
     }
@@ -356,7 +385,10 @@ mod tests {
                     illuminate((*pk).into(), (*nk).into(), (*vk).into(), &m, &set, &mut one);
                     for g in 0..3 {
                         let (a, b) = (lanes[g].lane(k), one[g]);
-                        let d = (Vec3::from(a.diffuse) - Vec3::from(b.diffuse)).abs().max_element().max((Vec3::from(a.specular) - Vec3::from(b.specular)).abs().max_element());
+                        let d = (Vec3::from(a.diffuse) - Vec3::from(b.diffuse))
+                            .abs()
+                            .max_element()
+                            .max((Vec3::from(a.specular) - Vec3::from(b.specular)).abs().max_element());
                         // The lanes' power is a polynomial approximation (`F32x8::powf`).
                         assert!(d < 2e-5, "lane {k} group {g}: {a:?} ≠ {b:?}");
                     }

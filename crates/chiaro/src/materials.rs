@@ -6,10 +6,10 @@
 //! decoded once per renderer (`TextureCache`): a material prepared again
 //! after a change reuses those it still names.
 
+use crate::frame::surface::{AlphaUse, SurfaceMaps};
+use crate::frame::Layer;
 use crate::geometry::{AlphaMode, FileMaterial, TextureSource};
 use crate::lighting::ShadeMaterial;
-use crate::frame::Layer;
-use crate::frame::surface::{AlphaUse, SurfaceMaps};
 use crate::scene::{Material, Pattern, RenderSettings, TermSet, TextureMapping, TextureSpec, Transparency};
 use crate::texture::{ColorSpace, Sampler, Texture, UvTransform};
 use crate::{Error, Result};
@@ -68,9 +68,7 @@ pub struct Prepared {
 /// A scene material: its texture replaces C (so C counts as white where
 /// there is one). A texture that cannot be read is an error: the scene asked for it.
 pub fn prepare_scene_material(m: &Material, render: &RenderSettings, at: &str, textures: &TextureCache) -> Result<Prepared> {
-    let load = |source: TextureSource, space| {
-        textures.load(&source, space).map_err(|e| Error::scene(at.to_string(), e.to_string()))
-    };
+    let load = |source: TextureSource, space| textures.load(&source, space).map_err(|e| Error::scene(at.to_string(), e.to_string()));
     let albedo = match &m.texture {
         None => None,
         Some(TextureSpec::File(path)) => Some(load(TextureSource::File(path.clone()), ColorSpace::Srgb)?),

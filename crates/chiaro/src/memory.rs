@@ -108,7 +108,9 @@ fn advice(kind: Use) -> &'static str {
     match kind {
         Use::Geometry => "use fewer or coarser meshes, or raise the limit (--memory-limit)",
         Use::Image => "render a smaller image or fewer passes, or raise the limit (--memory-limit)",
-        Use::Shadows => "lower shadows.resolution, use shadows.method = \"ray\", cast shadows from fewer lights, or raise the limit (--memory-limit)",
+        Use::Shadows => {
+            "lower shadows.resolution, use shadows.method = \"ray\", cast shadows from fewer lights, or raise the limit (--memory-limit)"
+        }
     }
 }
 

@@ -6,7 +6,7 @@
 //! and a 32-bit integer TIFF (`write_passes`).
 
 use crate::pipeline::overlay::LinePath;
-use crate::pipeline::passes::{PixelId, Passes};
+use crate::pipeline::passes::{Passes, PixelId};
 use crate::pipeline::RgbImage;
 use crate::{Error, Result};
 use image::codecs::openexr::OpenExrEncoder;
@@ -62,9 +62,7 @@ pub fn write_svg(drawing: &LineDrawing, path: &Path) -> Result<()> {
     }
     let file = PendingFile::create(path)?;
     let mut out = file.writer()?;
-    out.write_all(svg_text(drawing).as_bytes())
-        .and_then(|()| out.flush())
-        .map_err(|e| Error::io(path, "cannot write", e))?;
+    out.write_all(svg_text(drawing).as_bytes()).and_then(|()| out.flush()).map_err(|e| Error::io(path, "cannot write", e))?;
     drop(out);
     file.commit()
 }
@@ -119,11 +117,16 @@ pub fn write_passes(passes: &Passes, image_path: &Path) -> Result<Vec<PathBuf>> 
     let beside = |suffix: &str| image_path.with_extension(suffix);
     let mut files = Vec::new();
     if let Some(rgba) = &passes.rgba {
-        files.push(write_pending(&beside("rgba.exr"), |out, path| write_exr(out, path, w, h, rgba.as_flattened(), ExtendedColorType::Rgba32F))?);
+        files.push(write_pending(&beside("rgba.exr"), |out, path| {
+            write_exr(out, path, w, h, rgba.as_flattened(), ExtendedColorType::Rgba32F)
+        })?);
     }
     if let Some(depth) = &passes.depth {
         files.push(write_pending(&beside("depth.tiff"), |out, path| {
-            tiff_result(path, tiff::encoder::TiffEncoder::new(out).and_then(|mut e| e.write_image::<tiff::encoder::colortype::Gray32Float>(w, h, depth)))
+            tiff_result(
+                path,
+                tiff::encoder::TiffEncoder::new(out).and_then(|mut e| e.write_image::<tiff::encoder::colortype::Gray32Float>(w, h, depth)),
+            )
         })?);
     }
     if let Some(ids) = &passes.ids {
@@ -136,11 +139,16 @@ pub fn write_passes(passes: &Passes, image_path: &Path) -> Result<Vec<PathBuf>> 
         })?);
         let triangles: Vec<u32> = ids.iter().map(|id| id.triangle).collect();
         files.push(write_pending(&beside("triangle.tiff"), |out, path| {
-            tiff_result(path, tiff::encoder::TiffEncoder::new(out).and_then(|mut e| e.write_image::<tiff::encoder::colortype::Gray32>(w, h, &triangles)))
+            tiff_result(
+                path,
+                tiff::encoder::TiffEncoder::new(out).and_then(|mut e| e.write_image::<tiff::encoder::colortype::Gray32>(w, h, &triangles)),
+            )
         })?);
     }
     if let Some(normal) = &passes.normal {
-        files.push(write_pending(&beside("normal.exr"), |out, path| write_exr(out, path, w, h, normal.as_flattened(), ExtendedColorType::Rgb32F))?);
+        files.push(write_pending(&beside("normal.exr"), |out, path| {
+            write_exr(out, path, w, h, normal.as_flattened(), ExtendedColorType::Rgb32F)
+        })?);
     }
     let paths = files.iter().map(|f| f.path().to_path_buf()).collect();
     for f in files {
@@ -204,11 +212,8 @@ impl PendingFile {
             return Err(Error::file(path, "cannot write: its folder does not exist"));
         }
         let suffix = format!(".{}.tmp", path.extension().and_then(|e| e.to_str()).unwrap_or("out"));
-        let tmp = tempfile::Builder::new()
-            .prefix(".chiaro-")
-            .suffix(&suffix)
-            .tempfile_in(dir)
-            .map_err(|e| Error::io(path, "cannot write", e))?;
+        let tmp =
+            tempfile::Builder::new().prefix(".chiaro-").suffix(&suffix).tempfile_in(dir).map_err(|e| Error::io(path, "cannot write", e))?;
         Ok(PendingFile { path: path.to_path_buf(), tmp: tmp.into_temp_path() })
     }
 

@@ -9,24 +9,24 @@ mod place;
 
 use crate::camera::{fitted, Bounds, Camera};
 use crate::cancel::CancelToken;
+use crate::frame::{Draw, Frame, Layer, Target};
+use crate::geometry::edges::EdgeGraph;
 use crate::geometry::TriMesh;
 use crate::lighting::LightSet;
 use crate::materials::TextureCache;
 use crate::memory::{self, Budget, Use};
 use crate::output::LineDrawing;
-use crate::frame::{Draw, Frame, Layer, Target};
 use crate::pipeline::overlay::{dash_lengths, hidden_line_color};
-use crate::pipeline::resolve::{clamp_sample, encode};
 use crate::pipeline::passes::{PassSet, Passes};
+use crate::pipeline::resolve::{clamp_sample, encode};
 use crate::pipeline::samples::SUPPORTED_SAMPLES;
+use crate::pipeline::shadows::{build_shadows, ShadowCache, ShadowWork};
 use crate::pipeline::{render_frame, render_frame_with_lines, render_frame_with_passes, take_frame_memory, FrameStats, RgbImage};
 use crate::scene::limits::{MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE_PX as MAX_IMAGE_EDGE};
 use crate::scene::{CameraSettings, HiddenEdges, Light, LineStyle, Scene};
-use crate::pipeline::shadows::{build_shadows, ShadowCache, ShadowWork};
 use crate::shadow::Shadows;
 use crate::{Error, Result};
 use glam::{Vec2, Vec3};
-use crate::geometry::edges::EdgeGraph;
 use place::{build_object, place, Built, Placed};
 use rayon::prelude::*;
 use std::sync::{Arc, Mutex};
@@ -388,9 +388,7 @@ fn thread_pool(threads: usize) -> Result<rayon::ThreadPool> {
 fn check_triangles(draws: &[Draw]) -> Result<()> {
     let triangles: usize = draws.iter().map(|d| d.mesh.triangles.len()).sum();
     if triangles > MAX_SCENE_TRIANGLES {
-        return Err(Error::invalid(format!(
-            "scene has {triangles} triangles, more than the limit of {MAX_SCENE_TRIANGLES}"
-        )));
+        return Err(Error::invalid(format!("scene has {triangles} triangles, more than the limit of {MAX_SCENE_TRIANGLES}")));
     }
     Ok(())
 }
@@ -404,10 +402,7 @@ fn union_of_bounds(draws: &[Draw]) -> Option<Bounds> {
 fn target_of(scene: &Scene) -> Result<Target> {
     let im = &scene.image;
     if im.width == 0 || im.height == 0 || im.width > MAX_IMAGE_EDGE || im.height > MAX_IMAGE_EDGE {
-        return Err(Error::invalid(format!(
-            "image size {}x{} is outside 1..={MAX_IMAGE_EDGE} pixels per edge",
-            im.width, im.height
-        )));
+        return Err(Error::invalid(format!("image size {}x{} is outside 1..={MAX_IMAGE_EDGE} pixels per edge", im.width, im.height)));
     }
     if im.width as u64 * im.height as u64 > MAX_IMAGE_PIXELS {
         return Err(Error::invalid(format!("image of {}x{} has more than {MAX_IMAGE_PIXELS} pixels", im.width, im.height)));

@@ -40,12 +40,15 @@ pub fn build_shape(shape: &Shape, normals: NormalMode, crease_angle_deg: Option<
 
 /// `build_shape`, adding to `warnings` what a mesh file's importer
 /// tolerated (a missing material library or texture, a bad colour ...).
-pub fn build_shape_reporting(shape: &Shape, normals: NormalMode, crease_angle_deg: Option<f32>, warnings: &mut Vec<String>) -> Result<TriMesh> {
+pub fn build_shape_reporting(
+    shape: &Shape,
+    normals: NormalMode,
+    crease_angle_deg: Option<f32>,
+    warnings: &mut Vec<String>,
+) -> Result<TriMesh> {
     if let Some(deg) = crease_angle_deg {
         if !(0.0..=180.0).contains(&deg) {
-            return Err(Error::invalid(format!(
-                "crease_angle = {deg}: must be a number of degrees in 0..=180"
-            )));
+            return Err(Error::invalid(format!("crease_angle = {deg}: must be a number of degrees in 0..=180")));
         }
     }
     let surface = tessellate_shape(shape, warnings)?;
@@ -72,28 +75,12 @@ fn tessellate_shape(shape: &Shape, warnings: &mut Vec<String>) -> Result<Surface
     check_shape(shape)?;
     Ok(match shape {
         Shape::Sphere { radius, segments } => Surface::Parts(p::sphere(*radius, *segments)),
-        Shape::Cylinder {
-            radius,
-            height,
-            segments,
-            caps,
-        } => Surface::Parts(p::cylinder(*radius, *height, *segments, *caps)),
-        Shape::Cone {
-            radius,
-            height,
-            segments,
-            cap,
-        } => Surface::Parts(p::cone(*radius, *height, *segments, *cap)),
-        Shape::Torus {
-            radius,
-            tube,
-            segments,
-        } => Surface::Parts(p::torus(*radius, *tube, *segments)),
+        Shape::Cylinder { radius, height, segments, caps } => Surface::Parts(p::cylinder(*radius, *height, *segments, *caps)),
+        Shape::Cone { radius, height, segments, cap } => Surface::Parts(p::cone(*radius, *height, *segments, *cap)),
+        Shape::Torus { radius, tube, segments } => Surface::Parts(p::torus(*radius, *tube, *segments)),
         Shape::Box { size } => Surface::Parts(p::cuboid(*size)),
         Shape::Plane { size } => Surface::Parts(p::plane(*size)),
-        Shape::Revolution { profile, segments } => {
-            Surface::Parts(p::revolution(profile, *segments)?)
-        }
+        Shape::Revolution { profile, segments } => Surface::Parts(p::revolution(profile, *segments)?),
         Shape::Teapot { segments } => Surface::Patches(teapot(*segments)?),
         Shape::Bezier { file, segments } => read_patch_surface(file, *segments)?,
         Shape::Mesh { file } => {
@@ -120,9 +107,7 @@ fn read_patch_surface(file: &Path, segments: u32) -> Result<Surface> {
     let triangles = 2 * patches.len() as u64 * u64::from(segments).pow(2);
     if triangles > MAX_PATCH_TRIANGLES {
         let count = patches.len();
-        let why = format!(
-            "{count} patches × {segments}² segments make {triangles} triangles (at most {MAX_PATCH_TRIANGLES})"
-        );
+        let why = format!("{count} patches × {segments}² segments make {triangles} triangles (at most {MAX_PATCH_TRIANGLES})");
         return Err(Error::file(file, why));
     }
     Ok(Surface::Patches(tessellate(&patches, segments)))
@@ -135,23 +120,9 @@ fn check_shape(shape: &Shape) -> Result<()> {
             check_positive("sphere", "radius", *radius)?;
             check_segments("sphere", *segments)
         }
-        Shape::Cylinder {
-            radius,
-            height,
-            segments,
-            ..
-        } => check_round("cylinder", *radius, *height, *segments),
-        Shape::Cone {
-            radius,
-            height,
-            segments,
-            ..
-        } => check_round("cone", *radius, *height, *segments),
-        Shape::Torus {
-            radius,
-            tube,
-            segments,
-        } => {
+        Shape::Cylinder { radius, height, segments, .. } => check_round("cylinder", *radius, *height, *segments),
+        Shape::Cone { radius, height, segments, .. } => check_round("cone", *radius, *height, *segments),
+        Shape::Torus { radius, tube, segments } => {
             check_positive("torus", "radius", *radius)?;
             check_positive("torus", "tube", *tube)?;
             if tube >= radius {
@@ -199,9 +170,7 @@ fn check_positive(shape: &str, key: &str, value: f32) -> Result<()> {
     if value.is_finite() && value > 0.0 {
         Ok(())
     } else {
-        Err(Error::invalid(format!(
-            "{shape}: {key} = {value} must be a finite number > 0"
-        )))
+        Err(Error::invalid(format!("{shape}: {key} = {value} must be a finite number > 0")))
     }
 }
 
@@ -209,9 +178,7 @@ fn check_segments(shape: &str, segments: u32) -> Result<()> {
     if (MIN_SEGMENTS..=MAX_SEGMENTS).contains(&segments) {
         Ok(())
     } else {
-        Err(Error::invalid(format!(
-            "{shape}: segments = {segments} must be in {MIN_SEGMENTS}..={MAX_SEGMENTS}"
-        )))
+        Err(Error::invalid(format!("{shape}: segments = {segments} must be in {MIN_SEGMENTS}..={MAX_SEGMENTS}")))
     }
 }
 
@@ -219,9 +186,7 @@ fn check_patch_segments(shape: &str, segments: u32) -> Result<()> {
     if (1..=MAX_PATCH_SEGMENTS).contains(&segments) {
         Ok(())
     } else {
-        Err(Error::invalid(format!(
-            "{shape}: segments = {segments} must be in 1..={MAX_PATCH_SEGMENTS}"
-        )))
+        Err(Error::invalid(format!("{shape}: segments = {segments} must be in 1..={MAX_PATCH_SEGMENTS}")))
     }
 }
 
@@ -230,21 +195,10 @@ fn check_patch_segments(shape: &str, segments: u32) -> Result<()> {
 pub fn check_mesh(path: &Path, mesh: &TriMesh) -> Result<()> {
     let n = mesh.positions.len();
     if let Some(v) = mesh.positions.iter().position(|p| !p.is_finite()) {
-        return Err(Error::file(
-            path,
-            format!("vertex {v} has a non-finite coordinate"),
-        ));
+        return Err(Error::file(path, format!("vertex {v} has a non-finite coordinate")));
     }
-    if let Some((t, tri)) = mesh
-        .triangles
-        .iter()
-        .enumerate()
-        .find(|(_, tri)| tri.iter().any(|&i| i as usize >= n))
-    {
-        return Err(Error::file(
-            path,
-            format!("triangle {t} refers to vertex {tri:?}, but there are {n} vertices"),
-        ));
+    if let Some((t, tri)) = mesh.triangles.iter().enumerate().find(|(_, tri)| tri.iter().any(|&i| i as usize >= n)) {
+        return Err(Error::file(path, format!("triangle {t} refers to vertex {tri:?}, but there are {n} vertices")));
     }
     let lens = [("normals", mesh.normals.len()), ("uvs", mesh.uvs.len()), ("colors", mesh.colors.len())];
     for (what, len) in lens {

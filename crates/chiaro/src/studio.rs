@@ -91,12 +91,13 @@ pub fn value_of<T: Copy>(table: &[(&str, T)], name: &str) -> Option<T> {
 
 /// `["feature", "silhouette"]`: each kind in `edges`, in the order of `EDGE_NAMES`.
 fn edge_list(edges: EdgeModes) -> String {
-    let names: Vec<String> = EDGE_NAMES
-        .iter()
-        .filter(|(_, m)| !m.is_empty() && edges.contains(*m))
-        .map(|(name, _)| format!("\"{name}\""))
-        .collect();
-    if names.is_empty() { "\"none\"".to_string() } else { format!("[{}]", names.join(", ")) }
+    let names: Vec<String> =
+        EDGE_NAMES.iter().filter(|(_, m)| !m.is_empty() && edges.contains(*m)).map(|(name, _)| format!("\"{name}\"")).collect();
+    if names.is_empty() {
+        "\"none\"".to_string()
+    } else {
+        format!("[{}]", names.join(", "))
+    }
 }
 
 /// The knobs a model and a scene file share: each one `None` when not
@@ -256,14 +257,7 @@ fn upright(b: Bounds, up: UpAxis) -> Bounds {
 fn write_camera(t: &mut String, options: &StudioOptions, bounds: Bounds) {
     let (direction, up) = options.view.eye_direction_and_up();
     let center = bounds.center();
-    let settings = CameraSettings {
-        eye: center + direction,
-        target: center,
-        up,
-        fov_y_deg: FOV_DEG,
-        fit: true,
-        ..CameraSettings::DEFAULT
-    };
+    let settings = CameraSettings { eye: center + direction, target: center, up, fov_y_deg: FOV_DEG, fit: true, ..CameraSettings::DEFAULT };
     let _ = writeln!(t, "\n[camera]");
     if options.ground {
         let aspect = options.width as f32 / options.height.max(1) as f32;
@@ -312,7 +306,8 @@ fn write_floor(t: &mut String, bounds: Bounds) {
     let center = bounds.center();
     let position = Vec3::new(center.x, bounds.min.y - gap, center.z);
     let _ = writeln!(t, "\n# The floor, just below the model.\n[[objects]]\nshape = \"plane\"");
-    let _ = writeln!(t, "size = [{}, {}]\nposition = {}\nmaterial = \"floor\"\nedges = \"none\"", number(side), number(side), vector(position));
+    let _ =
+        writeln!(t, "size = [{}, {}]\nposition = {}\nmaterial = \"floor\"\nedges = \"none\"", number(side), number(side), vector(position));
 }
 
 /// A line `text` with `# comment` after it, the comments of a section aligned.
@@ -335,7 +330,11 @@ fn number(x: f32) -> String {
         let decimals = (5 - magnitude).max(1) as usize;
         let text = format!("{x:.decimals$}");
         let trimmed = text.trim_end_matches('0');
-        if trimmed.ends_with('.') { format!("{trimmed}0") } else { trimmed.to_string() }
+        if trimmed.ends_with('.') {
+            format!("{trimmed}0")
+        } else {
+            trimmed.to_string()
+        }
     } else {
         format!("{x:.5e}")
     }
@@ -372,7 +371,10 @@ mod tests {
             let knobs = Knobs { shading: Some(shading), style: Some(style), edges: Some(edges), samples: Some(8) };
             let options = StudioOptions { knobs, ..StudioOptions::DEFAULT };
             let scene = parsed(&options, &facts());
-            assert_eq!((scene.render.shading, scene.render.lines.style, scene.render.lines.edges, scene.image.samples), (shading, style, edges, 8));
+            assert_eq!(
+                (scene.render.shading, scene.render.lines.style, scene.render.lines.edges, scene.image.samples),
+                (shading, style, edges, 8)
+            );
         };
         for (_, shading) in SHADING_NAMES {
             for (_, style) in STYLE_NAMES {

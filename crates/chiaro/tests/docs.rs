@@ -83,12 +83,7 @@ fn table_keys(heading: &str) -> BTreeSet<String> {
         .split("\n#")
         .find(|s| s.trim_start_matches('#').trim_start().starts_with(heading))
         .unwrap_or_else(|| panic!("no section `{heading}` in docs/scene-format.md"));
-    section
-        .lines()
-        .filter_map(|l| l.strip_prefix("| `"))
-        .filter_map(|l| l.split('`').next())
-        .map(String::from)
-        .collect()
+    section.lines().filter_map(|l| l.strip_prefix("| `")).filter_map(|l| l.split('`').next()).map(String::from).collect()
 }
 
 /// The keys the parser takes where `toml` puts an unknown key `zzz`, read
@@ -133,11 +128,7 @@ fn the_object_tables_list_exactly_the_keys_each_shape_takes() {
     // The table of the keys of a mesh given inline follows the Shapes table.
     let (shapes, inline) = shapes.split_once("A mesh given inline").expect("the inline mesh table");
     let inline: Vec<&str> = inline.lines().filter_map(|l| l.strip_prefix("| `")?.split('`').next()).collect();
-    let rows: Vec<(&str, &str)> = shapes
-        .lines()
-        .filter_map(|l| l.strip_prefix("| `"))
-        .filter_map(|l| l.split_once("` | "))
-        .collect();
+    let rows: Vec<(&str, &str)> = shapes.lines().filter_map(|l| l.strip_prefix("| `")).filter_map(|l| l.split_once("` | ")).collect();
     assert!(rows.len() >= 10, "the Shapes table has {} rows", rows.len());
     for (shape, rest) in rows {
         // The shape's own keys: the backticked names in its row.

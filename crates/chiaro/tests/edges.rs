@@ -7,8 +7,8 @@ mod common;
 
 use chiaro::geometry::edges::NO_FACE;
 use chiaro::output::svg_text;
-use chiaro::RgbImage;
 use chiaro::Renderer;
+use chiaro::RgbImage;
 use common::image::{count_pixels, pixel_at};
 use common::snippets::{ortho_from_z, AMBIENT};
 use common::{load, pixel, pool};
@@ -213,7 +213,8 @@ fn edges_on_coplanar_and_crease_faces_are_drawn_at_every_pixel_at_any_zoom_and_a
     // The surface has no red: any red is the edge's coverage (at least 1 − √½).
     let red = |c: Vec3| c.x > 0.25;
     // A 1 mm cube and a 355.6 × 3.175 mm plate, near and far, from several sides.
-    let cases = [(Vec3::splat(1.0), 2.0), (Vec3::splat(1.0), 8.0), (Vec3::new(355.6, 3.175, 355.6), 600.0), (Vec3::new(355.6, 3.175, 355.6), 60.0)];
+    let cases =
+        [(Vec3::splat(1.0), 2.0), (Vec3::splat(1.0), 8.0), (Vec3::new(355.6, 3.175, 355.6), 600.0), (Vec3::new(355.6, 3.175, 355.6), 60.0)];
     let eyes = [Vec3::new(3.0, 2.0, 1.0), Vec3::new(-1.0, 4.0, 2.5), Vec3::new(0.3, 1.0, -3.0), Vec3::new(2.0, 0.2, 2.0)];
     for (size, view_height) in cases {
         for eye in eyes {
@@ -349,10 +350,12 @@ segments = 48
 
 #[test]
 fn edges_are_the_same_on_one_thread_and_many() {
-    let scene = format!("{}\n[[lights]]\ntype = \"point\"\nposition = [3.0, 4.0, 5.0]\n", all_edges_box(Vec3::ONE, Vec3::new(2.0, 1.5, 1.0), 2.5));
+    let scene =
+        format!("{}\n[[lights]]\ntype = \"point\"\nposition = [3.0, 4.0, 5.0]\n", all_edges_box(Vec3::ONE, Vec3::new(2.0, 1.5, 1.0), 2.5));
     let many = common::render(&scene, &["render.edges=[\"feature\", \"silhouette\"]", "image.width=301", "image.height=203"]);
     let pool = pool(1);
-    let one = pool.install(|| common::render(&scene, &["render.edges=[\"feature\", \"silhouette\"]", "image.width=301", "image.height=203"]));
+    let one =
+        pool.install(|| common::render(&scene, &["render.edges=[\"feature\", \"silhouette\"]", "image.width=301", "image.height=203"]));
     assert_eq!(one, many);
     let lines = pool.install(|| load(UNIT_CUBE_ISO, &["render.hidden_edges=\"dashed\""]).render_drawing().unwrap().0);
     assert_eq!(lines, load(UNIT_CUBE_ISO, &["render.hidden_edges=\"dashed\""]).render_drawing().unwrap().0);

@@ -3,8 +3,8 @@
 
 mod common;
 
-use chiaro::Renderer;
 use chiaro::Error;
+use chiaro::Renderer;
 use common::{demo, render_scene};
 use std::time::{Duration, Instant};
 
@@ -54,7 +54,8 @@ fn two_renderers_of_one_thread_each_render_side_by_side() {
         })
         .collect();
     let images: Vec<_> = std::thread::scope(|scope| {
-        let jobs: Vec<_> = renderers.iter().map(|r| scope.spawn(move || (0..3).map(|_| r.render().expect("renders").0).collect::<Vec<_>>())).collect();
+        let jobs: Vec<_> =
+            renderers.iter().map(|r| scope.spawn(move || (0..3).map(|_| r.render().expect("renders").0).collect::<Vec<_>>())).collect();
         jobs.into_iter().map(|j| j.join().expect("no panic")).collect()
     });
     for (k, frames) in images.iter().enumerate() {

@@ -5,9 +5,9 @@
 
 mod common;
 
-use chiaro::RgbImage;
-use chiaro::Renderer;
 use chiaro::scene::load_scene;
+use chiaro::Renderer;
+use chiaro::RgbImage;
 use common::image::{colours, differing_pixels};
 use common::{repo, toml_files};
 use std::path::{Path, PathBuf};
@@ -50,9 +50,7 @@ fn check(path: &Path) -> Result<(), String> {
 fn every_example_renders_something() {
     let scenes = toml_files(&examples_dir());
     assert!(!scenes.is_empty(), "no scenes in {}", examples_dir().display());
-    let failures: Vec<String> = scenes
-        .iter()
-        .filter_map(|p| check(p).err().map(|e| format!("{}: {e}", p.file_name().unwrap().to_string_lossy())))
-        .collect();
+    let failures: Vec<String> =
+        scenes.iter().filter_map(|p| check(p).err().map(|e| format!("{}: {e}", p.file_name().unwrap().to_string_lossy()))).collect();
     assert!(failures.is_empty(), "{} of {} examples fail:\n{}", failures.len(), scenes.len(), failures.join("\n"));
 }

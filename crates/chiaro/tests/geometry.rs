@@ -27,14 +27,8 @@ pub fn data_path(relative: &str) -> PathBuf {
 }
 
 /// Every way of computing vertex normals.
-pub const ALL_MODES: [NormalMode; 6] = [
-    NormalMode::Average,
-    NormalMode::Area,
-    NormalMode::Angle,
-    NormalMode::File,
-    NormalMode::Exact,
-    NormalMode::Flat,
-];
+pub const ALL_MODES: [NormalMode; 6] =
+    [NormalMode::Average, NormalMode::Area, NormalMode::Angle, NormalMode::File, NormalMode::Exact, NormalMode::Flat];
 
 /// A triangle's corners in f64.
 pub fn corners(mesh: &TriMesh, t: usize) -> [DVec3; 3] {
@@ -68,11 +62,7 @@ pub fn face_normal(mesh: &TriMesh, t: usize) -> Vec3 {
 
 /// The centroid of triangle t.
 pub fn centroid(mesh: &TriMesh, t: usize) -> Vec3 {
-    mesh.triangles[t]
-        .iter()
-        .map(|&i| mesh.positions[i as usize])
-        .sum::<Vec3>()
-        / 3.0
+    mesh.triangles[t].iter().map(|&i| mesh.positions[i as usize]).sum::<Vec3>() / 3.0
 }
 
 /// How often each directed edge (between welded positions) is used.
@@ -93,14 +83,8 @@ pub fn directed_edges(mesh: &TriMesh) -> HashMap<(u32, u32), u32> {
 pub fn assert_closed(mesh: &TriMesh, what: &str) {
     let edges = directed_edges(mesh);
     for (&(a, b), &count) in &edges {
-        assert_eq!(
-            count, 1,
-            "{what}: edge {a}→{b} used {count} times in the same direction"
-        );
-        assert!(
-            edges.contains_key(&(b, a)),
-            "{what}: edge {a}→{b} has no opposite (a hole)"
-        );
+        assert_eq!(count, 1, "{what}: edge {a}→{b} used {count} times in the same direction");
+        assert!(edges.contains_key(&(b, a)), "{what}: edge {a}→{b} has no opposite (a hole)");
     }
 }
 
@@ -115,25 +99,15 @@ pub fn assert_no_zero_area(mesh: &TriMesh, what: &str) {
 /// Every normal is finite and of unit length, and agrees with the winding of
 /// every triangle that uses its vertex (n · face normal > 0).
 pub fn assert_normals_sane(mesh: &TriMesh, what: &str) {
-    assert_eq!(
-        mesh.normals.len(),
-        mesh.positions.len(),
-        "{what}: one normal per vertex"
-    );
+    assert_eq!(mesh.normals.len(), mesh.positions.len(), "{what}: one normal per vertex");
     for (v, n) in mesh.normals.iter().enumerate() {
-        assert!(
-            n.is_finite() && (n.length() - 1.0).abs() < 1e-4,
-            "{what}: normal {v} = {n} is not unit"
-        );
+        assert!(n.is_finite() && (n.length() - 1.0).abs() < 1e-4, "{what}: normal {v} = {n} is not unit");
     }
     for (t, tri) in mesh.triangles.iter().enumerate() {
         let face = face_normal(mesh, t);
         for &v in tri {
             let dot = mesh.normals[v as usize].dot(face);
-            assert!(
-                dot > 0.0,
-                "{what}: vertex {v} normal disagrees with triangle {t} (n·f = {dot})"
-            );
+            assert!(dot > 0.0, "{what}: vertex {v} normal disagrees with triangle {t} (n·f = {dot})");
         }
     }
 }
@@ -141,8 +115,5 @@ pub fn assert_normals_sane(mesh: &TriMesh, what: &str) {
 /// |actual − expected| ≤ rel · |expected|, printing both numbers.
 pub fn assert_close(actual: f64, expected: f64, rel: f64, what: &str) {
     let err = (actual - expected).abs() / expected.abs().max(1e-30);
-    assert!(
-        err <= rel,
-        "{what}: got {actual}, expected {expected} (relative error {err:.2e} > {rel:.0e})"
-    );
+    assert!(err <= rel, "{what}: got {actual}, expected {expected} (relative error {err:.2e} > {rel:.0e})");
 }

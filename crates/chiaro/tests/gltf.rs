@@ -84,8 +84,7 @@ impl Bin {
     /// Adds `bytes` as a new buffer view (with `stride`, if any); its index.
     fn view(&mut self, bytes: &[u8], stride: Option<usize>) -> usize {
         self.bytes.resize(self.bytes.len().next_multiple_of(4), 0);
-        let mut view =
-            json!({ "buffer": 0, "byteOffset": self.bytes.len(), "byteLength": bytes.len() });
+        let mut view = json!({ "buffer": 0, "byteOffset": self.bytes.len(), "byteLength": bytes.len() });
         if let Some(stride) = stride {
             view["byteStride"] = json!(stride);
         }
@@ -144,19 +143,11 @@ fn tetrahedron() -> (Bin, Value) {
     }
     let indices: Vec<u8> = (0..12u32).flat_map(|i| i.to_le_bytes()).collect();
     let mut bin = Bin::default();
-    let views = [
-        bin.view(&f32s(&positions), None),
-        bin.view(&f32s(&normals), None),
-        bin.view(&indices, None),
-    ];
+    let views = [bin.view(&f32s(&positions), None), bin.view(&f32s(&normals), None), bin.view(&indices, None)];
     let mut position = accessor(views[0], F32, 12, "VEC3");
     position["min"] = json!([0.0, 0.0, 0.0]);
     position["max"] = json!([1.0, 1.0, 1.0]);
-    let accessors = json!([
-        position,
-        accessor(views[1], F32, 12, "VEC3"),
-        accessor(views[2], U32, 12, "SCALAR")
-    ]);
+    let accessors = json!([position, accessor(views[1], F32, 12, "VEC3"), accessor(views[2], U32, 12, "SCALAR")]);
     (bin, accessors)
 }
 
@@ -203,14 +194,8 @@ fn box_textured_glb_and_gltf_give_the_same_mesh_with_embedded_and_file_textures(
     let gltf_path = model("BoxTextured/glTF/BoxTextured.gltf");
     let gltf = load_model(&gltf_path);
     assert_eq!(glb.triangles.len(), 12);
-    assert_eq!(
-        (&glb.positions, &glb.normals, &glb.uvs),
-        (&gltf.positions, &gltf.normals, &gltf.uvs)
-    );
-    assert_eq!(
-        (&glb.triangles, &glb.triangle_materials),
-        (&gltf.triangles, &gltf.triangle_materials)
-    );
+    assert_eq!((&glb.positions, &glb.normals, &glb.uvs), (&gltf.positions, &gltf.normals, &gltf.uvs));
+    assert_eq!((&glb.triangles, &glb.triangle_materials), (&gltf.triangles, &gltf.triangle_materials));
     assert_winding_agrees_with_normals(&glb);
     let png_path = model("BoxTextured/glTF/CesiumLogoFlat.png");
     let png = std::fs::read(&png_path).unwrap();
@@ -227,10 +212,7 @@ fn box_textured_glb_and_gltf_give_the_same_mesh_with_embedded_and_file_textures(
     assert_eq!((m.name.as_str(), m.specular), ("Texture", Vec3::splat(0.04)));
     assert_eq!((n.name.as_str(), n.specular), ("material 0", Vec3::ONE), "metallic by default");
     assert_eq!((m.wrap, m.diffuse, m.alpha), (n.wrap, n.diffuse, n.alpha));
-    assert_eq!(
-        (m.wrap, m.diffuse, m.alpha),
-        ([TextureWrap::Repeat; 2], Vec3::ONE, AlphaMode::Opaque)
-    );
+    assert_eq!((m.wrap, m.diffuse, m.alpha), ([TextureWrap::Repeat; 2], Vec3::ONE, AlphaMode::Opaque));
     // The UVs run to u = 6 (hence REPEAT); v is flipped: v' = 1 − v.
     assert_eq!(uv_bounds(&glb), (Vec2::ZERO, Vec2::new(6.0, 1.0)));
     let doc = read_json(&gltf_path);
@@ -272,18 +254,10 @@ fn duck_is_placed_by_its_node_transform_with_normals_uvs_and_a_texture() {
     assert!(warnings.is_empty(), "{warnings:?}");
     // From the JSON: node 0 (a scale) holds node 2 (the mesh, no transform).
     let doc = glb_json(&bytes);
-    assert_eq!(
-        (doc["nodes"][0]["children"][0].as_u64(), doc["nodes"][2]["mesh"].as_u64()),
-        (Some(2), Some(0))
-    );
+    assert_eq!((doc["nodes"][0]["children"][0].as_u64(), doc["nodes"][2]["mesh"].as_u64()), (Some(2), Some(0)));
     assert!(doc["nodes"][2].get("matrix").is_none());
-    let position = &doc["accessors"]
-        [doc["meshes"][0]["primitives"][0]["attributes"]["POSITION"].as_u64().unwrap() as usize];
-    let (lo, hi) = moved_bounds(
-        matrix(&doc["nodes"][0]["matrix"]),
-        vec3(&position["min"]),
-        vec3(&position["max"]),
-    );
+    let position = &doc["accessors"][doc["meshes"][0]["primitives"][0]["attributes"]["POSITION"].as_u64().unwrap() as usize];
+    let (lo, hi) = moved_bounds(matrix(&doc["nodes"][0]["matrix"]), vec3(&position["min"]), vec3(&position["max"]));
     let (mesh_lo, mesh_hi) = mesh.bounds().unwrap();
     assert_near(mesh_lo, lo, 1e-6, "min");
     assert_near(mesh_hi, hi, 1e-6, "max");
@@ -299,10 +273,7 @@ fn duck_is_placed_by_its_node_transform_with_normals_uvs_and_a_texture() {
         other => panic!("expected an embedded PNG, found {other:?}"),
     }
     let info = mesh_info(&mesh);
-    assert_eq!(
-        (info.triangles, info.has_normals, info.has_uvs, info.materials.len()),
-        (4_212, true, true, 1)
-    );
+    assert_eq!((info.triangles, info.has_normals, info.has_uvs, info.materials.len()), (4_212, true, true, 1));
     assert!(info.is_watertight(), "{info}");
     assert_eq!(info.defects.degenerate_triangles, 0, "{info}");
 }
@@ -339,8 +310,7 @@ fn strips_fans_small_indices_normalized_uvs_and_sparse_positions() {
     let quad_u8 = [0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 1, 1, 0, 0];
     let quad = bin.view(&quad_u8, Some(4));
     let strip = bin.view(&[0, 1, 2, 3], None);
-    let uv16: Vec<u8> =
-        [0u16, 0, 65535, 0, 0, 65535, 65535, 65535].iter().flat_map(|v| v.to_le_bytes()).collect();
+    let uv16: Vec<u8> = [0u16, 0, 65535, 0, 0, 65535, 65535, 65535].iter().flat_map(|v| v.to_le_bytes()).collect();
     let uv16 = bin.view(&uv16, None);
     let fan = bin.view(&f32s(&[0., 0., 0., 1., 0., 0., 1., 1., 0., 0., 1., 0.]), None);
     let uv8 = bin.view(&[0, 255, 255, 255, 255, 0, 0, 0], None);
@@ -355,13 +325,7 @@ fn strips_fans_small_indices_normalized_uvs_and_sparse_positions() {
     uv16["normalized"] = json!(true);
     let mut uv8 = accessor(uv8, U8, 4, "VEC2");
     uv8["normalized"] = json!(true);
-    let accessors = json!([
-        accessor(quad, U8, 4, "VEC3"),
-        accessor(strip, U8, 4, "SCALAR"),
-        uv16,
-        fan_positions,
-        uv8
-    ]);
+    let accessors = json!([accessor(quad, U8, 4, "VEC3"), accessor(strip, U8, 4, "SCALAR"), uv16, fan_positions, uv8]);
     let meshes = json!([{ "primitives": [
         { "attributes": { "POSITION": 0, "TEXCOORD_0": 2 }, "indices": 1, "mode": 5 },
         { "attributes": { "POSITION": 3, "TEXCOORD_0": 4 }, "mode": 6 },
@@ -370,10 +334,7 @@ fn strips_fans_small_indices_normalized_uvs_and_sparse_positions() {
     let mut doc = document(&bin, accessors, meshes, json!([{ "mesh": 0 }]));
     doc["extensionsRequired"] = json!(["KHR_mesh_quantization"]);
     let (mesh, warnings) = load_mesh_with_warnings(&dir.json("shapes.gltf", &doc)).unwrap();
-    assert_mentions(
-        &warnings.join("\n"),
-        &["shapes.gltf: mesh 0 primitive 2: mode Points skipped"],
-    );
+    assert_mentions(&warnings.join("\n"), &["shapes.gltf: mesh 0 primitive 2: mode Points skipped"]);
     assert_eq!(warnings.len(), 1, "{warnings:?}");
     // Strip (v0 v1 v2), (v1 v3 v2); fan (v1 v2 v0), (v2 v3 v0), offset by 4.
     assert_eq!(mesh.triangles, [[0, 1, 2], [1, 3, 2], [5, 6, 4], [6, 7, 4]]);
@@ -426,26 +387,14 @@ fn metallic_roughness_and_alpha_modes_become_phong_and_alpha() {
     // n = 2/α² − 2 with α = 0.5² = 0.25: 30; specular = the base colour for a metal.
     assert_eq!((gold.name.as_str(), gold.shininess), ("gold", 30.0));
     assert_near(gold.specular, Vec3::new(1.0, 0.8, 0.2), 1e-6, "metal specular");
-    assert_eq!(
-        (gold.opacity, gold.alpha, gold.diffuse),
-        (0.5, AlphaMode::Blend, Vec3::new(1.0, 0.8, 0.2))
-    );
-    assert_eq!(
-        (masked.alpha, masked.opacity, masked.shininess),
-        (AlphaMode::Mask { cutoff: 0.5 }, 0.3, 1.0)
-    );
+    assert_eq!((gold.opacity, gold.alpha, gold.diffuse), (0.5, AlphaMode::Blend, Vec3::new(1.0, 0.8, 0.2)));
+    assert_eq!((masked.alpha, masked.opacity, masked.shininess), (AlphaMode::Mask { cutoff: 0.5 }, 0.3, 1.0));
     assert_eq!((masked.name.as_str(), masked.ambient), ("material 1", Vec3::new(0.2, 0.4, 0.6)));
-    assert_eq!(
-        (cut.alpha, cut.shininess, &cut.diffuse_texture),
-        (AlphaMode::Mask { cutoff: 0.25 }, 1000.0, &None)
-    );
+    assert_eq!((cut.alpha, cut.shininess, &cut.diffuse_texture), (AlphaMode::Mask { cutoff: 0.25 }, 1000.0, &None));
     assert_eq!((default.alpha, default.diffuse), (AlphaMode::Opaque, Vec3::splat(0.6)));
     assert_eq!(mesh.triangle_materials, [[0; 4], [1; 4], [2; 4], [3; 4]].concat());
     let all = warnings.join("\n");
-    assert_mentions(
-        &all,
-        &["material 2 baseColorTexture: uses TEXCOORD_1", "texture 5 does not exist"],
-    );
+    assert_mentions(&all, &["material 2 baseColorTexture: uses TEXCOORD_1", "texture 5 does not exist"]);
     assert_eq!(warnings.len(), 2, "{all}");
 }
 
@@ -483,10 +432,7 @@ fn broken_files_fail_with_one_line_naming_the_file() {
     assert_mentions(&load_err(&dir.write("v1.glb", &v1)), &["GLB version 1"]);
     let mut chunk = glb.clone();
     chunk[12..16].copy_from_slice(&100_000u32.to_le_bytes());
-    assert_mentions(
-        &load_err(&dir.write("chunk.glb", &chunk)),
-        &["chunk at byte 12 runs past the end"],
-    );
+    assert_mentions(&load_err(&dir.write("chunk.glb", &chunk)), &["chunk at byte 12 runs past the end"]);
     assert_mentions(&load_err(&dir.write("bad.gltf", "{ \"asset\": ")), &["invalid glTF JSON"]);
     assert_mentions(&load_err(&dir.write("text.glb", "hello")), &["invalid glTF JSON"]);
 
@@ -498,23 +444,15 @@ fn broken_files_fail_with_one_line_naming_the_file() {
     };
     let long = with("long.gltf", &|d| d["buffers"][0]["byteLength"] = json!(10_000));
     assert_mentions(&long, &["buffer 0 has 648 bytes, fewer than its byteLength 10000"]);
-    let b64 = with("b64.gltf", &|d| {
-        d["buffers"][0]["uri"] = json!("data:application/octet-stream;base64,AAA*AAA")
-    });
+    let b64 = with("b64.gltf", &|d| d["buffers"][0]["uri"] = json!("data:application/octet-stream;base64,AAA*AAA"));
     assert_mentions(&b64, &["bad base64"]);
     let view = with("view.gltf", &|d| d["accessors"][2]["count"] = json!(25));
-    assert_mentions(
-        &view,
-        &["mesh 0 primitive 0: accessor 2: 25 elements of 12 bytes at 288 overrun buffer view 1"],
-    );
-    let far = with("far.gltf", &|d| {
-        d["meshes"][0]["primitives"][0]["attributes"]["POSITION"] = json!(99)
-    });
+    assert_mentions(&view, &["mesh 0 primitive 0: accessor 2: 25 elements of 12 bytes at 288 overrun buffer view 1"]);
+    let far = with("far.gltf", &|d| d["meshes"][0]["primitives"][0]["attributes"]["POSITION"] = json!(99));
     assert_mentions(&far, &["accessor 99 does not exist"]);
     let v1 = with("old.gltf", &|d| d["asset"]["version"] = json!("1.0"));
     assert_mentions(&v1, &["glTF version \"1.0\" is not supported"]);
-    let draco =
-        with("draco.gltf", &|d| d["extensionsRequired"] = json!(["KHR_draco_mesh_compression"]));
+    let draco = with("draco.gltf", &|d| d["extensionsRequired"] = json!(["KHR_draco_mesh_compression"]));
     assert_mentions(&draco, &["requires the extension KHR_draco_mesh_compression"]);
     let empty = with("empty.gltf", &|d| d["scenes"][0]["nodes"] = json!([]));
     assert_mentions(&empty, &["no triangles"]);
@@ -524,15 +462,9 @@ fn broken_files_fail_with_one_line_naming_the_file() {
     let (mut bin, accessors) = tetrahedron();
     bin.bytes[288..292].copy_from_slice(&99u32.to_le_bytes());
     let doc = document(&bin, accessors, tetrahedron_mesh(), json!([{ "mesh": 0 }]));
-    assert_mentions(
-        &load_err(&dir.json("index.gltf", &doc)),
-        &["vertex index 99 is out of range (12 vertices)"],
-    );
+    assert_mentions(&load_err(&dir.json("index.gltf", &doc)), &["vertex index 99 is out of range (12 vertices)"]);
 
-    let lonely = dir.write(
-        "BoxTextured.gltf",
-        std::fs::read(model("BoxTextured/glTF/BoxTextured.gltf")).unwrap(),
-    );
+    let lonely = dir.write("BoxTextured.gltf", std::fs::read(model("BoxTextured/glTF/BoxTextured.gltf")).unwrap());
     assert_mentions(&load_err(&lonely), &["BoxTextured0.bin: file not found"]);
 }
 
@@ -540,12 +472,8 @@ fn broken_files_fail_with_one_line_naming_the_file() {
 fn number_paths(value: &Value, path: String, out: &mut Vec<String>) {
     match value {
         Value::Number(_) => out.push(path),
-        Value::Array(items) => {
-            items.iter().enumerate().for_each(|(i, v)| number_paths(v, format!("{path}/{i}"), out))
-        }
-        Value::Object(map) => {
-            map.iter().for_each(|(k, v)| number_paths(v, format!("{path}/{k}"), out))
-        }
+        Value::Array(items) => items.iter().enumerate().for_each(|(i, v)| number_paths(v, format!("{path}/{i}"), out)),
+        Value::Object(map) => map.iter().for_each(|(k, v)| number_paths(v, format!("{path}/{k}"), out)),
         _ => {}
     }
 }
@@ -557,30 +485,15 @@ fn mutated_gltf_files_never_panic() {
     let dir = Scratch::new();
     let mut rng = Lcg(11);
     let (bin, accessors) = tetrahedron();
-    let tetra = document(
-        &bin,
-        accessors,
-        tetrahedron_mesh(),
-        json!([{ "mesh": 0, "rotation": [0, 0, 0, 1] }]),
-    );
-    let edges = [
-        json!(0),
-        json!(1),
-        json!(-1),
-        json!(3),
-        json!(99),
-        json!(4294967295u64),
-        json!(1e30),
-        json!(0.5),
-    ];
+    let tetra = document(&bin, accessors, tetrahedron_mesh(), json!([{ "mesh": 0, "rotation": [0, 0, 0, 1] }]));
+    let edges = [json!(0), json!(1), json!(-1), json!(3), json!(99), json!(4294967295u64), json!(1e30), json!(0.5)];
     for (k, original) in [read_json(&model("Box/Box.gltf")), tetra].iter().enumerate() {
         let mut paths = Vec::new();
         number_paths(original, String::new(), &mut paths);
         for round in 0..150 {
             let mut doc = original.clone();
             for _ in 0..1 + rng.below(3) {
-                *doc.pointer_mut(&paths[rng.below(paths.len())]).unwrap() =
-                    edges[rng.below(edges.len())].clone();
+                *doc.pointer_mut(&paths[rng.below(paths.len())]).unwrap() = edges[rng.below(edges.len())].clone();
             }
             if let Ok(mesh) = load_mesh(&dir.json(&format!("mutant_{k}_{round}.gltf"), &doc)) {
                 mesh_info(&mesh);

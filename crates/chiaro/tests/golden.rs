@@ -7,9 +7,9 @@
 mod common;
 
 use chiaro::output::write_png;
-use chiaro::RgbImage;
-use chiaro::Renderer;
 use chiaro::scene::load_scene;
+use chiaro::Renderer;
+use chiaro::RgbImage;
 use common::image::differing_pixels;
 use common::{repo, toml_files};
 use std::path::{Path, PathBuf};
@@ -75,9 +75,6 @@ fn golden_images() {
     let dir = repo().join("tests/scenes");
     let scenes: Vec<PathBuf> = toml_files(&dir);
     assert!(!scenes.is_empty(), "no scenes in {}", dir.display());
-    let failures: Vec<String> = scenes
-        .iter()
-        .filter_map(|p| check(&p.file_stem().unwrap().to_string_lossy(), p).err())
-        .collect();
+    let failures: Vec<String> = scenes.iter().filter_map(|p| check(&p.file_stem().unwrap().to_string_lossy(), p).err()).collect();
     assert!(failures.is_empty(), "{} of {} golden images differ:\n{}", failures.len(), scenes.len(), failures.join("\n"));
 }

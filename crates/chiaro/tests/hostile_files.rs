@@ -183,7 +183,9 @@ fn deeply_nested_scene_files_are_refused_with_one_line() {
 /// nothing; nearer, the same object renders.
 #[test]
 fn objects_too_far_for_32_bit_coordinates_are_refused() {
-    let scene = |x: &str| format!("[camera]\nfit = true\n[[lights]]\ntype = \"ambient\"\nintensity = [1, 1, 1]\n[[objects]]\nshape = \"sphere\"\nradius = 1.0\nposition = [{x}, 0, 0]\n");
+    let scene = |x: &str| {
+        format!("[camera]\nfit = true\n[[lights]]\ntype = \"ambient\"\nintensity = [1, 1, 1]\n[[objects]]\nshape = \"sphere\"\nradius = 1.0\nposition = [{x}, 0, 0]\n")
+    };
     let far = common::scene(&scene("1e8"), &[]);
     let e = chiaro::Renderer::new(&far).err().expect("refused").to_string();
     assert!(e.contains("objects.0") && e.contains("nearer the origin"), "{e}");

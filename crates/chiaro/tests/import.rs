@@ -31,18 +31,7 @@ fn texture_file(texture: &Option<TextureSource>) -> &Path {
 /// What SOURCES.md says about a model: file, triangles, welded vertices,
 /// materials, normals, uvs, components, boundary edges, Euler characteristic,
 /// watertight (None: not stated there, not checked).
-type Expected = (
-    &'static str,
-    usize,
-    usize,
-    usize,
-    bool,
-    bool,
-    Option<usize>,
-    Option<usize>,
-    Option<i64>,
-    bool,
-);
+type Expected = (&'static str, usize, usize, usize, bool, bool, Option<usize>, Option<usize>, Option<i64>, bool);
 
 #[rustfmt::skip]
 const MODELS: [Expected; 8] = [
@@ -58,9 +47,7 @@ const MODELS: [Expected; 8] = [
 
 #[test]
 fn every_model_loads_with_its_true_counts_and_topology() {
-    for &(file, triangles, welded, materials, normals, uvs, components, boundary, euler, closed) in
-        &MODELS
-    {
+    for &(file, triangles, welded, materials, normals, uvs, components, boundary, euler, closed) in &MODELS {
         let start = std::time::Instant::now();
         let (mesh, warnings) = load_mesh_with_warnings(&model(file)).unwrap();
         println!("{file}: loaded in {:?}", start.elapsed());
@@ -72,10 +59,7 @@ fn every_model_loads_with_its_true_counts_and_topology() {
         assert_eq!((info.has_normals, info.has_uvs), (normals, uvs), "{}", what("normals, uvs"));
         assert_eq!(info.is_watertight(), closed, "{}", what("watertight"));
         assert_eq!(info.defects.degenerate_triangles, 0, "{}", what("degenerate"));
-        let stated = [
-            (components, info.components, "components"),
-            (boundary, info.defects.boundary_edges, "boundary edges"),
-        ];
+        let stated = [(components, info.components, "components"), (boundary, info.defects.boundary_edges, "boundary edges")];
         for (expected, got, field) in stated {
             if let Some(expected) = expected {
                 assert_eq!(got, expected, "{}", what(field));
@@ -91,17 +75,12 @@ fn every_model_loads_with_its_true_counts_and_topology() {
 
 #[test]
 fn cornell_box_negative_indices_materials_and_duplicate_faces() {
-    let (mesh, warnings) =
-        load_mesh_with_warnings(&model("scenes/cornell_box/CornellBox-Original.obj")).unwrap();
+    let (mesh, warnings) = load_mesh_with_warnings(&model("scenes/cornell_box/CornellBox-Original.obj")).unwrap();
     // `f -4 -3 -2 -1` after the floor's 4 vertices: the floor's first triangle.
-    let floor =
-        [Vec3::new(-1.01, 0.0, 0.99), Vec3::new(1.0, 0.0, 0.99), Vec3::new(1.0, 0.0, -1.04)];
+    let floor = [Vec3::new(-1.01, 0.0, 0.99), Vec3::new(1.0, 0.0, 0.99), Vec3::new(1.0, 0.0, -1.04)];
     assert_eq!(corners(&mesh, 0), floor);
     let names: Vec<&str> = mesh.materials.iter().map(|m| m.name.as_str()).collect();
-    assert_eq!(
-        names,
-        ["leftWall", "rightWall", "floor", "ceiling", "backWall", "shortBox", "tallBox", "light"]
-    );
+    assert_eq!(names, ["leftWall", "rightWall", "floor", "ceiling", "backWall", "shortBox", "tallBox", "light"]);
     assert_eq!(mesh.materials[mesh.triangle_materials[0] as usize].name, "floor");
     assert_eq!(mesh.materials[mesh.triangle_materials[35] as usize].name, "light");
     assert_eq!(material(&mesh, "leftWall").diffuse, Vec3::new(0.63, 0.065, 0.05));
@@ -121,14 +100,8 @@ fn mcguire_cube_relative_v_vt_vn_indices_and_malformed_tr_line() {
     assert_eq!(mesh.positions.len(), 24);
     // f -8/-4/-6 -7/-3/-6 -6/-2/-6: v1 v2 v3, vt1 vt2 vt3, vn1.
     let t = mesh.triangles[0].map(|i| i as usize);
-    assert_eq!(
-        t.map(|i| mesh.positions[i]),
-        [Vec3::new(-0.5, 0.5, -0.5), Vec3::new(-0.5, 0.5, 0.5), Vec3::new(0.5, 0.5, 0.5)]
-    );
-    assert_eq!(
-        t.map(|i| mesh.uvs[i]),
-        [Vec2::new(0.0, 1.0), Vec2::new(0.0, 0.0), Vec2::new(1.0, 0.0)]
-    );
+    assert_eq!(t.map(|i| mesh.positions[i]), [Vec3::new(-0.5, 0.5, -0.5), Vec3::new(-0.5, 0.5, 0.5), Vec3::new(0.5, 0.5, 0.5)]);
+    assert_eq!(t.map(|i| mesh.uvs[i]), [Vec2::new(0.0, 1.0), Vec2::new(0.0, 0.0), Vec2::new(1.0, 0.0)]);
     // Every file normal is its face's normal: the vn indices resolved right.
     for (k, tri) in mesh.triangles.iter().enumerate() {
         let face = mesh.face_normal_area2(k).normalize();
@@ -151,12 +124,9 @@ fn mori_knob_faces_without_uvs_load_with_zero_uvs() {
     assert_eq!(names, ["BackGroundMat", "InnerMat", "LTELogo", "Material", "OuterMat"]);
     // The two `v//vn` faces are the whole group "Material": UVs (0, 0).
     let material_id = 3;
-    let tris: Vec<usize> =
-        (0..mesh.triangles.len()).filter(|&t| mesh.triangle_materials[t] == material_id).collect();
+    let tris: Vec<usize> = (0..mesh.triangles.len()).filter(|&t| mesh.triangle_materials[t] == material_id).collect();
     assert_eq!(tris.len(), 2);
-    assert!(tris
-        .iter()
-        .all(|&t| mesh.triangles[t].iter().all(|&i| mesh.uvs[i as usize] == Vec2::ZERO)));
+    assert!(tris.iter().all(|&t| mesh.triangles[t].iter().all(|&i| mesh.uvs[i as usize] == Vec2::ZERO)));
     assert_eq!(material(&mesh, "LTELogo").shininess, 200.0);
 }
 
@@ -250,8 +220,7 @@ fn ply_fixture() -> (Vec<[f32; 8]>, Vec<Vec<u32>>) {
             [p[0], p[1], p[2], p[0] - 0.5, p[1] - 0.5, p[2] - 0.5, p[0] * 0.25, p[1] * 0.75]
         })
         .collect();
-    let faces =
-        [[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [2, 6, 7, 3], [0, 4, 6, 2], [1, 3, 7, 5]];
+    let faces = [[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [2, 6, 7, 3], [0, 4, 6, 2], [1, 3, 7, 5]];
     let mut faces: Vec<Vec<u32>> = faces.iter().map(|f| f.to_vec()).collect();
     faces.push(vec![0, 1, 3, 7, 6]);
     (vertices, faces)
@@ -259,10 +228,8 @@ fn ply_fixture() -> (Vec<[f32; 8]>, Vec<Vec<u32>>) {
 
 fn ply_header(style: PlyStyle, faces: usize) -> String {
     let scalar = if style.double { "double" } else { "float" };
-    let mut h =
-        format!("ply\nformat {} 1.0\ncomment written by a test\nelement vertex 8\n", style.format);
-    let names =
-        if style.normals { &["x", "y", "z", "nx", "ny", "nz"][..] } else { &["x", "y", "z"][..] };
+    let mut h = format!("ply\nformat {} 1.0\ncomment written by a test\nelement vertex 8\n", style.format);
+    let names = if style.normals { &["x", "y", "z", "nx", "ny", "nz"][..] } else { &["x", "y", "z"][..] };
     for name in names {
         h += &format!("property {scalar} {name}\n");
     }
@@ -348,31 +315,14 @@ fn ply_ascii_binary_little_and_big_endian_give_equal_meshes() {
     let dir = Scratch::new();
     let styles = [
         PLY_BASE,
-        PlyStyle {
-            double: true,
-            uvs: Some(("s", "t")),
-            list: ("uchar", "uint", "vertex_indices"),
-            ..PLY_BASE
-        },
-        PlyStyle {
-            normals: false,
-            uvs: None,
-            list: ("ushort", "int", "vertex_index"),
-            extras: true,
-            ..PLY_BASE
-        },
-        PlyStyle {
-            uvs: Some(("texture_u", "texture_v")),
-            list: ("int", "ushort", "vertex_indices"),
-            ..PLY_BASE
-        },
+        PlyStyle { double: true, uvs: Some(("s", "t")), list: ("uchar", "uint", "vertex_indices"), ..PLY_BASE },
+        PlyStyle { normals: false, uvs: None, list: ("ushort", "int", "vertex_index"), extras: true, ..PLY_BASE },
+        PlyStyle { uvs: Some(("texture_u", "texture_v")), list: ("int", "ushort", "vertex_indices"), ..PLY_BASE },
     ];
     for (k, style) in styles.into_iter().enumerate() {
         let ascii = load_model(&dir.write(&format!("{k}_ascii.ply"), write_ply(style)));
         for format in ["binary_little_endian", "binary_big_endian"] {
-            let binary = load_model(
-                &dir.write(&format!("{k}_{format}.PLY"), write_ply(PlyStyle { format, ..style })),
-            );
+            let binary = load_model(&dir.write(&format!("{k}_{format}.PLY"), write_ply(PlyStyle { format, ..style })));
             assert_eq!(binary, ascii, "style {k}, {format}");
         }
         assert_eq!((ascii.positions.len(), ascii.triangles.len()), (8, 15), "style {k}");
@@ -426,8 +376,7 @@ fn obj_faces_with_and_without_uvs_mix() {
     assert_eq!(mesh.uvs.iter().filter(|&&uv| uv == Vec2::ZERO).count(), 3);
     assert!(mesh.normals.iter().all(|&n| n == Vec3::Z), "normalised file normals");
     // One corner without vn: no file normals at all.
-    let partial =
-        load_model(&dir.write("partial.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3\n"));
+    let partial = load_model(&dir.write("partial.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3\n"));
     assert!(partial.normals.is_empty() && partial.uvs.is_empty());
 }
 
@@ -447,10 +396,7 @@ fn mtl_values_are_parsed_and_bad_lines_only_warn() {
     assert_eq!(names, ["a", "b", "c", "zz", ""]);
     assert_eq!(mesh.triangle_materials, [4, 0, 1, 2, 3]);
     let a = material(&mesh, "a");
-    assert_eq!(
-        (a.ambient, a.diffuse, a.specular),
-        (Vec3::new(0.1, 0.2, 0.3), Vec3::new(0.4, 0.5, 0.6), Vec3::new(0.7, 0.8, 0.9))
-    );
+    assert_eq!((a.ambient, a.diffuse, a.specular), (Vec3::new(0.1, 0.2, 0.3), Vec3::new(0.4, 0.5, 0.6), Vec3::new(0.7, 0.8, 0.9)));
     assert_eq!((a.shininess, a.opacity), (42.0, 0.25), "d wins over Tr");
     assert_eq!(texture_file(&a.diffuse_texture), dir.path("mats/textures/checker.png"));
     assert_eq!(a.wrap, [TextureWrap::Clamp; 2], "-clamp on");
@@ -458,19 +404,11 @@ fn mtl_values_are_parsed_and_bad_lines_only_warn() {
     assert_eq!(b.diffuse, Vec3::splat(0.5));
     assert!((b.opacity - 0.7).abs() < 1e-6, "opacity = 1 - Tr without d: {}", b.opacity);
     let c = material(&mesh, "c");
-    assert_eq!(
-        (c.opacity, c.diffuse, c.diffuse_texture.as_ref()),
-        (1.0, FileMaterial::DEFAULT_GREY.diffuse, None)
-    );
+    assert_eq!((c.opacity, c.diffuse, c.diffuse_texture.as_ref()), (1.0, FileMaterial::DEFAULT_GREY.diffuse, None));
     let all = warnings.join("\n");
     assert_mentions(
         &all,
-        &[
-            "lib.mtl: line 15: Kd: bad colour",
-            "missing.png",
-            "1 material(s) not defined by any material library",
-            "\"zz\"",
-        ],
+        &["lib.mtl: line 15: Kd: bad colour", "missing.png", "1 material(s) not defined by any material library", "\"zz\""],
     );
     assert_eq!(warnings.len(), 3, "{all}");
 }
@@ -499,11 +437,7 @@ fn mtl_opacity_and_bump_maps_resolve_next_to_the_mtl_and_clamp_sets_the_wrap() {
     assert_eq!(texture_file(&rock.diffuse_texture), tex("diffuse.png"));
     assert_eq!(texture_file(&rock.bump_texture), tex("bumpy.png"));
     assert_eq!(rock.wrap, [TextureWrap::Repeat; 2], "only map_Kd's -clamp sets the wrap");
-    assert_eq!(
-        (&rock.normal_texture, &rock.opacity_texture),
-        (&None, &None),
-        "norm is no normal map"
-    );
+    assert_eq!((&rock.normal_texture, &rock.opacity_texture), (&None, &None), "norm is no normal map");
     assert_mentions(&warnings.join("\n"), &["lib.mtl: line 9", "map_d: texture", "gone.png"]);
     assert_eq!(warnings.len(), 1, "{warnings:?}");
 }
@@ -530,10 +464,7 @@ fn missing_directory_empty_and_unknown_files_are_refused() {
         assert_mentions(&load_err(&dir.write(name, b"")), &["file is empty"]);
     }
     for name in ["model.3ds", "model"] {
-        assert_mentions(
-            &load_err(&dir.write(name, b"solid x\nendsolid x\n")),
-            &["unknown model format", ".obj, .stl, .ply, .gltf, .glb"],
-        );
+        assert_mentions(&load_err(&dir.write(name, b"solid x\nendsolid x\n")), &["unknown model format", ".obj, .stl, .ply, .gltf, .glb"]);
     }
     let big = dir.write("huge.stl", b"");
     std::fs::File::options().write(true).open(&big).unwrap().set_len(MAX_FILE_BYTES + 1).unwrap();
@@ -562,22 +493,14 @@ fn garbage_and_renamed_png_are_refused_in_every_format() {
             (seed >> 24) as u8
         })
         .collect();
-    for (ext, png_says) in
-        [("stl", "not an STL file"), ("obj", "binary data"), ("ply", "not a PLY file")]
-    {
+    for (ext, png_says) in [("stl", "not an STL file"), ("obj", "binary data"), ("ply", "not a PLY file")] {
         assert_mentions(&load_err(&dir.write(&format!("image.{ext}"), &png)), &[png_says]);
         load_err(&dir.write(&format!("garbage.{ext}"), &garbage));
         load_err(&dir.write(&format!("text.{ext}"), "hello, world\nthis is not a model\n"));
     }
     assert_mentions(&load_err(&dir.write("tiny.stl", b"xyz")), &["too short"]);
-    assert_mentions(
-        &load_err(&dir.write("words.stl", "solid x\nhello world\n")),
-        &["line 2", "not ASCII STL"],
-    );
-    assert_mentions(
-        &load_err(&dir.write("open.stl", "solid x\nfacet normal 0 0 1\nouter loop\n")),
-        &["ends inside a facet"],
-    );
+    assert_mentions(&load_err(&dir.write("words.stl", "solid x\nhello world\n")), &["line 2", "not ASCII STL"]);
+    assert_mentions(&load_err(&dir.write("open.stl", "solid x\nfacet normal 0 0 1\nouter loop\n")), &["ends inside a facet"]);
     assert_mentions(&load_err(&dir.write("points.obj", "v 0 0 0\nv 1 0 0\n")), &["no faces"]);
 }
 
@@ -589,67 +512,34 @@ fn non_finite_coordinates_are_refused_with_their_place() {
     assert_mentions(&load_err(&dir.write("inf.obj", "v 0 0 inf\n")), &["line 1", "non-finite"]);
     let stl = "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 nan\nvertex 0 1 0\nendloop\nendfacet\nendsolid\n";
     assert_mentions(&load_err(&dir.write("nan_ascii.stl", stl)), &["line 5", "non-finite"]);
-    let tri = TriMesh {
-        positions: vec![Vec3::ZERO, Vec3::X, Vec3::new(0.0, f32::NAN, 0.0)],
-        triangles: vec![[0, 1, 2]],
-        ..TriMesh::default()
-    };
-    assert_mentions(
-        &load_err(&dir.write("nan_binary.stl", binary_stl(b"x", &tri))),
-        &["facet 1", "non-finite"],
-    );
-    let mut ply = write_ply(PlyStyle {
-        format: "binary_little_endian",
-        normals: false,
-        uvs: None,
-        ..PLY_BASE
-    });
+    let tri =
+        TriMesh { positions: vec![Vec3::ZERO, Vec3::X, Vec3::new(0.0, f32::NAN, 0.0)], triangles: vec![[0, 1, 2]], ..TriMesh::default() };
+    assert_mentions(&load_err(&dir.write("nan_binary.stl", binary_stl(b"x", &tri))), &["facet 1", "non-finite"]);
+    let mut ply = write_ply(PlyStyle { format: "binary_little_endian", normals: false, uvs: None, ..PLY_BASE });
     let data = ply.windows(11).position(|w| w == b"end_header\n").unwrap() + 11;
     ply[data + 12..data + 16].copy_from_slice(&f32::INFINITY.to_le_bytes()); // vertex 1, x
-    assert_mentions(
-        &load_err(&dir.write("inf.ply", ply)),
-        &["vertex 1 (counting from 0)", "non-finite"],
-    );
+    assert_mentions(&load_err(&dir.write("inf.ply", ply)), &["vertex 1 (counting from 0)", "non-finite"]);
 }
 
 #[test]
 fn indices_out_of_range_are_refused() {
     let dir = Scratch::new();
     let tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\n";
-    assert_mentions(
-        &load_err(&dir.write("far.obj", format!("{tri}f 1 2 9\n"))),
-        &["line 5", "vertex index 9 is out of range"],
-    );
-    assert_mentions(
-        &load_err(&dir.write("before.obj", format!("{tri}f 1/-9 2/1 3/1\n"))),
-        &["line 5", "points before the first"],
-    );
-    assert_mentions(
-        &load_err(&dir.write("zero.obj", format!("{tri}f 0 1 2\n"))),
-        &["line 5", "index 0"],
-    );
-    assert_mentions(
-        &load_err(&dir.write("line.obj", format!("{tri}f 1 2\n"))),
-        &["line 5", "at least 3"],
-    );
-    assert_mentions(
-        &load_err(&dir.write("text.obj", format!("{tri}f 1 2 x\n"))),
-        &["line 5", "bad vertex index"],
-    );
+    assert_mentions(&load_err(&dir.write("far.obj", format!("{tri}f 1 2 9\n"))), &["line 5", "vertex index 9 is out of range"]);
+    assert_mentions(&load_err(&dir.write("before.obj", format!("{tri}f 1/-9 2/1 3/1\n"))), &["line 5", "points before the first"]);
+    assert_mentions(&load_err(&dir.write("zero.obj", format!("{tri}f 0 1 2\n"))), &["line 5", "index 0"]);
+    assert_mentions(&load_err(&dir.write("line.obj", format!("{tri}f 1 2\n"))), &["line 5", "at least 3"]);
+    assert_mentions(&load_err(&dir.write("text.obj", format!("{tri}f 1 2 x\n"))), &["line 5", "bad vertex index"]);
     let ply = String::from_utf8(write_ply(PLY_BASE)).unwrap();
     assert!(ply.contains("\n4 1 3 7 5 \n"));
     let ply = ply.replace("\n4 1 3 7 5 \n", "\n4 1 3 8 5 \n");
-    assert_mentions(
-        &load_err(&dir.write("far.ply", ply)),
-        &["face 5 (counting from 0)", "vertex index 8 is out of range"],
-    );
+    assert_mentions(&load_err(&dir.write("far.ply", ply)), &["face 5 (counting from 0)", "vertex index 8 is out of range"]);
 }
 
 #[test]
 fn ply_headers_that_lie_fail_fast() {
     let dir = Scratch::new();
-    let header =
-        |counts: &str| format!("ply\nformat binary_little_endian 1.0\n{counts}end_header\n");
+    let header = |counts: &str| format!("ply\nformat binary_little_endian 1.0\n{counts}end_header\n");
     let faces = "element vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 60000000\nproperty list uchar int vertex_indices\n";
     assert_mentions(&load_err(&dir.write("many.ply", header(faces))), &["MAX_TRIANGLES"]);
     let faces = "element vertex 4000000\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\n";
@@ -667,28 +557,16 @@ fn ply_headers_that_lie_fail_fast() {
 fn loading_never_modifies_the_input() {
     let path = model("classic/mori_knob/testObj.obj");
     let mtl = model("classic/mori_knob/testObj.mtl");
-    let before = (
-        std::fs::read(&path).unwrap(),
-        std::fs::read(&mtl).unwrap(),
-        std::fs::metadata(&path).unwrap().modified().unwrap(),
-    );
+    let before = (std::fs::read(&path).unwrap(), std::fs::read(&mtl).unwrap(), std::fs::metadata(&path).unwrap().modified().unwrap());
     load_model(&path);
-    let after = (
-        std::fs::read(&path).unwrap(),
-        std::fs::read(&mtl).unwrap(),
-        std::fs::metadata(&path).unwrap().modified().unwrap(),
-    );
+    let after = (std::fs::read(&path).unwrap(), std::fs::read(&mtl).unwrap(), std::fs::metadata(&path).unwrap().modified().unwrap());
     assert!(before == after);
 }
 
 // ----------------------------------------------------------- statistics
 
 fn mesh(positions: &[[f32; 3]], triangles: &[[u32; 3]]) -> TriMesh {
-    TriMesh {
-        positions: positions.iter().map(|&p| Vec3::from(p)).collect(),
-        triangles: triangles.to_vec(),
-        ..TriMesh::default()
-    }
+    TriMesh { positions: positions.iter().map(|&p| Vec3::from(p)).collect(), triangles: triangles.to_vec(), ..TriMesh::default() }
 }
 
 const QUAD: [[f32; 3]; 5] = [[0., 0., 0.], [1., 0., 0.], [0., 1., 0.], [1., 1., 0.], [0., 0., 1.]];
@@ -698,17 +576,11 @@ fn each_defect_is_counted() {
     // A tetrahedron on vertices 0, 1, 2, 4; vertex 3 is left unused.
     let tetra = mesh(&QUAD, &[[0, 2, 1], [0, 1, 4], [0, 4, 2], [1, 2, 4]]);
     let info = mesh_info(&tetra);
-    assert!(
-        info.is_watertight() && info.euler_characteristic == 2 && info.components == 1,
-        "{info}"
-    );
+    assert!(info.is_watertight() && info.euler_characteristic == 2 && info.components == 1, "{info}");
     assert_eq!(info.defects, Defects { unused_vertices: 1, ..Defects::default() });
     let d = |positions: &[[f32; 3]], tris: &[[u32; 3]]| mesh_info(&mesh(positions, tris)).defects;
     assert_eq!(d(&QUAD, &[[0, 1, 1], [0, 1, 2]]).degenerate_triangles, 1);
-    assert_eq!(
-        d(&[[0., 0., 0.], [1., 0., 0.], [2., 0., 0.]], &[[0, 1, 2]]).degenerate_triangles,
-        1
-    );
+    assert_eq!(d(&[[0., 0., 0.], [1., 0., 0.], [2., 0., 0.]], &[[0, 1, 2]]).degenerate_triangles, 1);
     assert_eq!(d(&QUAD, &[[0, 1, 2], [1, 2, 0], [2, 1, 0]]).duplicate_triangles, 2);
     assert_eq!(d(&QUAD, &[[0, 1, 2], [0, 1, 3]]).misoriented_edges, 1);
     assert_eq!(d(&QUAD, &[[0, 1, 2], [1, 0, 3], [0, 1, 4]]).non_manifold_edges, 1);
@@ -719,18 +591,10 @@ fn each_defect_is_counted() {
 #[test]
 fn topology_welds_near_equal_positions_and_counts_components() {
     // Vertex 3 repeats vertex 0 with CAD exporter noise (−2.7e-16 for 0).
-    let noisy = [
-        [0., 0., 0.],
-        [1., 0., 0.],
-        [0., 1., 0.],
-        [0., 0., -2.7e-16],
-        [-1., 0., 0.],
-        [0., -1., 0.],
-    ];
+    let noisy = [[0., 0., 0.], [1., 0., 0.], [0., 1., 0.], [0., 0., -2.7e-16], [-1., 0., 0.], [0., -1., 0.]];
     let info = mesh_info(&mesh(&noisy, &[[0, 1, 2], [3, 4, 5]]));
     assert_eq!((info.welded_vertices, info.components), (5, 1), "{info}");
-    let apart =
-        [[0., 0., 0.], [1., 0., 0.], [0., 1., 0.], [5., 0., 0.], [6., 0., 0.], [5., 1., 0.]];
+    let apart = [[0., 0., 0.], [1., 0., 0.], [0., 1., 0.], [5., 0., 0.], [6., 0., 0.], [5., 1., 0.]];
     assert_eq!(mesh_info(&mesh(&apart, &[[0, 1, 2], [3, 4, 5]])).components, 2);
 }
 
@@ -739,13 +603,7 @@ fn report_is_readable() {
     let text = mesh_info(&mesh(&QUAD, &[[0, 1, 2]])).to_string();
     assert_mentions(
         &text,
-        &[
-            "triangles       1",
-            "materials       0",
-            "watertight      no",
-            "boundary edges        3",
-            "unused vertices       2",
-        ],
+        &["triangles       1", "materials       0", "watertight      no", "boundary edges        3", "unused vertices       2"],
     );
     let part = load_model(&model("cad/trimesh_parts/featuretype.STL"));
     let text = mesh_info(&part).to_string();
@@ -764,18 +622,10 @@ fn report_is_readable() {
 #[test]
 fn statistics_of_a_million_triangles() {
     let (nx, ny) = (1000usize, 500usize);
-    let positions =
-        (0..=ny).flat_map(|y| (0..=nx).map(move |x| Vec3::new(x as f32, y as f32, 0.0))).collect();
+    let positions = (0..=ny).flat_map(|y| (0..=nx).map(move |x| Vec3::new(x as f32, y as f32, 0.0))).collect();
     let at = |x: usize, y: usize| (y * (nx + 1) + x) as u32;
     let triangles = (0..ny)
-        .flat_map(|y| {
-            (0..nx).flat_map(move |x| {
-                [
-                    [at(x, y), at(x + 1, y), at(x + 1, y + 1)],
-                    [at(x, y), at(x + 1, y + 1), at(x, y + 1)],
-                ]
-            })
-        })
+        .flat_map(|y| (0..nx).flat_map(move |x| [[at(x, y), at(x + 1, y), at(x + 1, y + 1)], [at(x, y), at(x + 1, y + 1), at(x, y + 1)]]))
         .collect();
     let grid = TriMesh { positions, triangles, ..TriMesh::default() };
     let start = std::time::Instant::now();
@@ -834,7 +684,8 @@ fn a_mesh_of_only_degenerate_triangles_is_not_watertight() {
 fn importer_warnings_reach_the_renderer() {
     let dir = Scratch::new();
     dir.write("part.obj", "mtllib missing.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl steel\nf 1 2 3\n");
-    let toml = "[camera]\nfit = true\n[[lights]]\ntype = \"ambient\"\nintensity = [1, 1, 1]\n[[objects]]\nshape = \"mesh\"\nfile = \"part.obj\"\n";
+    let toml =
+        "[camera]\nfit = true\n[[lights]]\ntype = \"ambient\"\nintensity = [1, 1, 1]\n[[objects]]\nshape = \"mesh\"\nfile = \"part.obj\"\n";
     let scene = chiaro::parse_scene(toml, chiaro::SceneFormat::Toml, &dir.path(""), "warned", &[]).expect("parses");
     let mut renderer = chiaro::Renderer::new(&scene).expect("loads");
     let said = |r: &chiaro::Renderer| r.warnings().join("\n");

@@ -6,9 +6,9 @@
 
 mod common;
 
-use chiaro::{FrameStats, RgbImage};
+use chiaro::scene::{EdgeModes, Light, LineStyle, Scene, SectionPlane, Shading, ShadowMethod, Shape, Transparency};
 use chiaro::Renderer;
-use chiaro::scene::{EdgeModes, LineStyle, Light, Scene, SectionPlane, Shading, ShadowMethod, Shape, Transparency};
+use chiaro::{FrameStats, RgbImage};
 // What a renderer built afresh from a scene shows.
 use common::render_scene as fresh;
 use glam::Vec3;
@@ -70,10 +70,38 @@ fn moving_a_light_renders_only_its_map() {
     let (mut before, first) = frame(&r);
     assert_eq!(first.shadow_maps_rendered, 2);
     let changes: [LightChange; 4] = [
-        ("move the fill light", |l| if let Light::Point { position, .. } = &mut l[2] { *position += Vec3::new(-1.0, 1.0, 0.5) }, 1),
-        ("dim the key light", |l| if let Light::Point { intensity, .. } = &mut l[1] { *intensity *= 0.5 }, 0),
-        ("fill light's shadows off", |l| if let Light::Point { shadows, .. } = &mut l[2] { *shadows = false }, 0),
-        ("add a shadowing light", |l| l.push(Light::Point { position: Vec3::new(0.0, 5.0, 5.0), intensity: Vec3::splat(0.3), shadows: true, radius: 0.0 }), 1),
+        (
+            "move the fill light",
+            |l| {
+                if let Light::Point { position, .. } = &mut l[2] {
+                    *position += Vec3::new(-1.0, 1.0, 0.5)
+                }
+            },
+            1,
+        ),
+        (
+            "dim the key light",
+            |l| {
+                if let Light::Point { intensity, .. } = &mut l[1] {
+                    *intensity *= 0.5
+                }
+            },
+            0,
+        ),
+        (
+            "fill light's shadows off",
+            |l| {
+                if let Light::Point { shadows, .. } = &mut l[2] {
+                    *shadows = false
+                }
+            },
+            0,
+        ),
+        (
+            "add a shadowing light",
+            |l| l.push(Light::Point { position: Vec3::new(0.0, 5.0, 5.0), intensity: Vec3::splat(0.3), shadows: true, radius: 0.0 }),
+            1,
+        ),
     ];
     for (what, change, maps) in changes {
         change(&mut scene.lights);

@@ -36,8 +36,15 @@ fn many_lights(n: usize, kind: &str) -> String {
         .map(|i| {
             let (a, b, c) = ((i % 10) as f32 - 4.5, (i / 10 % 10) as f32 - 4.5, (i / 100) as f32 * 0.1);
             match kind {
-                "point" => format!("[[lights]]\ntype = \"point\"\nposition = [{a}, {}, {b}]\nintensity = [0.01, 0.01, 0.01]\nshadows = true\n", 4.0 + c),
-                _ => format!("[[lights]]\ntype = \"directional\"\ndirection = [{}, -1, {}]\nintensity = [0.01, 0.01, 0.01]\nshadows = true\n", a / 10.0 + c, b / 10.0),
+                "point" => format!(
+                    "[[lights]]\ntype = \"point\"\nposition = [{a}, {}, {b}]\nintensity = [0.01, 0.01, 0.01]\nshadows = true\n",
+                    4.0 + c
+                ),
+                _ => format!(
+                    "[[lights]]\ntype = \"directional\"\ndirection = [{}, -1, {}]\nintensity = [0.01, 0.01, 0.01]\nshadows = true\n",
+                    a / 10.0 + c,
+                    b / 10.0
+                ),
             }
         })
         .collect()
@@ -91,7 +98,8 @@ fn ten_thousand_frames_keep_memory_flat() {
         48,
     );
     sc.objects[0].material = Some("m".into());
-    sc.materials.insert("m".into(), sc.materials.values().next().cloned().unwrap_or_else(|| scene("[materials.m]\n", &[]).materials["m"].clone()));
+    sc.materials
+        .insert("m".into(), sc.materials.values().next().cloned().unwrap_or_else(|| scene("[materials.m]\n", &[]).materials["m"].clone()));
     let mut r = Renderer::new(&sc).unwrap();
     let mut camera = sc.camera.clone();
     let mut lights = sc.lights.clone();

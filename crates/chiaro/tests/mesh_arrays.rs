@@ -5,10 +5,10 @@
 
 mod common;
 
-use chiaro::shapes::build_shape;
 use chiaro::scene::*;
-use common::{render_scene, Scratch};
+use chiaro::shapes::build_shape;
 use chiaro::Error;
+use common::{render_scene, Scratch};
 use glam::{Vec2, Vec3};
 use std::fmt::Write;
 use std::path::Path;
@@ -199,7 +199,10 @@ fn bad_inline_arrays_name_the_line_and_the_same_reason() {
     let in_code = bad(TRI.to_vec(), vec![[0, 1, 2], [0, 1, 5]], vec![], vec![]);
     assert_eq!(why, in_code.replace("mesh arrays: `", "`objects.0."));
     let (at, why) = parse_error(&format!("{head}triangles = [[0, 1, 2]]\nvertex_normals = [[0, 1, 0]]\n"));
-    assert_eq!((at.as_str(), why.as_str()), ("s.toml line 9", "`objects.0.vertex_normals` has 1 items for 3 positions: give one per position, or none"));
+    assert_eq!(
+        (at.as_str(), why.as_str()),
+        ("s.toml line 9", "`objects.0.vertex_normals` has 1 items for 3 positions: give one per position, or none")
+    );
     let (at, why) = parse_error(&format!("{head}triangles = [[0, -1, 2]]\n"));
     assert_eq!(at, "s.toml line 8");
     assert!(why.starts_with("`objects.0.triangles.0.1` = -1: there is no vertex -1"), "{why}");

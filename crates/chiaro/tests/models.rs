@@ -9,9 +9,9 @@ mod common;
 
 use chiaro::import::{load_mesh, mesh_info, MeshInfo};
 use chiaro::RgbImage;
-use common::{data, render};
 use common::image::{colours, rgb};
 use common::mesh::corners;
+use common::{data, render};
 use glam::Vec3;
 
 /// What SOURCES.md (and, for vertex records, a count of the file's distinct
@@ -200,8 +200,7 @@ fn mean_colour(img: &RgbImage, x0: u32, x1: u32) -> Vec3 {
 fn the_cornell_box_shows_its_mtl_colours_on_the_right_sides() {
     // Seen from the open front: the red wall (leftWall, at x = −1) on the
     // left of the image, the green one (rightWall, at x = +1) on the right.
-    let img =
-        render(&model_scene("models/scenes/cornell_box/CornellBox-Original.obj", Vec3::new(0.0, 0.0, 1.0), "phong"), &[]);
+    let img = render(&model_scene("models/scenes/cornell_box/CornellBox-Original.obj", Vec3::new(0.0, 0.0, 1.0), "phong"), &[]);
     let left = mean_colour(&img, 0, img.width / 5);
     let right = mean_colour(&img, img.width * 4 / 5, img.width);
     assert!(left.x > 2.0 * left.y && left.x > 2.0 * left.z, "left strip is not red: {left}");

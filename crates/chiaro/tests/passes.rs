@@ -5,11 +5,11 @@
 
 mod common;
 
-use chiaro::{PassSet, Passes, PixelId};
 use chiaro::output::encode_linear;
-use chiaro::RgbImage;
-use chiaro::Renderer;
 use chiaro::scene::Scene;
+use chiaro::Renderer;
+use chiaro::RgbImage;
+use chiaro::{PassSet, Passes, PixelId};
 use common::image::differing_channels;
 use common::snippets::{ortho_from_y, ortho_from_z, AMBIENT};
 use common::{demo, pool, scene};
@@ -324,9 +324,7 @@ fn one_thread_equals_two_threads_bitwise_for_every_pass() {
     for samples in ["1", "4", "16"] {
         let s = demo(&[&format!("image.samples={samples}"), "image.width=200", "image.height=130"]);
         let renderer = Renderer::new(&s).expect("loads");
-        let run = |threads: usize| {
-            pool(threads).install(|| renderer.render_with_passes(PassSet::ALL)).expect("renders")
-        };
+        let run = |threads: usize| pool(threads).install(|| renderer.render_with_passes(PassSet::ALL)).expect("renders");
         let ((a, pa, _), (b, pb, _)) = (run(1), run(2));
         assert_eq!(a, b, "{samples} samples: images differ");
         assert_eq!(bits(&pa), bits(&pb), "{samples} samples: passes differ between 1 and 2 threads");

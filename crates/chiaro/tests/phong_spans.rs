@@ -93,7 +93,12 @@ fn assert_span_independent(method: &str) {
         assert_eq!(alone_ids[i], *id, "pixel {i}: the quad's triangle changed");
         for c in 0..4 {
             let (a, b) = (alone[i][c], broken[i][c]);
-            assert!(a.to_bits() == b.to_bits(), "{method}: pixel ({}, {}) channel {c} is {a} alone but {b} between the boxes", i % 150, i / 150);
+            assert!(
+                a.to_bits() == b.to_bits(),
+                "{method}: pixel ({}, {}) channel {c} is {a} alone but {b} between the boxes",
+                i % 150,
+                i / 150
+            );
         }
         compared += 1;
     }

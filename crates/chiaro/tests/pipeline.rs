@@ -55,7 +55,13 @@ fn triangles_crossing_the_near_plane_leave_no_holes() {
         // The horizon is the middle row; the far edge of the floor lies less than a pixel below it.
         for y in 0..img.height {
             for x in 0..img.width {
-                let expected = if y > img.height / 2 { (255, 0) } else if y < img.height / 2 - 1 { (0, 255) } else { continue };
+                let expected = if y > img.height / 2 {
+                    (255, 0)
+                } else if y < img.height / 2 - 1 {
+                    (0, 255)
+                } else {
+                    continue;
+                };
                 assert_eq!(red(x, y), expected, "{shading}: pixel ({x}, {y})");
             }
         }
@@ -91,10 +97,8 @@ fn fit_frames_every_object() {
         material = "white"
     "#;
     let img = render(toml, &[]);
-    let lit: Vec<(u32, u32)> = (0..img.height)
-        .flat_map(|y| (0..img.width).map(move |x| (x, y)))
-        .filter(|&(x, y)| red(&img, x, y) > 0)
-        .collect();
+    let lit: Vec<(u32, u32)> =
+        (0..img.height).flat_map(|y| (0..img.width).map(move |x| (x, y))).filter(|&(x, y)| red(&img, x, y) > 0).collect();
     assert!(!lit.is_empty(), "fit must bring the objects into view");
     let (x0, x1) = (lit.iter().map(|p| p.0).min().unwrap(), lit.iter().map(|p| p.0).max().unwrap());
     let (y0, y1) = (lit.iter().map(|p| p.1).min().unwrap(), lit.iter().map(|p| p.1).max().unwrap());
@@ -140,8 +144,8 @@ fn multisampling_smooths_edges() {
 #[test]
 fn closed_solids_are_detected_and_still_seen_from_inside() {
     use chiaro::geometry::{solid, topology::Topology, TriMesh};
-    use chiaro::shapes::build_shape;
     use chiaro::scene::{NormalMode, Shape};
+    use chiaro::shapes::build_shape;
     let is_closed_solid = |m: &TriMesh| solid::is_closed_solid(m, &Topology::new(m));
     let build = |s: Shape| build_shape(&s, NormalMode::Average, None).expect("shape builds");
     assert!(is_closed_solid(&build(Shape::Sphere { radius: 1.0, segments: 24 })));

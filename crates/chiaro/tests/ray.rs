@@ -377,9 +377,7 @@ fn random_tris(n: usize, seed: u64) -> Vec<[Vec3; 3]> {
 fn the_build_is_the_same_for_any_thread_count() {
     let tris = random_tris(200_000, 9);
     let transmittance: Vec<f32> = (0..tris.len()).map(|i| (i % 3) as f32 * 0.25).collect();
-    let build = |threads: usize| {
-        pool(threads).install(|| Occluders::build(tris.clone(), transmittance.clone()))
-    };
+    let build = |threads: usize| pool(threads).install(|| Occluders::build(tris.clone(), transmittance.clone()));
     let one = build(1);
     assert_eq!(one.len(), tris.len());
     assert!(build(2) == one && build(3) == one);

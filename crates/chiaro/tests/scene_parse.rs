@@ -59,13 +59,7 @@ fn light(text: &str) -> Light {
 fn expected_full_scene(base: &Path) -> Scene {
     Scene {
         origin: fixtures().join("full.toml").display().to_string(),
-        image: ImageSettings {
-            width: 640,
-            height: 360,
-            background: Vec3::new(0.1, 0.2, 0.3),
-            samples: 8,
-            output: OutputEncoding::Srgb,
-        },
+        image: ImageSettings { width: 640, height: 360, background: Vec3::new(0.1, 0.2, 0.3), samples: 8, output: OutputEncoding::Srgb },
         camera: CameraSettings {
             eye: Vec3::new(1.0, 2.0, 3.0),
             target: Vec3::new(0.0, 1.0, 0.0),
@@ -96,18 +90,8 @@ fn expected_full_scene(base: &Path) -> Scene {
         shadows: ShadowSettings { method: ShadowMethod::Ray, resolution: 1024, softness: 2.0, samples: 8 },
         lights: vec![
             Light::Ambient { intensity: Vec3::splat(0.1) },
-            Light::Point {
-                position: Vec3::new(5.0, 8.0, 5.0),
-                intensity: Vec3::new(0.9, 0.8, 0.7),
-                shadows: true,
-                radius: 0.25,
-            },
-            Light::Directional {
-                direction: Vec3::new(-1.0, -2.0, -1.0),
-                intensity: Vec3::splat(0.5),
-                shadows: true,
-                angle_deg: 1.5,
-            },
+            Light::Point { position: Vec3::new(5.0, 8.0, 5.0), intensity: Vec3::new(0.9, 0.8, 0.7), shadows: true, radius: 0.25 },
+            Light::Directional { direction: Vec3::new(-1.0, -2.0, -1.0), intensity: Vec3::splat(0.5), shadows: true, angle_deg: 1.5 },
         ],
         materials: expected_full_materials(base),
         objects: expected_full_objects(base),
@@ -190,8 +174,7 @@ fn expected_full_objects(base: &Path) -> Vec<Object> {
         receives_shadows: true,
         edges: None,
     };
-    let profile =
-        vec![Vec2::new(0.0, 0.0), Vec2::new(1.0, 0.0), Vec2::new(1.0, 1.0), Vec2::new(0.0, 2.0)];
+    let profile = vec![Vec2::new(0.0, 0.0), Vec2::new(1.0, 0.0), Vec2::new(1.0, 1.0), Vec2::new(0.0, 2.0)];
     vec![
         Object {
             material: Some("red_plastic".into()),
@@ -211,26 +194,13 @@ fn expected_full_objects(base: &Path) -> Vec<Object> {
             ..placed(Shape::Cylinder { radius: 0.4, height: 1.5, segments: 16, caps: false })
         },
         placed(Shape::Cone { radius: 0.3, height: 1.0, segments: 12, cap: false }),
-        Object {
-            shading: Some(Shading::Phong),
-            ..placed(Shape::Torus { radius: 2.0, tube: 0.5, segments: 64 })
-        },
-        Object {
-            normals: NormalMode::Area,
-            ..placed(Shape::Box { size: Vec3::new(1.0, 2.0, 3.0) })
-        },
-        Object {
-            normals: NormalMode::Flat,
-            ..placed(Shape::Plane { size: Vec2::new(10.0, 20.0) })
-        },
+        Object { shading: Some(Shading::Phong), ..placed(Shape::Torus { radius: 2.0, tube: 0.5, segments: 64 }) },
+        Object { normals: NormalMode::Area, ..placed(Shape::Box { size: Vec3::new(1.0, 2.0, 3.0) }) },
+        Object { normals: NormalMode::Flat, ..placed(Shape::Plane { size: Vec2::new(10.0, 20.0) }) },
         placed(Shape::Teapot { segments: 6 }),
         placed(Shape::Bezier { file: base.join("patches/teacup.bpt"), segments: 4 }),
         placed(Shape::Revolution { profile, segments: 20 }),
-        Object {
-            normals: NormalMode::File,
-            crease_angle_deg: Some(40.0),
-            ..placed(Shape::Mesh { file: base.join("models/part.stl") })
-        },
+        Object { normals: NormalMode::File, crease_angle_deg: Some(40.0), ..placed(Shape::Mesh { file: base.join("models/part.stl") }) },
     ]
 }
 
@@ -277,19 +247,10 @@ fn an_empty_scene_has_every_default() {
     // The documented values, spelled out once more.
     let image = &scene.image;
     assert_eq!((image.width, image.height, image.samples), (800, 600, 1));
-    assert_eq!(
-        (image.background, image.output),
-        (Vec3::new(0.08, 0.09, 0.11), OutputEncoding::Linear)
-    );
+    assert_eq!((image.background, image.output), (Vec3::new(0.08, 0.09, 0.11), OutputEncoding::Linear));
     let camera = &scene.camera;
-    assert_eq!(
-        (camera.eye, camera.target, camera.up),
-        (Vec3::new(4.0, 3.0, 5.0), Vec3::new(0.0, 0.5, 0.0), Vec3::Y)
-    );
-    assert_eq!(
-        (camera.projection, camera.fov_y_deg, camera.view_height),
-        (Projection::Perspective, 40.0, 3.0)
-    );
+    assert_eq!((camera.eye, camera.target, camera.up), (Vec3::new(4.0, 3.0, 5.0), Vec3::new(0.0, 0.5, 0.0), Vec3::Y));
+    assert_eq!((camera.projection, camera.fov_y_deg, camera.view_height), (Projection::Perspective, 40.0, 3.0));
     assert_eq!((camera.near, camera.far, camera.fit), (None, None, false));
     assert_eq!((scene.render.shading, scene.render.cull_backfaces), (Shading::Phong, false));
 }
@@ -298,26 +259,14 @@ fn an_empty_scene_has_every_default() {
 fn light_and_material_defaults() {
     assert_eq!(light("type = \"ambient\""), Light::Ambient { intensity: Vec3::splat(0.2) });
     let point = light("type = \"point\"\nposition = [1, 2, 3]");
-    assert_eq!(
-        point,
-        Light::Point { position: Vec3::new(1.0, 2.0, 3.0), intensity: Vec3::ONE, shadows: false, radius: 0.0 }
-    );
+    assert_eq!(point, Light::Point { position: Vec3::new(1.0, 2.0, 3.0), intensity: Vec3::ONE, shadows: false, radius: 0.0 });
     let sun = light("type = \"directional\"\ndirection = [0, -1, 0]");
-    assert_eq!(
-        sun,
-        Light::Directional { direction: -Vec3::Y, intensity: Vec3::ONE, shadows: false, angle_deg: 0.0 }
-    );
+    assert_eq!(sun, Light::Directional { direction: -Vec3::Y, intensity: Vec3::ONE, shadows: false, angle_deg: 0.0 });
     let material = &parse("[materials.plain]").materials["plain"];
     assert_eq!(*material, Material::DEFAULT);
-    assert_eq!(
-        (material.color, material.ka, material.kd, material.ks),
-        (Vec3::splat(0.7), 0.2, 0.7, 0.3)
-    );
+    assert_eq!((material.color, material.ka, material.kd, material.ks), (Vec3::splat(0.7), 0.2, 0.7, 0.3));
     assert_eq!((material.shininess, material.specular_color), (32.0, Vec3::ONE));
-    assert_eq!(
-        (material.specular, material.specular_weight),
-        (SpecularModel::Phong, SpecularWeight::Constant)
-    );
+    assert_eq!((material.specular, material.specular_weight), (SpecularModel::Phong, SpecularWeight::Constant));
 }
 
 #[test]
@@ -325,10 +274,7 @@ fn object_and_shape_defaults() {
     let sphere = object("shape = \"sphere\"");
     assert_eq!(sphere.shape, Shape::Sphere { radius: 1.0, segments: 48 });
     assert_eq!((sphere.material, sphere.shading), (None, None));
-    assert_eq!(
-        (sphere.position, sphere.rotation_deg, sphere.scale),
-        (Vec3::ZERO, Vec3::ZERO, Vec3::ONE)
-    );
+    assert_eq!((sphere.position, sphere.rotation_deg, sphere.scale), (Vec3::ZERO, Vec3::ZERO, Vec3::ONE));
     assert_eq!((sphere.normals, sphere.crease_angle_deg), (NormalMode::Average, None));
     let shapes = [
         ("cylinder", Shape::Cylinder { radius: 1.0, height: 2.0, segments: 48, caps: true }),
@@ -342,10 +288,7 @@ fn object_and_shape_defaults() {
         assert_eq!(object(&format!("shape = \"{name}\"")).shape, expected, "{name}");
     }
     let bezier = object("shape = \"bezier\"\nfile = \"a.bpt\"");
-    assert_eq!(
-        bezier.shape,
-        Shape::Bezier { file: PathBuf::from(BASE).join("a.bpt"), segments: 12 }
-    );
+    assert_eq!(bezier.shape, Shape::Bezier { file: PathBuf::from(BASE).join("a.bpt"), segments: 12 });
     let revolution = object("shape = \"revolution\"\nprofile = [[1, 0], [1, 1]]");
     let profile = vec![Vec2::new(1.0, 0.0), Vec2::new(1.0, 1.0)];
     assert_eq!(revolution.shape, Shape::Revolution { profile, segments: 48 });
@@ -365,14 +308,10 @@ fn integers_are_accepted_where_numbers_are_expected() {
 
 #[test]
 fn unknown_key_names_the_key_and_its_line() {
-    let e =
-        error("[image]\nwidth = 10\n\n[camera]\nfov = 30\nfovv = 30\n", &["`fovv`", "[camera]"]);
+    let e = error("[image]\nwidth = 10\n\n[camera]\nfov = 30\nfovv = 30\n", &["`fovv`", "[camera]"]);
     assert!(e.starts_with("scene test.toml line 6: unknown key `fovv` in [camera]"), "{e}");
     error("[camra]\nfov = 30", &["line 1", "unknown key `camra`", "top level"]);
-    error(
-        "[[objects]]\nshape = \"box\"\n\n[[objects]]\nshape = \"box\"\nsise = [1, 1, 1]",
-        &["line 6", "`sise`", "objects.1"],
-    );
+    error("[[objects]]\nshape = \"box\"\n\n[[objects]]\nshape = \"box\"\nsise = [1, 1, 1]", &["line 6", "`sise`", "objects.1"]);
     error("[materials.m]\nshiny = 3", &["line 2", "`shiny`", "[materials.m]"]);
 }
 
@@ -386,12 +325,7 @@ fn syntax_errors_are_one_line_with_a_line_number() {
 fn unknown_shape_lists_the_valid_ones() {
     error(
         "[[objects]]\nshape = \"sphear\"",
-        &[
-            "line 2",
-            "`objects.0.shape`",
-            "`sphear`",
-            "sphere, cylinder, cone, torus, box, plane, teapot, bezier, revolution, mesh",
-        ],
+        &["line 2", "`objects.0.shape`", "`sphear`", "sphere, cylinder, cone, torus, box, plane, teapot, bezier, revolution, mesh"],
     );
     error("[[objects]]\nposition = [0, 0, 0]", &["line 1", "missing key `shape`", "objects.0"]);
 }
@@ -399,28 +333,16 @@ fn unknown_shape_lists_the_valid_ones() {
 #[test]
 fn a_key_of_another_shape_does_not_apply() {
     let text = "[[objects]]\nshape = \"sphere\"\nradius = 2\ntube = 0.5\n";
-    error(
-        text,
-        &["line 4", "`tube`", "does not apply to shape `sphere`", "objects.0", "radius, segments"],
-    );
-    error(
-        "[[objects]]\nshape = \"mesh\"\nfile = \"a.obj\"\nsegments = 8",
-        &["line 4", "`segments`", "shape `mesh`"],
-    );
-    error(
-        "[[objects]]\nshape = \"cylinder\"\ncap = false",
-        &["line 3", "`cap`", "shape `cylinder`"],
-    );
+    error(text, &["line 4", "`tube`", "does not apply to shape `sphere`", "objects.0", "radius, segments"]);
+    error("[[objects]]\nshape = \"mesh\"\nfile = \"a.obj\"\nsegments = 8", &["line 4", "`segments`", "shape `mesh`"]);
+    error("[[objects]]\nshape = \"cylinder\"\ncap = false", &["line 3", "`cap`", "shape `cylinder`"]);
 }
 
 #[test]
 fn a_key_of_another_light_type_does_not_apply() {
     let text = "[[lights]]\ntype = \"point\"\nposition = [0, 5, 0]\n\n[[lights]]\ntype = \"ambient\"\nposition = [1, 2, 3]\n";
     error(text, &["line 7", "`position`", "does not apply to an ambient light", "lights.1"]);
-    error(
-        "[[lights]]\ntype = \"point\"\ndirection = [0, -1, 0]",
-        &["line 3", "`direction`", "point light"],
-    );
+    error("[[lights]]\ntype = \"point\"\ndirection = [0, -1, 0]", &["line 3", "`direction`", "point light"]);
     error("[[lights]]\ntype = \"spot\"", &["line 2", "`spot`", "ambient, point, directional"]);
     error("[[lights]]\nintensity = [1, 1, 1]", &["line 1", "missing key `type`", "lights.0"]);
     error("\n[[lights]]\ntype = \"point\"", &["line 2", "missing key `position`", "lights.0"]);
@@ -435,10 +357,7 @@ fn a_key_of_another_light_type_does_not_apply() {
 fn an_undefined_material_is_named_with_its_object() {
     let text = "[materials.gold]\n[materials.red]\n\n[[objects]]\nshape = \"box\"\n\n[[objects]]\nshape = \"box\"\nmaterial = \"chrome\"\n";
     error(text, &["line 9", "objects.1", "material `chrome` is not defined", "defined: gold, red"]);
-    error(
-        "[[objects]]\nshape = \"box\"\nmaterial = \"x\"",
-        &["objects.0", "`x`", "no materials are defined"],
-    );
+    error("[[objects]]\nshape = \"box\"\nmaterial = \"x\"", &["objects.0", "`x`", "no materials are defined"]);
 }
 
 #[test]
@@ -446,16 +365,10 @@ fn required_shape_keys_and_profiles() {
     error("[[objects]]\nshape = \"mesh\"", &["line 1", "missing key `file`", "objects.0"]);
     error("[[objects]]\nshape = \"bezier\"\nfile = \"\"", &["line 3", "`objects.0.file` is empty"]);
     error("[[objects]]\nshape = \"revolution\"", &["missing key `profile`"]);
-    error(
-        "[[objects]]\nshape = \"revolution\"\nprofile = [[1, 0]]",
-        &["line 3", "at least 2 points", "found 1"],
-    );
+    error("[[objects]]\nshape = \"revolution\"\nprofile = [[1, 0]]", &["line 3", "at least 2 points", "found 1"]);
     let negative = "[[objects]]\nshape = \"revolution\"\nprofile = [[1, 0],\n  [-1, 1]]";
     error(negative, &["line 4", "`objects.0.profile.1`", "r = -1"]);
-    error(
-        "[[objects]]\nshape = \"revolution\"\nprofile = [[1, 0], [1]]",
-        &["`objects.0.profile.1`", "2 numbers"],
-    );
+    error("[[objects]]\nshape = \"revolution\"\nprofile = [[1, 0], [1]]", &["`objects.0.profile.1`", "2 numbers"]);
 }
 
 // ------------------------------------------------------------ errors: values
@@ -464,14 +377,8 @@ fn required_shape_keys_and_profiles() {
 fn nan_and_infinity_are_rejected_naming_the_key() {
     error("[camera]\nfov = nan", &["line 2", "`camera.fov` is NaN", "finite"]);
     error("[camera]\n\neye = [inf, 0, 0]", &["line 3", "`camera.eye.0` is inf"]);
-    error(
-        "[[lights]]\ntype = \"ambient\"\nintensity = [1, -inf, 1]",
-        &["line 3", "`lights.0.intensity.1`"],
-    );
-    error(
-        "[[objects]]\nshape = \"revolution\"\nprofile = [[1, 0], [1, nan]]",
-        &["`objects.0.profile.1.1` is NaN"],
-    );
+    error("[[lights]]\ntype = \"ambient\"\nintensity = [1, -inf, 1]", &["line 3", "`lights.0.intensity.1`"]);
+    error("[[objects]]\nshape = \"revolution\"\nprofile = [[1, 0], [1, nan]]", &["`objects.0.profile.1.1` is NaN"]);
     error("[materials.m]\nks = 1e300", &["`materials.m.ks`", "too large"]);
 }
 
@@ -480,19 +387,13 @@ fn image_sizes_outside_the_limits_are_rejected() {
     error("[image]\nwidth = 0", &["line 2", "`image.width` must be in 1..=16384, got 0"]);
     error("[image]\nheight = -600", &["line 2", "`image.height` must be in 1..=16384, got -600"]);
     error("[image]\nwidth = 100000", &["`image.width`", "16384"]);
-    error(
-        "[image]\nwidth = 16384\nheight = 16384",
-        &["line 2", "268435456 pixels", "limit of 67108864"],
-    );
+    error("[image]\nwidth = 16384\nheight = 16384", &["line 2", "268435456 pixels", "limit of 67108864"]);
     assert_eq!(parse("[image]\nwidth = 8192\nheight = 8192").image.width, 8192);
 }
 
 #[test]
 fn samples_must_be_one_of_the_allowed_counts() {
-    error(
-        "[image]\nsamples = 3",
-        &["line 2", "`image.samples` must be one of [1, 4, 8, 16], got 3"],
-    );
+    error("[image]\nsamples = 3", &["line 2", "`image.samples` must be one of [1, 4, 8, 16], got 3"]);
     error("[image]\nsamples = 0", &["`image.samples` must be one of [1, 4, 8, 16], got 0"]);
     error("[image]\nsamples = -4", &["`image.samples` must be one of [1, 4, 8, 16], got -4"]);
     assert_eq!(parse("[image]\nsamples = 16").image.samples, 16);
@@ -501,31 +402,19 @@ fn samples_must_be_one_of_the_allowed_counts() {
 #[test]
 fn a_camera_must_look_somewhere() {
     error("[camera]\neye = [1, 2, 3]\ntarget = [1, 2, 3]", &["line 3", "same point [1, 2, 3]"]);
-    error(
-        "[camera]\neye = [0, 5, 0]\ntarget = [0, 0, 0]",
-        &["line 3", "`camera.up` [0, 1, 0] (the default)", "parallel"],
-    );
-    error(
-        "[camera]\nup = [0, 2, 0]\neye = [0, 5, 0]\ntarget = [0, 0, 0]",
-        &["line 2", "`camera.up` [0, 2, 0] is", "parallel"],
-    );
+    error("[camera]\neye = [0, 5, 0]\ntarget = [0, 0, 0]", &["line 3", "`camera.up` [0, 1, 0] (the default)", "parallel"]);
+    error("[camera]\nup = [0, 2, 0]\neye = [0, 5, 0]\ntarget = [0, 0, 0]", &["line 2", "`camera.up` [0, 2, 0] is", "parallel"]);
     error("[camera]\nup = [0, 0, 0]", &["line 2", "`camera.up`", "zero"]);
     error("[camera]\nfov = 180", &["line 2", "`camera.fov` must be strictly between 0 and 180"]);
     error("[camera]\nfov = 0", &["`camera.fov`"]);
     error("[camera]\nview_height = -1", &["`camera.view_height` must be > 0"]);
-    error(
-        "[camera]\nnear = 10\nfar = 5",
-        &["line 3", "`camera.far` (5) must be greater than `camera.near` (10)"],
-    );
+    error("[camera]\nnear = 10\nfar = 5", &["line 3", "`camera.far` (5) must be greater than `camera.near` (10)"]);
     error("[camera]\nnear = 0", &["`camera.near` must be > 0"]);
 }
 
 #[test]
 fn wrong_types_name_the_key_and_line() {
-    error(
-        "[camera]\nfov = \"wide\"",
-        &["line 2", "`camera.fov`: expected a number, found the string \"wide\""],
-    );
+    error("[camera]\nfov = \"wide\"", &["line 2", "`camera.fov`: expected a number, found the string \"wide\""]);
     error("[camera]\neye = [1, 2]", &["line 2", "`camera.eye`: expected an array of 3 numbers"]);
     error("[camera]\neye = [1, \"x\", 2]", &["`camera.eye.1`: expected a number"]);
     error("[camera]\nfit = 1", &["`camera.fit`: expected true or false"]);
@@ -533,10 +422,7 @@ fn wrong_types_name_the_key_and_line() {
     error("camera = 3", &["line 1", "`camera` must be a table"]);
     error("lights = 3", &["`lights`: expected a list of tables [[lights]]"]);
     error("[image]\nwidth = 1979-05-27", &["`image.width`", "found a date"]);
-    error(
-        "[[objects]]\nshape = \"mesh\"\nfile = 3",
-        &["line 3", "`objects.0.file`: expected a string"],
-    );
+    error("[[objects]]\nshape = \"mesh\"\nfile = 3", &["line 3", "`objects.0.file`: expected a string"]);
 }
 
 #[test]
@@ -545,27 +431,15 @@ fn material_and_object_limits() {
     error("[materials.m]\ncolor = [0.5, -0.1, 0]", &["`materials.m.color.1` must be >= 0"]);
     error("[materials.m]\nshininess = -1", &["`materials.m.shininess`"]);
     error("[materials.m]\nspecular = \"cook\"", &["`cook`", "phong, blinn"]);
-    error(
-        "[[objects]]\nshape = \"sphere\"\nsegments = 2",
-        &["`objects.0.segments` must be in 3..=4096, got 2"],
-    );
+    error("[[objects]]\nshape = \"sphere\"\nsegments = 2", &["`objects.0.segments` must be in 3..=4096, got 2"]);
     error("[[objects]]\nshape = \"torus\"\nsegments = 5000", &["3..=4096"]);
-    error(
-        "[[objects]]\nshape = \"teapot\"\nsegments = 0",
-        &["`objects.0.segments` must be in 1..=256, got 0"],
-    );
+    error("[[objects]]\nshape = \"teapot\"\nsegments = 0", &["`objects.0.segments` must be in 1..=256, got 0"]);
     error("[[objects]]\nshape = \"sphere\"\nradius = 0", &["`objects.0.radius` must be > 0"]);
     error("[[objects]]\nshape = \"box\"\nsize = [1, 0, 1]", &["`objects.0.size.1` must be > 0"]);
     error("[[objects]]\nshape = \"box\"\nscale = 0", &["`objects.0.scale` must be non-zero"]);
     error("[[objects]]\nshape = \"box\"\nscale = [1, 0, 1]", &["`objects.0.scale.1`"]);
-    error(
-        "[[objects]]\nshape = \"box\"\ncrease_angle = 190",
-        &["`objects.0.crease_angle` must be in 0..=180"],
-    );
-    error(
-        "[[objects]]\nshape = \"box\"\nnormals = \"smooth\"",
-        &["`smooth`", "average, area, angle, file, exact, flat"],
-    );
+    error("[[objects]]\nshape = \"box\"\ncrease_angle = 190", &["`objects.0.crease_angle` must be in 0..=180"]);
+    error("[[objects]]\nshape = \"box\"\nnormals = \"smooth\"", &["`smooth`", "average, area, angle, file, exact, flat"]);
     assert_eq!(object("shape = \"box\"\nscale = [-1, 1, 1]").scale, Vec3::new(-1.0, 1.0, 1.0));
 }
 
@@ -591,20 +465,17 @@ material = "red_plastic"
 "#;
 
 fn overridden(overrides: &[&str]) -> Scene {
-    parse_with(LIT_SCENE, overrides)
-        .unwrap_or_else(|e| panic!("overrides {overrides:?} failed: {e}"))
+    parse_with(LIT_SCENE, overrides).unwrap_or_else(|e| panic!("overrides {overrides:?} failed: {e}"))
 }
 
 #[test]
 fn override_a_scalar_and_an_enum_given_as_a_bare_word() {
-    let scene =
-        overridden(&["camera.fov=30", "render.shading=flat", "materials.red_plastic.ks=0.8"]);
+    let scene = overridden(&["camera.fov=30", "render.shading=flat", "materials.red_plastic.ks=0.8"]);
     assert_eq!(scene.camera.fov_y_deg, 30.0);
     assert_eq!(scene.render.shading, Shading::Flat);
     assert_eq!(scene.materials["red_plastic"].ks, 0.8);
     // A quoted string works too, and later overrides win.
-    let scene =
-        overridden(&["render.shading=\"gouraud\"", "image.output=srgb", "render.shading=phong"]);
+    let scene = overridden(&["render.shading=\"gouraud\"", "image.output=srgb", "render.shading=phong"]);
     assert_eq!((scene.render.shading, scene.image.output), (Shading::Phong, OutputEncoding::Srgb));
 }
 
@@ -619,10 +490,7 @@ fn override_an_array_and_list_items_by_index() {
     let scene = overridden(&["objects.0={shape = \"box\", size = [1, 2, 3]}"]);
     assert_eq!(scene.objects[0].shape, Shape::Box { size: Vec3::new(1.0, 2.0, 3.0) });
     let scene = overridden(&["objects.0.file=models/part.stl", "objects.0.shape=mesh"]);
-    assert_eq!(
-        scene.objects[0].shape,
-        Shape::Mesh { file: PathBuf::from(BASE).join("models/part.stl") }
-    );
+    assert_eq!(scene.objects[0].shape, Shape::Mesh { file: PathBuf::from(BASE).join("models/part.stl") });
 }
 
 #[test]
@@ -638,77 +506,35 @@ fn override_creates_missing_keys_and_tables() {
 
 #[test]
 fn override_past_the_end_or_into_a_non_list_is_an_error() {
-    let e = error_with(
-        LIT_SCENE,
-        &["lights.5.intensity=[1,1,1]"],
-        &["--set lights.5.intensity=[1,1,1]", "`lights` has 2 items"],
-    );
+    let e = error_with(LIT_SCENE, &["lights.5.intensity=[1,1,1]"], &["--set lights.5.intensity=[1,1,1]", "`lights` has 2 items"]);
     assert!(e.starts_with("scene test.toml, --set lights.5.intensity"), "{e}");
-    error_with(
-        LIT_SCENE,
-        &["objects.1=3"],
-        &["--set objects.1=3", "`objects` has 1 item, so there is no item 1"],
-    );
+    error_with(LIT_SCENE, &["objects.1=3"], &["--set objects.1=3", "`objects` has 1 item, so there is no item 1"]);
     error_with(LIT_SCENE, &["lights.x.type=point"], &["`lights` is a list", "`x`"]);
-    error_with(
-        LIT_SCENE,
-        &["camera.eye.0.x=1"],
-        &["--set camera.eye.0.x=1", "cannot go into `camera.eye.0`"],
-    );
-    error_with(
-        "[camera]\nfov = 30",
-        &["camera.fov.x=1"],
-        &["cannot go into `camera.fov`: it is the integer 30"],
-    );
+    error_with(LIT_SCENE, &["camera.eye.0.x=1"], &["--set camera.eye.0.x=1", "cannot go into `camera.eye.0`"]);
+    error_with("[camera]\nfov = 30", &["camera.fov.x=1"], &["cannot go into `camera.fov`: it is the integer 30"]);
     error_with("", &["objects.0.shape=box"], &["--set objects.0.shape=box", "no list `objects`"]);
 }
 
 #[test]
 fn override_of_an_unknown_key_is_checked_like_the_file() {
     let e = error_with(LIT_SCENE, &["camera.fov=30", "camera.fovv=30"], &[]);
-    assert!(
-        e.starts_with("scene test.toml, --set camera.fovv=30: unknown key `fovv` in [camera]"),
-        "{e}"
-    );
-    error_with(
-        LIT_SCENE,
-        &["objects.0.tube=1"],
-        &["--set objects.0.tube=1", "does not apply to shape `sphere`"],
-    );
-    error_with(
-        LIT_SCENE,
-        &["lights.0.position=[1,2,3]"],
-        &["--set lights.0.position", "ambient light"],
-    );
+    assert!(e.starts_with("scene test.toml, --set camera.fovv=30: unknown key `fovv` in [camera]"), "{e}");
+    error_with(LIT_SCENE, &["objects.0.tube=1"], &["--set objects.0.tube=1", "does not apply to shape `sphere`"]);
+    error_with(LIT_SCENE, &["lights.0.position=[1,2,3]"], &["--set lights.0.position", "ambient light"]);
 }
 
 #[test]
 fn override_with_a_bad_value_is_an_error_naming_it() {
     error_with(LIT_SCENE, &["camera.fov=[1,"], &["--set camera.fov=[1,", "not a valid value"]);
-    error_with(
-        LIT_SCENE,
-        &["camera.fov=wide"],
-        &["--set camera.fov=wide", "`camera.fov`: expected a number, found the string \"wide\""],
-    );
-    error_with(
-        LIT_SCENE,
-        &["camera.fov=200"],
-        &["--set camera.fov=200", "strictly between 0 and 180"],
-    );
+    error_with(LIT_SCENE, &["camera.fov=wide"], &["--set camera.fov=wide", "`camera.fov`: expected a number, found the string \"wide\""]);
+    error_with(LIT_SCENE, &["camera.fov=200"], &["--set camera.fov=200", "strictly between 0 and 180"]);
     error_with(LIT_SCENE, &["camera.fov=nan"], &["--set camera.fov=nan", "NaN"]);
     error_with(LIT_SCENE, &["camera.fov"], &["--set camera.fov", "expected PATH=VALUE"]);
     error_with(LIT_SCENE, &["camera.fov="], &["missing value"]);
     error_with(LIT_SCENE, &["camera..fov=3"], &["not a dotted path"]);
-    error_with(
-        LIT_SCENE,
-        &["objects.0.material=chrome"],
-        &["--set objects.0.material=chrome", "`chrome` is not defined"],
-    );
+    error_with(LIT_SCENE, &["objects.0.material=chrome"], &["--set objects.0.material=chrome", "`chrome` is not defined"]);
     // An override can also repair the file: the fixed value is the one read.
-    assert_eq!(
-        parse_with("[camera]\nfov = 200", &["camera.fov=30"]).unwrap().camera.fov_y_deg,
-        30.0
-    );
+    assert_eq!(parse_with("[camera]\nfov = 200", &["camera.fov=30"]).unwrap().camera.fov_y_deg, 30.0);
 }
 
 // --------------------------------------------------------------- demo scene
@@ -722,13 +548,10 @@ fn demo_scene_parses_and_shows_every_shading() {
     assert_eq!((ambient, point), (1, 2));
     let has = |wanted: fn(&Shape) -> bool| scene.objects.iter().any(|o| wanted(&o.shape));
     assert!(has(|s| matches!(s, Shape::Teapot { .. })) && has(|s| matches!(s, Shape::Cone { .. })));
-    assert!(
-        has(|s| matches!(s, Shape::Sphere { .. })) && has(|s| matches!(s, Shape::Torus { .. }))
-    );
+    assert!(has(|s| matches!(s, Shape::Sphere { .. })) && has(|s| matches!(s, Shape::Torus { .. })));
     assert!(has(|s| matches!(s, Shape::Plane { .. })));
     for shading in [Shading::Flat, Shading::Gouraud, Shading::Phong] {
-        let used =
-            scene.objects.iter().any(|o| o.shading.unwrap_or(scene.render.shading) == shading);
+        let used = scene.objects.iter().any(|o| o.shading.unwrap_or(scene.render.shading) == shading);
         assert!(used, "the demo should show {shading:?} shading");
     }
     let teapot = scene.objects.iter().find(|o| matches!(o.shape, Shape::Teapot { .. })).unwrap();
@@ -738,20 +561,12 @@ fn demo_scene_parses_and_shows_every_shading() {
 
 #[test]
 fn demo_scene_takes_overrides() {
-    let scene = demo_scene(&[
-        "render.shading=flat".into(),
-        "image.width=320".into(),
-        "objects.1.shading=gouraud".into(),
-    ])
-    .unwrap();
+    let scene = demo_scene(&["render.shading=flat".into(), "image.width=320".into(), "objects.1.shading=gouraud".into()]).unwrap();
     assert_eq!((scene.render.shading, scene.image.width), (Shading::Flat, 320));
     assert_eq!(scene.objects[1].shading, Some(Shading::Gouraud));
     let e = demo_scene(&["camera.fovv=1".into()]).unwrap_err().to_string();
     assert_eq!(e.lines().count(), 1);
-    assert!(
-        e.starts_with("scene demo scene, --set camera.fovv=1: unknown key `fovv` in [camera]"),
-        "{e}"
-    );
+    assert!(e.starts_with("scene demo scene, --set camera.fovv=1: unknown key `fovv` in [camera]"), "{e}");
     assert!(DEMO_SCENE_TOML.contains("shape = \"teapot\""));
 }
 
@@ -763,9 +578,7 @@ fn paths_are_resolved_from_the_scene_folder() {
     let scene = load_scene(&folder.join("paths.toml"), &[]).unwrap();
     let base = std::path::absolute(&folder).unwrap();
     assert_eq!(scene.objects[0].shape, Shape::Mesh { file: base.join("models/part.stl") });
-    let Shape::Bezier { file, .. } = &scene.objects[1].shape else {
-        panic!("objects.1 is a bezier")
-    };
+    let Shape::Bezier { file, .. } = &scene.objects[1].shape else { panic!("objects.1 is a bezier") };
     assert_eq!(*file, base.join("../patches/teacup.bpt"));
     assert!(file.is_absolute());
     // From text: relative to base_dir; an absolute file stays as it is.
@@ -788,8 +601,7 @@ fn the_file_format_comes_from_the_extension() {
 #[test]
 fn file_errors_name_the_file() {
     let folder = fixtures();
-    let e =
-        load_scene(&folder.join("full.toml"), &["camera.fovv=3".into()]).unwrap_err().to_string();
+    let e = load_scene(&folder.join("full.toml"), &["camera.fovv=3".into()]).unwrap_err().to_string();
     assert!(e.contains("full.toml, --set camera.fovv=3: unknown key `fovv`"), "{e}");
 }
 

@@ -5,9 +5,9 @@
 
 mod common;
 
-use chiaro::Renderer;
 use chiaro::scene::*;
 use chiaro::Error;
+use chiaro::Renderer;
 use common::{repo, strings, toml_files};
 use glam::{Vec2, Vec3};
 use std::path::{Path, PathBuf};
@@ -96,16 +96,8 @@ const CASES: &[(&[&str], Mutation, &str)] = &[
     (&["objects.1.scale=[1, 0, 1]"], |s| s.objects[1].scale.y = 0.0, "objects.1.scale.1"),
     (&["objects.1.size=[1, -1, 1]"], |s| *shape(s, 1) = Shape::Box { size: Vec3::new(1.0, -1.0, 1.0) }, "objects.1.size.1"),
     (&["objects.1.crease_angle=200"], |s| s.objects[1].crease_angle_deg = Some(200.0), "objects.1.crease_angle"),
-    (
-        &["objects.2.tube=-0.5"],
-        |s| *shape(s, 2) = Shape::Torus { radius: 1.0, tube: -0.5, segments: 48 },
-        "objects.2.tube",
-    ),
-    (
-        &["objects.3.profile=[[1, 0]]"],
-        |s| *shape(s, 3) = Shape::Revolution { profile: vec![Vec2::X], segments: 48 },
-        "objects.3.profile",
-    ),
+    (&["objects.2.tube=-0.5"], |s| *shape(s, 2) = Shape::Torus { radius: 1.0, tube: -0.5, segments: 48 }, "objects.2.tube"),
+    (&["objects.3.profile=[[1, 0]]"], |s| *shape(s, 3) = Shape::Revolution { profile: vec![Vec2::X], segments: 48 }, "objects.3.profile"),
     (
         &["objects.3.profile=[[0, 0], [-1, 1]]"],
         |s| *shape(s, 3) = Shape::Revolution { profile: vec![Vec2::ZERO, Vec2::new(-1.0, 1.0)], segments: 48 },
@@ -117,11 +109,7 @@ const CASES: &[(&[&str], Mutation, &str)] = &[
     (&["image.samples=3"], |s| s.image.samples = 3, "image.samples"),
     (&["image.width=0"], |s| s.image.width = 0, "image.width"),
     (&["image.height=20000"], |s| s.image.height = 20_000, "image.height"),
-    (
-        &["image.width=16384", "image.height=16384"],
-        |s| (s.image.width, s.image.height) = (16_384, 16_384),
-        "image.width",
-    ),
+    (&["image.width=16384", "image.height=16384"], |s| (s.image.width, s.image.height) = (16_384, 16_384), "image.width"),
     (&["image.background=[0, -0.5, 0]"], |s| s.image.background.y = -0.5, "image.background.1"),
     (&["materials.red.opacity=2"], |s| material(s, "red").opacity = 2.0, "materials.red.opacity"),
     (&["materials.red.shininess=-1"], |s| material(s, "red").shininess = -1.0, "materials.red.shininess"),
@@ -186,10 +174,7 @@ fn a_bad_value_in_the_file_points_at_its_line_and_in_memory_at_its_key() {
     assert_eq!(e.to_string(), "scene s.toml line 4: `objects.0.radius` must be > 0, got -2");
     let mut scene = Scene::new();
     scene.objects.push(Object::new(Shape::sphere(-2.0)));
-    assert_eq!(
-        scene.validate().unwrap_err().to_string(),
-        "scene objects.0.radius: `objects.0.radius` must be > 0, got -2"
-    );
+    assert_eq!(scene.validate().unwrap_err().to_string(), "scene objects.0.radius: `objects.0.radius` must be > 0, got -2");
 }
 
 #[test]

@@ -24,8 +24,7 @@ fn scene_files(dir: &Path, out: &mut Vec<PathBuf>) {
 
 /// Writes `scene` and parses it back with `base` as the scene folder.
 fn reparse(text: &str, base: &Path, origin: &str) -> Scene {
-    parse_scene(text, SceneFormat::Toml, base, origin, &[])
-        .unwrap_or_else(|e| panic!("written scene does not parse: {e}\n{text}"))
+    parse_scene(text, SceneFormat::Toml, base, origin, &[]).unwrap_or_else(|e| panic!("written scene does not parse: {e}\n{text}"))
 }
 
 fn assert_round_trip(scene: &Scene, base: &Path) {
@@ -79,13 +78,7 @@ fn sections_are_written_in_the_usual_order() {
 /// Every key of every section away from its default, and every shape.
 fn every_key_set() -> Scene {
     let file = |name: &str| PathBuf::from("/data").join(name);
-    let image = ImageSettings {
-        width: 320,
-        height: 200,
-        background: Vec3::new(0.1, 0.2, 0.3),
-        samples: 8,
-        output: OutputEncoding::Srgb,
-    };
+    let image = ImageSettings { width: 320, height: 200, background: Vec3::new(0.1, 0.2, 0.3), samples: 8, output: OutputEncoding::Srgb };
     let camera = CameraSettings {
         eye: Vec3::new(1.5, -2.25, 7.0),
         target: Vec3::new(0.1, 0.2, 0.3),
@@ -119,12 +112,8 @@ fn every_key_set() -> Scene {
         Light::Point { position: Vec3::new(1.0, 5.0, 2.0), intensity: Vec3::splat(0.7), shadows: true, radius: 0.2 },
         Light::Directional { direction: Vec3::new(-1.0, -2.0, 0.5), intensity: Vec3::ONE, shadows: true, angle_deg: 0.27 },
     ];
-    let pattern = Pattern {
-        kind: PatternKind::Grid,
-        scale: 3.0,
-        colors: [Vec3::new(0.9, 0.8, 0.7), Vec3::new(0.01, 0.02, 0.03)],
-        line_width: 0.125,
-    };
+    let pattern =
+        Pattern { kind: PatternKind::Grid, scale: 3.0, colors: [Vec3::new(0.9, 0.8, 0.7), Vec3::new(0.01, 0.02, 0.03)], line_width: 0.125 };
     let textured = Material {
         color: Vec3::new(0.3, 0.6, 0.9),
         ka: 0.15,

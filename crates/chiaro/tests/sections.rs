@@ -6,8 +6,8 @@
 
 mod common;
 
-use chiaro::RgbImage;
 use chiaro::Renderer;
+use chiaro::RgbImage;
 use common::image::{differing_channels, pixel_at};
 use common::snippets::{black_image, eq7, ortho_from_z, AMBIENT, LIT, NEAR_FAR};
 use common::{level, load, pixel, pool, render};
@@ -162,7 +162,9 @@ fn a_box_cut_diagonally_shows_the_analytic_polygon() {
     ];
     for (what, q, n) in cuts {
         let (mismatched, worst, area) = box_cap_mismatch(q, n);
-        eprintln!("box cap, {what}: {mismatched} of {area} pixels differ from the analytic polygon, the farthest {worst:.3} px from its outline");
+        eprintln!(
+            "box cap, {what}: {mismatched} of {area} pixels differ from the analytic polygon, the farthest {worst:.3} px from its outline"
+        );
         assert!(worst <= 1.0, "{what}: a mismatched pixel lies {worst} px from the outline");
         assert!(area > 20_000, "{what}: the polygon covers {area} px");
     }
@@ -234,7 +236,11 @@ fn a_cad_part_cut_in_two_shows_solid_caps_with_its_holes_open() {
     let cap_px = cap.iter().filter(|&&c| c).count();
     let hole_px: usize = holes.iter().map(Vec::len).sum();
     let solid = cap_px as f64 / (cap_px + hole_px) as f64;
-    eprintln!("part: {cap_px} cap px, {} holes in the cap ({through} through to the background), cap {:.1}% of the cut", holes.len(), solid * 100.0);
+    eprintln!(
+        "part: {cap_px} cap px, {} holes in the cap ({through} through to the background), cap {:.1}% of the cut",
+        holes.len(),
+        solid * 100.0
+    );
     assert!(through >= 8, "the part's 8 round through-holes should show the background, {through} do");
     assert!(solid > 0.8, "only {:.1}% of the cut is cap", solid * 100.0);
 }
@@ -313,10 +319,17 @@ fn objects_restricts_a_section_to_the_objects_it_names() {
     );
     let (cut, whole) = (render(&toml, &[]), render(&toml, &["sections=[]"]));
     let half = |img: &RgbImage, right: bool| -> Vec<u8> {
-        img.pixels.chunks(3 * img.width as usize).flat_map(|row| {
-            let (l, r) = row.split_at(row.len() / 2);
-            if right { r.to_vec() } else { l.to_vec() }
-        }).collect()
+        img.pixels
+            .chunks(3 * img.width as usize)
+            .flat_map(|row| {
+                let (l, r) = row.split_at(row.len() / 2);
+                if right {
+                    r.to_vec()
+                } else {
+                    l.to_vec()
+                }
+            })
+            .collect()
     };
     assert_eq!(half(&cut, true), half(&whole, true), "the sphere on the right is not in `objects` and stays whole");
     assert_ne!(half(&cut, false), half(&whole, false), "the sphere on the left is cut");
@@ -388,7 +401,9 @@ fn a_cap_receives_a_shadow_and_has_no_acne() {
     let toml = format!(
         "{}[[objects]]\nshape = \"box\"\nsize = [0.3, 0.3, 0.3]\nposition = [{}, {}, {}]\nmaterial = \"m\"\n",
         lit_cap(),
-        blocker.x, blocker.y, blocker.z
+        blocker.x,
+        blocker.y,
+        blocker.z
     );
     let r = load(&toml, &[eye.as_str(), "lights.1.shadows=true", "sections.0.objects=[0]"]);
     let img = r.render().expect("renders").0;

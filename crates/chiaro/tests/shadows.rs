@@ -214,9 +214,8 @@ fn each_of_eight_lights_makes_its_own_shadow() {
             3.0 * s
         )
     };
-    let lights = |skip: Option<usize>, shadows: bool| -> String {
-        (0..8).filter(|&i| Some(i) != skip).map(|i| light(i, shadows)).collect()
-    };
+    let lights =
+        |skip: Option<usize>, shadows: bool| -> String { (0..8).filter(|&i| Some(i) != skip).map(|i| light(i, shadows)).collect() };
     for method in ["map", "ray"] {
         let all = render(&floor_scene(method, &lights(None, true), pole), &[]);
         let unshadowed = render(&floor_scene(method, &lights(None, false), pole), &[]);
@@ -235,8 +234,8 @@ fn each_of_eight_lights_makes_its_own_shadow() {
 fn transparent_casters_let_through_one_minus_k() {
     // The square occluder with K = 0.4: its shadow gets 0.6 of the light —
     // exactly with rays; with maps, through a stipple covering 0.4 of the texels.
-    let occluder = SQUARE_OCCLUDER.replace("material = \"floor\"", "material = \"glass\"")
-        + "[materials.glass]\ncolor = [1, 1, 1]\nopacity = 0.4\n";
+    let occluder =
+        SQUARE_OCCLUDER.replace("material = \"floor\"", "material = \"glass\"") + "[materials.glass]\ncolor = [1, 1, 1]\nopacity = 0.4\n";
     let want = AMBIENT as f32 + 0.6 * (LIT - AMBIENT) as f32;
     for (method, tolerance) in [("ray", 1.0), ("map", 4.0)] {
         let img = render(&floor_scene(method, &sun("[1, -1, 0]"), &occluder), &[]);

@@ -9,10 +9,7 @@ use chiaro::geometry::mesh::TextureSource;
 use chiaro::geometry::primitives::{cuboid, cylinder, sphere, torus};
 use chiaro::geometry::TriMesh;
 use chiaro::scene::{Pattern, PatternKind, TextureFilter, TextureWrap, UvProjection};
-use chiaro::texture::{
-    bump_normal, normal_map_normal, project_uvs, tangent_frames, ColorSpace, Sampler, Texture,
-    UvTransform,
-};
+use chiaro::texture::{bump_normal, normal_map_normal, project_uvs, tangent_frames, ColorSpace, Sampler, Texture, UvTransform};
 use common::Lcg;
 use glam::{Vec2, Vec3, Vec4};
 use std::path::PathBuf;
@@ -38,11 +35,7 @@ fn gray(width: u32, height: u32, values: &[u8]) -> Texture {
 }
 
 fn sampler(filter: TextureFilter, wrap: TextureWrap) -> Sampler {
-    Sampler {
-        wrap: [wrap; 2],
-        filter,
-        anisotropy: 1,
-    }
+    Sampler { wrap: [wrap; 2], filter, anisotropy: 1 }
 }
 
 /// A sample with zero derivatives: level 0.
@@ -51,17 +44,11 @@ fn at(t: &Texture, s: &Sampler, uv: Vec2) -> Vec4 {
 }
 
 fn assert_close(a: Vec4, b: Vec4, tol: f32, what: &str) {
-    assert!(
-        (a - b).abs().max_element() <= tol,
-        "{what}: {a} vs {b} (tolerance {tol})"
-    );
+    assert!((a - b).abs().max_element() <= tol, "{what}: {a} vs {b} (tolerance {tol})");
 }
 
 fn assert_close3(a: Vec3, b: Vec3, tol: f32, what: &str) {
-    assert!(
-        (a - b).abs().max_element() <= tol,
-        "{what}: {a} vs {b} (tolerance {tol})"
-    );
+    assert!((a - b).abs().max_element() <= tol, "{what}: {a} vs {b} (tolerance {tol})");
 }
 
 /// Mean of the texels of one level: straight RGBA, or premultiplied.
@@ -71,11 +58,7 @@ fn level_mean(t: &Texture, level: usize, premultiplied: bool) -> Vec4 {
     for j in 0..h {
         for i in 0..w {
             let v = t.texel(level, i, j);
-            sum += if premultiplied {
-                (v.truncate() * v.w).extend(v.w)
-            } else {
-                v
-            };
+            sum += if premultiplied { (v.truncate() * v.w).extend(v.w) } else { v };
         }
     }
     sum / (w * h) as f32
@@ -84,21 +67,11 @@ fn level_mean(t: &Texture, level: usize, premultiplied: bool) -> Vec4 {
 /// The exact sRGB decoding curve.
 fn srgb(byte: u8) -> f32 {
     let c = byte as f64 / 255.0;
-    (if c <= 0.04045 {
-        c / 12.92
-    } else {
-        ((c + 0.055) / 1.055).powf(2.4)
-    }) as f32
+    (if c <= 0.04045 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) }) as f32
 }
 
 /// PNG bytes made with the png crate; `data` as the PNG stores it.
-fn png(
-    width: u32,
-    height: u32,
-    color: png::ColorType,
-    depth: png::BitDepth,
-    data: &[u8],
-) -> Vec<u8> {
+fn png(width: u32, height: u32, color: png::ColorType, depth: png::BitDepth, data: &[u8]) -> Vec<u8> {
     png_with(width, height, color, depth, data, |_| {})
 }
 
@@ -122,10 +95,7 @@ fn png_with(
 }
 
 fn embedded(name: &str, bytes: Vec<u8>) -> TextureSource {
-    TextureSource::Embedded {
-        name: name.to_string(),
-        bytes: Arc::from(bytes),
-    }
+    TextureSource::Embedded { name: name.to_string(), bytes: Arc::from(bytes) }
 }
 
 fn load(source: &TextureSource, space: ColorSpace) -> Texture {
@@ -135,11 +105,7 @@ fn load(source: &TextureSource, space: ColorSpace) -> Texture {
 /// The one-line error of a load that must fail, naming `name`.
 fn load_err(source: &TextureSource, name: &str) -> String {
     match Texture::load(source, ColorSpace::Srgb) {
-        Ok(t) => panic!(
-            "{name} loaded ({}x{}) but should fail",
-            t.width(),
-            t.height()
-        ),
+        Ok(t) => panic!("{name} loaded ({}x{}) but should fail", t.width(), t.height()),
         Err(e) => {
             let msg = e.to_string();
             assert!(msg.contains(name), "{msg:?} should name {name:?}");
@@ -154,11 +120,7 @@ fn crc32(bytes: &[u8]) -> u32 {
     for &b in bytes {
         crc ^= b as u32;
         for _ in 0..8 {
-            crc = if crc & 1 == 1 {
-                (crc >> 1) ^ 0xedb8_8320
-            } else {
-                crc >> 1
-            };
+            crc = if crc & 1 == 1 { (crc >> 1) ^ 0xedb8_8320 } else { crc >> 1 };
         }
     }
     !crc
@@ -167,12 +129,7 @@ fn crc32(bytes: &[u8]) -> u32 {
 /// A PNG chunk: length, type, data, CRC of type and data.
 fn chunk(kind: &[u8; 4], data: &[u8]) -> Vec<u8> {
     let body = [kind.as_slice(), data].concat();
-    [
-        &(data.len() as u32).to_be_bytes()[..],
-        &body,
-        &crc32(&body).to_be_bytes(),
-    ]
-    .concat()
+    [&(data.len() as u32).to_be_bytes()[..], &body, &crc32(&body).to_be_bytes()].concat()
 }
 
 fn triangle_area(m: &TriMesh, t: usize) -> f32 {
@@ -225,11 +182,7 @@ fn welded_sphere(rings: u32, segments: u32) -> TriMesh {
         let lat = std::f32::consts::PI * (r as f32 / rings as f32 - 0.5);
         for k in 0..segments {
             let lon = std::f32::consts::TAU * (k as f32 + 0.25) / segments as f32;
-            m.positions.push(Vec3::new(
-                lat.cos() * lon.sin(),
-                lat.sin(),
-                lat.cos() * lon.cos(),
-            ));
+            m.positions.push(Vec3::new(lat.cos() * lon.sin(), lat.sin(), lat.cos() * lon.cos()));
         }
     }
     m.positions.push(Vec3::Y);
@@ -237,13 +190,10 @@ fn welded_sphere(rings: u32, segments: u32) -> TriMesh {
     let north = 1 + (rings - 1) * segments;
     for k in 0..segments {
         m.triangles.push([0, ring(1, k + 1), ring(1, k)]);
-        m.triangles
-            .push([north, ring(rings - 1, k), ring(rings - 1, k + 1)]);
+        m.triangles.push([north, ring(rings - 1, k), ring(rings - 1, k + 1)]);
         for r in 1..rings - 1 {
-            m.triangles
-                .push([ring(r, k), ring(r, k + 1), ring(r + 1, k + 1)]);
-            m.triangles
-                .push([ring(r, k), ring(r + 1, k + 1), ring(r + 1, k)]);
+            m.triangles.push([ring(r, k), ring(r, k + 1), ring(r + 1, k + 1)]);
+            m.triangles.push([ring(r, k), ring(r + 1, k + 1), ring(r + 1, k)]);
         }
     }
     m.normals = m.positions.clone();
@@ -258,10 +208,7 @@ fn u_span(m: &TriMesh, t: usize) -> f32 {
 fn assert_uvs_in_unit_square(m: &TriMesh, what: &str) {
     assert_eq!(m.uvs.len(), m.positions.len(), "{what}: one uv per vertex");
     for uv in &m.uvs {
-        assert!(
-            uv.cmpge(Vec2::ZERO).all() && uv.cmple(Vec2::ONE).all(),
-            "{what}: uv {uv} outside [0, 1]²"
-        );
+        assert!(uv.cmpge(Vec2::ZERO).all() && uv.cmple(Vec2::ONE).all(), "{what}: uv {uv} outside [0, 1]²");
     }
 }
 
@@ -273,19 +220,12 @@ fn srgb_128_decodes_to_0_2158605_and_linear_data_is_kept() {
     let v = t.texel(0, 0, 0);
     assert!((v.x - 0.215_860_5).abs() < 1e-4, "sRGB 128 → {}", v.x);
     assert_eq!((v.y, v.z), (0.0, 1.0));
-    assert!(
-        (v.w - 128.0 / 255.0).abs() < 1e-6,
-        "alpha is linear: {}",
-        v.w
-    );
+    assert!((v.w - 128.0 / 255.0).abs() < 1e-6, "alpha is linear: {}", v.w);
     let t = texture(1, 1, &[[128, 0, 255, 255]], ColorSpace::Linear);
     assert!((t.texel(0, 0, 0).x - 128.0 / 255.0).abs() < 1e-6);
     for byte in [1u8, 10, 50, 200, 254] {
         let t = texture(1, 1, &[[byte, byte, byte, 255]], ColorSpace::Srgb);
-        assert!(
-            (t.texel(0, 0, 0).x - srgb(byte)).abs() < 1e-5,
-            "sRGB {byte}"
-        );
+        assert!((t.texel(0, 0, 0).x - srgb(byte)).abs() < 1e-5, "sRGB {byte}");
     }
 }
 
@@ -293,12 +233,7 @@ fn srgb_128_decodes_to_0_2158605_and_linear_data_is_kept() {
 fn has_alpha_means_some_texel_is_not_opaque() {
     assert!(!texture(2, 1, &[[9, 9, 9, 255], [1, 2, 3, 255]], ColorSpace::Srgb).has_alpha());
     assert!(texture(2, 1, &[[9, 9, 9, 255], [1, 2, 3, 254]], ColorSpace::Srgb).has_alpha());
-    let checker = Pattern {
-        kind: PatternKind::Checker,
-        scale: 1.0,
-        colors: [Vec3::ZERO, Vec3::ONE],
-        line_width: 0.1,
-    };
+    let checker = Pattern { kind: PatternKind::Checker, scale: 1.0, colors: [Vec3::ZERO, Vec3::ONE], line_width: 0.1 };
     assert!(!Texture::from_pattern(&checker).has_alpha());
 }
 
@@ -308,10 +243,7 @@ fn from_rgba8_refuses_wrong_lengths_and_sizes() {
         let bytes = vec![0u8; len];
         let err = Texture::from_rgba8(w, h, &bytes, ColorSpace::Srgb).expect_err("bad size");
         let msg = err.to_string();
-        assert!(
-            msg.contains(&format!("{w}x{h}")),
-            "{msg:?} should give the size"
-        );
+        assert!(msg.contains(&format!("{w}x{h}")), "{msg:?} should give the size");
     }
 }
 
@@ -326,12 +258,7 @@ fn loads_the_spot_png_with_rows_flipped_and_srgb_decoded() {
         let p = reference.get_pixel(x, y).0;
         let expected = Vec4::new(srgb(p[0]), srgb(p[1]), srgb(p[2]), 1.0);
         // Image row y (from the top) is texel row 1023 − y (from the bottom).
-        assert_close(
-            t.texel(0, x, 1023 - y),
-            expected,
-            1e-4,
-            &format!("pixel ({x}, {y})"),
-        );
+        assert_close(t.texel(0, x, 1023 - y), expected, 1e-4, &format!("pixel ({x}, {y})"));
     }
 }
 
@@ -345,12 +272,7 @@ fn loads_a_jpeg_of_odd_size() {
     for (x, y) in [(0, 0), (382, 399), (191, 57)] {
         let p = reference.get_pixel(x, y).0;
         let expected = Vec4::new(srgb(p[0]), srgb(p[1]), srgb(p[2]), 1.0);
-        assert_close(
-            t.texel(0, x, 399 - y),
-            expected,
-            1e-4,
-            &format!("pixel ({x}, {y})"),
-        );
+        assert_close(t.texel(0, x, 399 - y), expected, 1e-4, &format!("pixel ({x}, {y})"));
     }
     let mean = level_mean(&t, t.levels() - 1, false);
     assert!(mean.x > mean.z, "bark is brown, not blue: {mean}");
@@ -360,115 +282,39 @@ fn loads_a_jpeg_of_odd_size() {
 fn loads_every_kind_of_png() {
     use png::{BitDepth, ColorType};
     // 8-bit gray, 3 × 1.
-    let t = load(
-        &embedded(
-            "gray.png",
-            png(3, 1, ColorType::Grayscale, BitDepth::Eight, &[0, 128, 255]),
-        ),
-        ColorSpace::Srgb,
-    );
-    assert_close(
-        t.texel(0, 1, 0),
-        Vec4::new(srgb(128), srgb(128), srgb(128), 1.0),
-        1e-5,
-        "gray",
-    );
+    let t = load(&embedded("gray.png", png(3, 1, ColorType::Grayscale, BitDepth::Eight, &[0, 128, 255])), ColorSpace::Srgb);
+    assert_close(t.texel(0, 1, 0), Vec4::new(srgb(128), srgb(128), srgb(128), 1.0), 1e-5, "gray");
     assert!(!t.has_alpha());
     // 1-bit gray, 8 × 1.
-    let t = load(
-        &embedded(
-            "bits.png",
-            png(8, 1, ColorType::Grayscale, BitDepth::One, &[0b1010_0000]),
-        ),
-        ColorSpace::Linear,
-    );
-    assert_eq!(
-        (t.texel(0, 0, 0).x, t.texel(0, 1, 0).x, t.texel(0, 2, 0).x),
-        (1.0, 0.0, 1.0)
-    );
+    let t = load(&embedded("bits.png", png(8, 1, ColorType::Grayscale, BitDepth::One, &[0b1010_0000])), ColorSpace::Linear);
+    assert_eq!((t.texel(0, 0, 0).x, t.texel(0, 1, 0).x, t.texel(0, 2, 0).x), (1.0, 0.0, 1.0));
     // 8-bit gray + alpha, 1 × 2: top row first in the file.
-    let bytes = png(
-        1,
-        2,
-        ColorType::GrayscaleAlpha,
-        BitDepth::Eight,
-        &[255, 255, 64, 0],
-    );
+    let bytes = png(1, 2, ColorType::GrayscaleAlpha, BitDepth::Eight, &[255, 255, 64, 0]);
     let t = load(&embedded("ga.png", bytes), ColorSpace::Linear);
     assert!(t.has_alpha());
     assert_close(t.texel(0, 0, 1), Vec4::ONE, 0.0, "top row");
-    assert_close(
-        t.texel(0, 0, 0),
-        Vec4::new(64.0 / 255.0, 64.0 / 255.0, 64.0 / 255.0, 0.0),
-        1e-6,
-        "bottom row",
-    );
+    assert_close(t.texel(0, 0, 0), Vec4::new(64.0 / 255.0, 64.0 / 255.0, 64.0 / 255.0, 0.0), 1e-6, "bottom row");
     // 16-bit gray: 32768 is kept to 16 bits.
-    let t = load(
-        &embedded(
-            "g16.png",
-            png(1, 1, ColorType::Grayscale, BitDepth::Sixteen, &[0x80, 0x00]),
-        ),
-        ColorSpace::Linear,
-    );
+    let t = load(&embedded("g16.png", png(1, 1, ColorType::Grayscale, BitDepth::Sixteen, &[0x80, 0x00])), ColorSpace::Linear);
     assert!((t.texel(0, 0, 0).x - 32768.0 / 65535.0).abs() < 1e-7);
     // 16-bit RGBA.
     let rgba16 = [0xff, 0xff, 0x00, 0x00, 0x40, 0x00, 0x80, 0x00];
-    let t = load(
-        &embedded(
-            "rgba16.png",
-            png(1, 1, ColorType::Rgba, BitDepth::Sixteen, &rgba16),
-        ),
-        ColorSpace::Linear,
-    );
-    assert_close(
-        t.texel(0, 0, 0),
-        Vec4::new(1.0, 0.0, 16384.0 / 65535.0, 32768.0 / 65535.0),
-        1e-7,
-        "rgba16",
-    );
+    let t = load(&embedded("rgba16.png", png(1, 1, ColorType::Rgba, BitDepth::Sixteen, &rgba16)), ColorSpace::Linear);
+    assert_close(t.texel(0, 0, 0), Vec4::new(1.0, 0.0, 16384.0 / 65535.0, 32768.0 / 65535.0), 1e-7, "rgba16");
     // 8-bit RGB, 1 × 1.
-    let t = load(
-        &embedded(
-            "rgb.png",
-            png(1, 1, ColorType::Rgb, BitDepth::Eight, &[255, 0, 128]),
-        ),
-        ColorSpace::Srgb,
-    );
+    let t = load(&embedded("rgb.png", png(1, 1, ColorType::Rgb, BitDepth::Eight, &[255, 0, 128])), ColorSpace::Srgb);
     assert_eq!((t.levels(), t.has_alpha()), (1, false));
     // Palette with transparency, 2 × 2, 4-bit indices.
     let palette = [255, 0, 0, 0, 255, 0, 0, 0, 255];
-    let bytes = png_with(
-        2,
-        2,
-        ColorType::Indexed,
-        BitDepth::Four,
-        &[0x01, 0x20],
-        |e| {
-            e.set_palette(palette.to_vec());
-            e.set_trns(vec![255, 128]);
-        },
-    );
+    let bytes = png_with(2, 2, ColorType::Indexed, BitDepth::Four, &[0x01, 0x20], |e| {
+        e.set_palette(palette.to_vec());
+        e.set_trns(vec![255, 128]);
+    });
     let t = load(&embedded("palette.png", bytes), ColorSpace::Srgb);
     assert!(t.has_alpha());
-    assert_close(
-        t.texel(0, 0, 1),
-        Vec4::new(1.0, 0.0, 0.0, 1.0),
-        0.0,
-        "index 0, top left",
-    );
-    assert_close(
-        t.texel(0, 1, 1),
-        Vec4::new(0.0, 1.0, 0.0, 128.0 / 255.0),
-        1e-6,
-        "index 1, top right",
-    );
-    assert_close(
-        t.texel(0, 0, 0),
-        Vec4::new(0.0, 0.0, 1.0, 1.0),
-        0.0,
-        "index 2, bottom left",
-    );
+    assert_close(t.texel(0, 0, 1), Vec4::new(1.0, 0.0, 0.0, 1.0), 0.0, "index 0, top left");
+    assert_close(t.texel(0, 1, 1), Vec4::new(0.0, 1.0, 0.0, 128.0 / 255.0), 1e-6, "index 1, top right");
+    assert_close(t.texel(0, 0, 0), Vec4::new(0.0, 0.0, 1.0, 1.0), 0.0, "index 2, bottom left");
 }
 
 #[test]
@@ -507,15 +353,8 @@ fn bad_files_fail_with_one_line_naming_the_file() {
     std::fs::write(&cut_jpeg, &jpeg[..300]).unwrap();
     load_err(&TextureSource::File(cut_jpeg), "cut.jpg");
 
-    load_err(
-        &embedded("model.glb#image0", b"\x89PNG\r\n\x1a\ngarbage".to_vec()),
-        "model.glb#image0",
-    );
-    assert!(
-        start.elapsed() < Duration::from_secs(5),
-        "bad inputs fail fast: {:?}",
-        start.elapsed()
-    );
+    load_err(&embedded("model.glb#image0", b"\x89PNG\r\n\x1a\ngarbage".to_vec()), "model.glb#image0");
+    assert!(start.elapsed() < Duration::from_secs(5), "bad inputs fail fast: {:?}", start.elapsed());
 }
 
 #[test]
@@ -524,32 +363,17 @@ fn a_huge_png_header_is_refused_before_decoding() {
     ihdr.extend_from_slice(&100_000u32.to_be_bytes());
     ihdr.extend_from_slice(&100_000u32.to_be_bytes());
     ihdr.extend_from_slice(&[8, 6, 0, 0, 0]); // 8-bit RGBA: 40 GB decoded
-    let idat = [
-        0x78, 0x01, 0x01, 0x00, 0x00, 0xff, 0xff, 0x00, 0x00, 0x00, 0x01,
-    ];
-    let bytes = [
-        &b"\x89PNG\r\n\x1a\n"[..],
-        &chunk(b"IHDR", &ihdr),
-        &chunk(b"IDAT", &idat),
-        &chunk(b"IEND", &[]),
-    ]
-    .concat();
+    let idat = [0x78, 0x01, 0x01, 0x00, 0x00, 0xff, 0xff, 0x00, 0x00, 0x00, 0x01];
+    let bytes = [&b"\x89PNG\r\n\x1a\n"[..], &chunk(b"IHDR", &ihdr), &chunk(b"IDAT", &idat), &chunk(b"IEND", &[])].concat();
     let dir = tempfile::tempdir().expect("temp dir");
     let path = dir.path().join("huge.png");
     std::fs::write(&path, &bytes).unwrap();
     let start = Instant::now();
     let msg = load_err(&TextureSource::File(path), "huge.png");
-    assert!(
-        msg.contains("100000x100000") && msg.contains("larger than"),
-        "{msg}"
-    );
+    assert!(msg.contains("100000x100000") && msg.contains("larger than"), "{msg}");
     let msg = load_err(&embedded("huge-embedded.png", bytes), "huge-embedded.png");
     assert!(msg.contains("100000x100000"), "{msg}");
-    assert!(
-        start.elapsed() < Duration::from_secs(1),
-        "refused from the header: {:?}",
-        start.elapsed()
-    );
+    assert!(start.elapsed() < Duration::from_secs(1), "refused from the header: {:?}", start.elapsed());
 }
 
 // ---------------------------------------------------------------- filtering and wrap
@@ -559,27 +383,15 @@ fn nearest_at_texel_centres_returns_the_texels() {
     // 3 × 2, top row first; texel (i, j) counts j up from the bottom.
     let rows = [[10u8, 20, 30], [40, 50, 60]];
     let t = gray(3, 2, &rows.concat());
-    for filter in [
-        TextureFilter::Nearest,
-        TextureFilter::Bilinear,
-        TextureFilter::Trilinear,
-    ] {
+    for filter in [TextureFilter::Nearest, TextureFilter::Bilinear, TextureFilter::Trilinear] {
         let s = sampler(filter, TextureWrap::Repeat);
         for j in 0..2u32 {
             for i in 0..3u32 {
                 let uv = Vec2::new((i as f32 + 0.5) / 3.0, (j as f32 + 0.5) / 2.0);
                 let v = at(&t, &s, uv);
-                assert_close(
-                    v,
-                    t.texel(0, i, j),
-                    1e-6,
-                    &format!("{filter:?} at texel ({i}, {j})"),
-                );
+                assert_close(v, t.texel(0, i, j), 1e-6, &format!("{filter:?} at texel ({i}, {j})"));
                 let byte = rows[1 - j as usize][i as usize];
-                assert!(
-                    (v.x - byte as f32 / 255.0).abs() < 1e-6,
-                    "{filter:?} ({i}, {j}) is byte {byte}"
-                );
+                assert!((v.x - byte as f32 / 255.0).abs() < 1e-6, "{filter:?} ({i}, {j}) is byte {byte}");
             }
         }
     }
@@ -596,19 +408,11 @@ fn bilinear_halfway_between_two_texels_is_their_mean() {
     let mean = 0.5 * (t.texel(0, 0, 0) + t.texel(0, 1, 0));
     assert_close(at(&t, &s, Vec2::new(0.5, 0.5)), mean, 1e-6, "across u");
     let quarter = 0.75 * t.texel(0, 0, 0) + 0.25 * t.texel(0, 1, 0);
-    assert_close(
-        at(&t, &s, Vec2::new(0.375, 0.5)),
-        quarter,
-        1e-6,
-        "a quarter of the way",
-    );
+    assert_close(at(&t, &s, Vec2::new(0.375, 0.5)), quarter, 1e-6, "a quarter of the way");
     let t = gray(1, 2, &[200, 0]);
     let mean = 0.5 * (t.texel(0, 0, 0) + t.texel(0, 0, 1));
     assert_close(at(&t, &s, Vec2::new(0.5, 0.5)), mean, 1e-6, "across v");
-    assert!(
-        at(&t, &s, Vec2::new(0.5, 0.75)).x > 0.7,
-        "v = 0.75 is the top texel, 200"
-    );
+    assert!(at(&t, &s, Vec2::new(0.5, 0.75)).x > 0.7, "v = 0.75 is the top texel, 200");
 }
 
 #[test]
@@ -629,82 +433,37 @@ fn wrap_modes_fold_uvs_to_the_hand_computed_texels() {
         (-3.0, 0, 0, 3),
     ];
     for (uv, repeat, clamp, mirror) in cases {
-        for (wrap, index) in [
-            (TextureWrap::Repeat, repeat),
-            (TextureWrap::Clamp, clamp),
-            (TextureWrap::Mirror, mirror),
-        ] {
+        for (wrap, index) in [(TextureWrap::Repeat, repeat), (TextureWrap::Clamp, clamp), (TextureWrap::Mirror, mirror)] {
             let s = sampler(TextureFilter::Nearest, wrap);
             let along_u = at(&t_u, &s, Vec2::new(uv, 0.5)).x;
             let along_v = at(&t_v, &s, Vec2::new(0.5, uv)).x;
-            assert!(
-                (along_u - value(index)).abs() < 1e-6,
-                "u = {uv}, {wrap:?}: {along_u} vs texel {index}"
-            );
-            assert!(
-                (along_v - value(index)).abs() < 1e-6,
-                "v = {uv}, {wrap:?}: {along_v} vs texel {index}"
-            );
+            assert!((along_u - value(index)).abs() < 1e-6, "u = {uv}, {wrap:?}: {along_u} vs texel {index}");
+            assert!((along_v - value(index)).abs() < 1e-6, "v = {uv}, {wrap:?}: {along_v} vs texel {index}");
         }
     }
     // Bilinear footprints across the edge u = 0 (texel −1 | 0) and u = 1 (3 | 4).
     let mean = |a: usize, b: usize| 0.5 * (value(a) + value(b));
-    for (u, repeat, clamp, mirror) in [
-        (0.0, mean(3, 0), value(0), value(0)),
-        (1.0, mean(3, 0), value(3), value(3)),
-        (-1.0, mean(3, 0), value(0), value(3)),
-    ] {
-        for (wrap, expected) in [
-            (TextureWrap::Repeat, repeat),
-            (TextureWrap::Clamp, clamp),
-            (TextureWrap::Mirror, mirror),
-        ] {
-            let got = at(
-                &t_u,
-                &sampler(TextureFilter::Bilinear, wrap),
-                Vec2::new(u, 0.5),
-            )
-            .x;
-            assert!(
-                (got - expected).abs() < 1e-6,
-                "bilinear u = {u}, {wrap:?}: {got} vs {expected}"
-            );
+    for (u, repeat, clamp, mirror) in
+        [(0.0, mean(3, 0), value(0), value(0)), (1.0, mean(3, 0), value(3), value(3)), (-1.0, mean(3, 0), value(0), value(3))]
+    {
+        for (wrap, expected) in [(TextureWrap::Repeat, repeat), (TextureWrap::Clamp, clamp), (TextureWrap::Mirror, mirror)] {
+            let got = at(&t_u, &sampler(TextureFilter::Bilinear, wrap), Vec2::new(u, 0.5)).x;
+            assert!((got - expected).abs() < 1e-6, "bilinear u = {u}, {wrap:?}: {got} vs {expected}");
         }
     }
     // Wrap applies per axis.
-    let s = Sampler {
-        wrap: [TextureWrap::Clamp, TextureWrap::Repeat],
-        filter: TextureFilter::Nearest,
-        anisotropy: 1,
-    };
+    let s = Sampler { wrap: [TextureWrap::Clamp, TextureWrap::Repeat], filter: TextureFilter::Nearest, anisotropy: 1 };
     assert!((at(&t_u, &s, Vec2::new(1.25, 7.3)).x - value(3)).abs() < 1e-6);
 }
 
 #[test]
 fn extreme_uvs_and_derivatives_never_panic() {
     let t = gray(3, 5, &[7; 15]);
-    let odd = [
-        f32::NAN,
-        f32::INFINITY,
-        f32::NEG_INFINITY,
-        1e30,
-        -1e30,
-        0.0,
-        -0.0,
-        1e-30,
-    ];
-    for filter in [
-        TextureFilter::Nearest,
-        TextureFilter::Bilinear,
-        TextureFilter::Trilinear,
-    ] {
+    let odd = [f32::NAN, f32::INFINITY, f32::NEG_INFINITY, 1e30, -1e30, 0.0, -0.0, 1e-30];
+    for filter in [TextureFilter::Nearest, TextureFilter::Bilinear, TextureFilter::Trilinear] {
         for wrap in [TextureWrap::Repeat, TextureWrap::Clamp, TextureWrap::Mirror] {
             for anisotropy in [0, 1, 4, 1000] {
-                let s = Sampler {
-                    wrap: [wrap; 2],
-                    filter,
-                    anisotropy,
-                };
+                let s = Sampler { wrap: [wrap; 2], filter, anisotropy };
                 for &a in &odd {
                     for &b in &odd {
                         let _ = t.sample(&s, Vec2::new(a, b), Vec2::new(b, 0.1), Vec2::new(0.0, a));
@@ -719,17 +478,9 @@ fn extreme_uvs_and_derivatives_never_panic() {
 fn a_one_texel_texture_is_that_texel_everywhere() {
     let t = texture(1, 1, &[[50, 100, 150, 255]], ColorSpace::Srgb);
     let expected = t.texel(0, 0, 0);
-    for filter in [
-        TextureFilter::Nearest,
-        TextureFilter::Bilinear,
-        TextureFilter::Trilinear,
-    ] {
+    for filter in [TextureFilter::Nearest, TextureFilter::Bilinear, TextureFilter::Trilinear] {
         for wrap in [TextureWrap::Repeat, TextureWrap::Clamp, TextureWrap::Mirror] {
-            let s = Sampler {
-                wrap: [wrap; 2],
-                filter,
-                anisotropy: 8,
-            };
+            let s = Sampler { wrap: [wrap; 2], filter, anisotropy: 8 };
             for uv in [Vec2::new(0.3, 0.9), Vec2::new(-4.2, 17.0)] {
                 let v = t.sample(&s, uv, Vec2::new(0.3, 0.0), Vec2::new(0.0, 0.01));
                 assert_close(v, expected, 1e-6, &format!("{filter:?} {wrap:?} {uv}"));
@@ -746,10 +497,7 @@ fn mip_chain_of_5x3_is_2x1_then_1x1() {
     let sizes: Vec<_> = (0..t.levels()).map(|l| t.level_size(l)).collect();
     assert_eq!(sizes, [(5, 3), (2, 1), (1, 1)]);
     let t = gray(1, 7, &[0; 7]);
-    assert_eq!(
-        (0..t.levels()).map(|l| t.level_size(l)).collect::<Vec<_>>(),
-        [(1, 7), (1, 3), (1, 1)]
-    );
+    assert_eq!((0..t.levels()).map(|l| t.level_size(l)).collect::<Vec<_>>(), [(1, 7), (1, 3), (1, 1)]);
     let t = gray(16, 4, &[0; 64]);
     let sizes: Vec<_> = (0..t.levels()).map(|l| t.level_size(l)).collect();
     assert_eq!(sizes, [(16, 4), (8, 2), (4, 1), (2, 1), (1, 1)]);
@@ -765,12 +513,7 @@ fn a_constant_texture_stays_constant_at_every_level() {
         let (w, h) = t.level_size(level);
         for j in 0..h {
             for i in 0..w {
-                assert_close(
-                    t.texel(level, i, j),
-                    value,
-                    1.0 / 65535.0,
-                    &format!("level {level} ({i}, {j})"),
-                );
+                assert_close(t.texel(level, i, j), value, 1.0 / 65535.0, &format!("level {level} ({i}, {j})"));
             }
         }
     }
@@ -779,184 +522,83 @@ fn a_constant_texture_stays_constant_at_every_level() {
 #[test]
 fn mips_preserve_the_mean_colour() {
     let mut rng = Lcg(7);
-    let opaque: Vec<[u8; 4]> = (0..37 * 23)
-        .map(|_| [rng.byte(), rng.byte(), rng.byte(), 255])
-        .collect();
+    let opaque: Vec<[u8; 4]> = (0..37 * 23).map(|_| [rng.byte(), rng.byte(), rng.byte(), 255]).collect();
     let t = texture(37, 23, &opaque, ColorSpace::Srgb);
     let mean = level_mean(&t, 0, false);
     for level in 1..t.levels() {
-        assert_close(
-            level_mean(&t, level, false),
-            mean,
-            1.0 / 255.0,
-            &format!("level {level}"),
-        );
+        assert_close(level_mean(&t, level, false), mean, 1.0 / 255.0, &format!("level {level}"));
     }
     // With alpha it is the premultiplied mean (colour weighted by alpha) that is kept.
-    let alpha: Vec<[u8; 4]> = (0..37 * 23)
-        .map(|_| [rng.byte(), rng.byte(), rng.byte(), rng.byte()])
-        .collect();
+    let alpha: Vec<[u8; 4]> = (0..37 * 23).map(|_| [rng.byte(), rng.byte(), rng.byte(), rng.byte()]).collect();
     let t = texture(37, 23, &alpha, ColorSpace::Linear);
     let mean = level_mean(&t, 0, true);
     for level in 1..t.levels() {
-        assert_close(
-            level_mean(&t, level, true),
-            mean,
-            1.0 / 255.0,
-            &format!("premultiplied, level {level}"),
-        );
+        assert_close(level_mean(&t, level, true), mean, 1.0 / 255.0, &format!("premultiplied, level {level}"));
     }
 }
 
 #[test]
 fn transparent_texels_lend_no_colour_to_mips_or_filtering() {
     // Top row: opaque red, transparent black; bottom row: transparent black twice.
-    let t = texture(
-        2,
-        2,
-        &[[255, 0, 0, 255], [0, 0, 0, 0], [0, 0, 0, 0], [0, 0, 0, 0]],
-        ColorSpace::Srgb,
-    );
-    assert_close(
-        t.texel(1, 0, 0),
-        Vec4::new(1.0, 0.0, 0.0, 0.25),
-        1.0 / 65535.0,
-        "level 1 stays red",
-    );
+    let t = texture(2, 2, &[[255, 0, 0, 255], [0, 0, 0, 0], [0, 0, 0, 0], [0, 0, 0, 0]], ColorSpace::Srgb);
+    assert_close(t.texel(1, 0, 0), Vec4::new(1.0, 0.0, 0.0, 0.25), 1.0 / 65535.0, "level 1 stays red");
     let s = sampler(TextureFilter::Bilinear, TextureWrap::Clamp);
     let halfway = at(&t, &s, Vec2::new(0.5, 0.75));
-    assert_close(
-        halfway,
-        Vec4::new(1.0, 0.0, 0.0, 0.5),
-        1e-5,
-        "bilinear red to transparent",
-    );
+    assert_close(halfway, Vec4::new(1.0, 0.0, 0.0, 0.5), 1e-5, "bilinear red to transparent");
     // Fully transparent texels keep their own colour in the mips.
     let t = texture(2, 1, &[[0, 255, 0, 0], [0, 255, 0, 0]], ColorSpace::Linear);
-    assert_close(
-        t.texel(1, 0, 0),
-        Vec4::new(0.0, 1.0, 0.0, 0.0),
-        1e-6,
-        "transparent green",
-    );
+    assert_close(t.texel(1, 0, 0), Vec4::new(0.0, 1.0, 0.0, 0.0), 1e-6, "transparent green");
 }
 
 #[test]
 fn trilinear_on_a_far_checker_tends_to_the_mean() {
     let (black, white) = ([0u8, 0, 0, 255], [255u8, 255, 255, 255]);
-    let texels: Vec<[u8; 4]> = (0..64)
-        .map(|k| {
-            if (k % 8 + k / 8) % 2 == 0 {
-                black
-            } else {
-                white
-            }
-        })
-        .collect();
+    let texels: Vec<[u8; 4]> = (0..64).map(|k| if (k % 8 + k / 8) % 2 == 0 { black } else { white }).collect();
     let t = texture(8, 8, &texels, ColorSpace::Linear);
     let s = sampler(TextureFilter::Trilinear, TextureWrap::Repeat);
     let mut rng = Lcg(3);
     for _ in 0..20 {
         let uv = Vec2::new(rng.byte() as f32 / 97.0, rng.byte() as f32 / 89.0);
         let far = t.sample(&s, uv, Vec2::new(4.0, 0.0), Vec2::new(0.0, 4.0));
-        assert_close(
-            far,
-            Vec4::new(0.5, 0.5, 0.5, 1.0),
-            1e-4,
-            &format!("far at {uv}"),
-        );
+        assert_close(far, Vec4::new(0.5, 0.5, 0.5, 1.0), 1e-4, &format!("far at {uv}"));
     }
     // Between the finest levels it blends: at λ = 0.5, midway between level 0 and level 1.
     let centre = Vec2::splat(0.5 / 8.0);
-    let blend = t
-        .sample(&s, centre, Vec2::new(std::f32::consts::SQRT_2 / 8.0, 0.0), Vec2::ZERO)
-        .x;
+    let blend = t.sample(&s, centre, Vec2::new(std::f32::consts::SQRT_2 / 8.0, 0.0), Vec2::ZERO).x;
     // Level 0 there is the texel itself; level 1 averages 2 × 2 checker texels to ½.
     let level0 = t.texel(0, 0, 0).x;
-    assert!(
-        (blend - 0.5 * (level0 + 0.5)).abs() < 1e-3,
-        "λ = ½ blends levels 0 and 1: {blend}"
-    );
+    assert!((blend - 0.5 * (level0 + 0.5)).abs() < 1e-3, "λ = ½ blends levels 0 and 1: {blend}");
     // A checker pattern far away is its mean too.
-    let p = Pattern {
-        kind: PatternKind::Checker,
-        scale: 4.0,
-        colors: [Vec3::ZERO, Vec3::ONE],
-        line_width: 0.0,
-    };
-    let far = Texture::from_pattern(&p).sample(
-        &s,
-        Vec2::new(0.3, 0.7),
-        Vec2::new(2.0, 0.0),
-        Vec2::new(0.0, 2.0),
-    );
+    let p = Pattern { kind: PatternKind::Checker, scale: 4.0, colors: [Vec3::ZERO, Vec3::ONE], line_width: 0.0 };
+    let far = Texture::from_pattern(&p).sample(&s, Vec2::new(0.3, 0.7), Vec2::new(2.0, 0.0), Vec2::new(0.0, 2.0));
     assert_close(far, Vec4::new(0.5, 0.5, 0.5, 1.0), 1e-4, "far pattern");
 }
 
 #[test]
 fn anisotropic_is_sharper_across_a_stretched_footprint_than_isotropic() {
     // Vertical bands 8 texels wide across u; constant along v.
-    let texels: Vec<[u8; 4]> = (0..64 * 64)
-        .map(|k| {
-            if (k % 64 / 8) % 2 == 0 {
-                [0, 0, 0, 255]
-            } else {
-                [255, 255, 255, 255]
-            }
-        })
-        .collect();
+    let texels: Vec<[u8; 4]> = (0..64 * 64).map(|k| if (k % 64 / 8) % 2 == 0 { [0, 0, 0, 255] } else { [255, 255, 255, 255] }).collect();
     let t = texture(64, 64, &texels, ColorSpace::Linear);
     // Half a texel across the bands, 16 texels along them.
     let (dx, dy) = (Vec2::new(0.5 / 64.0, 0.0), Vec2::new(0.0, 16.0 / 64.0));
     let contrast = |anisotropy: u32| {
-        let s = Sampler {
-            wrap: [TextureWrap::Repeat; 2],
-            filter: TextureFilter::Trilinear,
-            anisotropy,
-        };
-        let values: Vec<f32> = (0..8)
-            .map(|k| {
-                t.sample(&s, Vec2::new((4.0 + 8.0 * k as f32) / 64.0, 0.3), dx, dy)
-                    .x
-            })
-            .collect();
-        values.iter().cloned().fold(f32::MIN, f32::max)
-            - values.iter().cloned().fold(f32::MAX, f32::min)
+        let s = Sampler { wrap: [TextureWrap::Repeat; 2], filter: TextureFilter::Trilinear, anisotropy };
+        let values: Vec<f32> = (0..8).map(|k| t.sample(&s, Vec2::new((4.0 + 8.0 * k as f32) / 64.0, 0.3), dx, dy).x).collect();
+        values.iter().cloned().fold(f32::MIN, f32::max) - values.iter().cloned().fold(f32::MAX, f32::min)
     };
     let (iso, aniso4, aniso16) = (contrast(1), contrast(4), contrast(16));
     assert!(iso < 0.1, "isotropic blurs the bands away: contrast {iso}");
-    assert!(
-        aniso4 > 0.9 && aniso16 > 0.99,
-        "anisotropic keeps them: contrast {aniso4}, {aniso16}"
-    );
+    assert!(aniso4 > 0.9 && aniso16 > 0.99, "anisotropic keeps them: contrast {aniso4}, {aniso16}");
     // Along the major axis it still averages: a footprint 16 texels across the bands (2 periods).
-    let s = Sampler {
-        wrap: [TextureWrap::Repeat; 2],
-        filter: TextureFilter::Trilinear,
-        anisotropy: 16,
-    };
-    let across = t.sample(
-        &s,
-        Vec2::new(0.3, 0.3),
-        Vec2::new(16.0 / 64.0, 0.0),
-        Vec2::new(0.0, 0.5 / 64.0),
-    );
-    assert!(
-        (across.x - 0.5).abs() < 0.05,
-        "major axis across the bands averages them: {}",
-        across.x
-    );
+    let s = Sampler { wrap: [TextureWrap::Repeat; 2], filter: TextureFilter::Trilinear, anisotropy: 16 };
+    let across = t.sample(&s, Vec2::new(0.3, 0.3), Vec2::new(16.0 / 64.0, 0.0), Vec2::new(0.0, 0.5 / 64.0));
+    assert!((across.x - 0.5).abs() < 0.05, "major axis across the bands averages them: {}", across.x);
 }
 
 // ---------------------------------------------------------------- patterns
 
 fn pattern(kind: PatternKind, scale: f32, line_width: f32) -> Pattern {
-    Pattern {
-        kind,
-        scale,
-        colors: [Vec3::new(0.8, 0.1, 0.1), Vec3::new(0.1, 0.2, 0.9)],
-        line_width,
-    }
+    Pattern { kind, scale, colors: [Vec3::new(0.8, 0.1, 0.1), Vec3::new(0.1, 0.2, 0.9)], line_width }
 }
 
 #[test]
@@ -965,25 +607,14 @@ fn patterns_match_their_analytic_definitions() {
     let parity = |x: f32| (2.0 * x).floor().rem_euclid(2.0) as usize;
     let line_distance = |x: f32| frac(x).min(1.0 - frac(x));
     let mut rng = Lcg(11);
-    for kind in [
-        PatternKind::Checker,
-        PatternKind::Stripes,
-        PatternKind::Grid,
-    ] {
+    for kind in [PatternKind::Checker, PatternKind::Stripes, PatternKind::Grid] {
         let p = pattern(kind, 3.0, 0.1);
         let t = Texture::from_pattern(&p);
-        for filter in [
-            TextureFilter::Nearest,
-            TextureFilter::Bilinear,
-            TextureFilter::Trilinear,
-        ] {
+        for filter in [TextureFilter::Nearest, TextureFilter::Bilinear, TextureFilter::Trilinear] {
             let s = sampler(filter, TextureWrap::Clamp);
             let mut checked = 0;
             while checked < 200 {
-                let uv = Vec2::new(
-                    rng.byte() as f32 / 64.0 - 1.5,
-                    rng.byte() as f32 / 80.0 - 1.0,
-                );
+                let uv = Vec2::new(rng.byte() as f32 / 64.0 - 1.5, rng.byte() as f32 / 80.0 - 1.0);
                 let (u, v) = (uv.x * p.scale, uv.y * p.scale);
                 // Stay 2 texels of the 128-texel period away from colour edges.
                 let margin = 2.0 / 128.0;
@@ -995,9 +626,7 @@ fn patterns_match_their_analytic_definitions() {
                     PatternKind::Stripes if edge(u) => continue,
                     PatternKind::Stripes => p.colors[parity(u)],
                     PatternKind::Grid if line_edge(u) || line_edge(v) => continue,
-                    PatternKind::Grid => {
-                        p.colors[(line_distance(u) < 0.05 || line_distance(v) < 0.05) as usize]
-                    }
+                    PatternKind::Grid => p.colors[(line_distance(u) < 0.05 || line_distance(v) < 0.05) as usize],
                 };
                 let got = at(&t, &s, uv).truncate();
                 assert_close3(got, expected, 1e-4, &format!("{kind:?} {filter:?} at {uv}"));
@@ -1014,36 +643,11 @@ fn the_checker_square_at_the_origin_has_the_first_colour() {
     let s = Sampler::default();
     let side = 1.0 / (2.0 * p.scale);
     let centre = |i: f32, j: f32| Vec2::new((i + 0.5) * side, (j + 0.5) * side);
-    assert_close3(
-        at(&t, &s, centre(0.0, 0.0)).truncate(),
-        p.colors[0],
-        1e-4,
-        "[0, 1/(2s))²",
-    );
-    assert_close3(
-        at(&t, &s, centre(1.0, 0.0)).truncate(),
-        p.colors[1],
-        1e-4,
-        "next along u",
-    );
-    assert_close3(
-        at(&t, &s, centre(0.0, 1.0)).truncate(),
-        p.colors[1],
-        1e-4,
-        "next along v",
-    );
-    assert_close3(
-        at(&t, &s, centre(1.0, 1.0)).truncate(),
-        p.colors[0],
-        1e-4,
-        "diagonal",
-    );
-    assert_close3(
-        at(&t, &s, centre(-1.0, 0.0)).truncate(),
-        p.colors[1],
-        1e-4,
-        "left of the origin",
-    );
+    assert_close3(at(&t, &s, centre(0.0, 0.0)).truncate(), p.colors[0], 1e-4, "[0, 1/(2s))²");
+    assert_close3(at(&t, &s, centre(1.0, 0.0)).truncate(), p.colors[1], 1e-4, "next along u");
+    assert_close3(at(&t, &s, centre(0.0, 1.0)).truncate(), p.colors[1], 1e-4, "next along v");
+    assert_close3(at(&t, &s, centre(1.0, 1.0)).truncate(), p.colors[0], 1e-4, "diagonal");
+    assert_close3(at(&t, &s, centre(-1.0, 0.0)).truncate(), p.colors[1], 1e-4, "left of the origin");
 }
 
 #[test]
@@ -1052,12 +656,7 @@ fn patterns_repeat_whatever_the_wrap_and_fold_their_scale_into_derivatives() {
     let p8 = pattern(PatternKind::Checker, 8.0, 0.0);
     let (t1, t8) = (Texture::from_pattern(&p1), Texture::from_pattern(&p8));
     let clamp = sampler(TextureFilter::Trilinear, TextureWrap::Clamp);
-    assert_close(
-        at(&t1, &clamp, Vec2::new(1.1, 2.3)),
-        at(&t1, &clamp, Vec2::new(0.1, 0.3)),
-        1e-6,
-        "clamp is ignored",
-    );
+    assert_close(at(&t1, &clamp, Vec2::new(1.1, 2.3)), at(&t1, &clamp, Vec2::new(0.1, 0.3)), 1e-6, "clamp is ignored");
     let (d1, d2) = (Vec2::new(0.003, 0.001), Vec2::new(-0.0007, 0.002));
     for uv in [Vec2::new(0.13, 0.41), Vec2::new(0.77, 0.05)] {
         let scaled = t8.sample(&clamp, uv, d1, d2);
@@ -1070,23 +669,13 @@ fn patterns_repeat_whatever_the_wrap_and_fold_their_scale_into_derivatives() {
 
 #[test]
 fn uv_transform_scales_then_rotates_then_offsets() {
-    let t = UvTransform {
-        scale: Vec2::new(2.0, 1.0),
-        offset: Vec2::new(0.5, 0.0),
-        rotation_deg: 90.0,
-    };
+    let t = UvTransform { scale: Vec2::new(2.0, 1.0), offset: Vec2::new(0.5, 0.0), rotation_deg: 90.0 };
     // (1, 0) → scaled (2, 0) → rotated counter-clockwise (0, 2) → offset (0.5, 2).
     let uv = t.apply(Vec2::new(1.0, 0.0));
     assert!((uv - Vec2::new(0.5, 2.0)).length() < 1e-6, "{uv}");
     let d = t.apply_derivative(Vec2::new(1.0, 0.0));
-    assert!(
-        (d - Vec2::new(0.0, 2.0)).length() < 1e-6,
-        "the offset drops out of derivatives: {d}"
-    );
-    assert_eq!(
-        UvTransform::default().apply(Vec2::new(0.3, 0.7)),
-        Vec2::new(0.3, 0.7)
-    );
+    assert!((d - Vec2::new(0.0, 2.0)).length() < 1e-6, "the offset drops out of derivatives: {d}");
+    assert_eq!(UvTransform::default().apply(Vec2::new(0.3, 0.7)), Vec2::new(0.3, 0.7));
 }
 
 #[test]
@@ -1100,76 +689,39 @@ fn projections_give_uvs_in_the_unit_square() {
         ("welded sphere", welded_sphere(8, 11)),
     ];
     for (name, mesh) in &meshes {
-        for projection in [
-            UvProjection::Planar,
-            UvProjection::Box,
-            UvProjection::Cylindrical,
-            UvProjection::Spherical,
-        ] {
+        for projection in [UvProjection::Planar, UvProjection::Box, UvProjection::Cylindrical, UvProjection::Spherical] {
             let out = project_uvs(mesh, projection);
             let what = format!("{name}, {projection:?}");
             assert_uvs_in_unit_square(&out, &what);
-            let normals = if mesh.normals.is_empty() {
-                0
-            } else {
-                out.positions.len()
-            };
+            let normals = if mesh.normals.is_empty() { 0 } else { out.positions.len() };
             assert_eq!(out.normals.len(), normals, "{what}: normals carried over");
-            assert!(
-                (total_area(&out) - total_area(mesh)).abs() < 1e-4 * total_area(mesh),
-                "{what}: same surface"
-            );
+            assert!((total_area(&out) - total_area(mesh)).abs() < 1e-4 * total_area(mesh), "{what}: same surface");
         }
     }
     let sphere = merged(sphere(1.0, 16));
     assert_eq!(project_uvs(&sphere, UvProjection::Mesh), sphere);
     let planar = project_uvs(&sphere, UvProjection::Planar);
-    assert_eq!(
-        (planar.positions.len(), planar.triangles.len()),
-        (sphere.positions.len(), sphere.triangles.len())
-    );
+    assert_eq!((planar.positions.len(), planar.triangles.len()), (sphere.positions.len(), sphere.triangles.len()));
 }
 
 #[test]
 fn the_cylindrical_and_spherical_seams_are_cut_not_smeared() {
     let cases = [
-        (
-            "cylinder",
-            welded_cylinder(7, false),
-            UvProjection::Cylindrical,
-        ),
-        (
-            "cylinder with a vertex on the seam",
-            welded_cylinder(8, true),
-            UvProjection::Cylindrical,
-        ),
+        ("cylinder", welded_cylinder(7, false), UvProjection::Cylindrical),
+        ("cylinder with a vertex on the seam", welded_cylinder(8, true), UvProjection::Cylindrical),
         ("sphere", welded_sphere(6, 9), UvProjection::Spherical),
     ];
     for (name, mesh, projection) in cases {
         let out = project_uvs(&mesh, projection);
         for t in 0..out.triangles.len() {
-            assert!(
-                u_span(&out, t) <= 0.5,
-                "{name}: triangle {t} spans u {}",
-                u_span(&out, t)
-            );
+            assert!(u_span(&out, t) <= 0.5, "{name}: triangle {t} spans u {}", u_span(&out, t));
         }
         // Triangles across the seam are cut in two, unless the seam runs
         // along their edges (through a vertex on it, which is then split).
         let on_seam = name.contains("on the seam");
-        assert_eq!(
-            out.triangles.len() > mesh.triangles.len(),
-            !on_seam,
-            "{name}: cuts"
-        );
-        assert!(
-            out.positions.len() > mesh.positions.len(),
-            "{name}: seam vertices split"
-        );
-        assert!(
-            (total_area(&out) - total_area(&mesh)).abs() < 1e-5 * total_area(&mesh),
-            "{name}: same surface"
-        );
+        assert_eq!(out.triangles.len() > mesh.triangles.len(), !on_seam, "{name}: cuts");
+        assert!(out.positions.len() > mesh.positions.len(), "{name}: seam vertices split");
+        assert!((total_area(&out) - total_area(&mesh)).abs() < 1e-5 * total_area(&mesh), "{name}: same surface");
         // A vertex of the mesh off the axis has its longitude as u (0 or 1 on
         // the seam); a vertex made by the cut lies on the seam, u = 0 or 1.
         let (lo, hi) = mesh.bounds().unwrap();
@@ -1182,11 +734,7 @@ fn the_cylindrical_and_spherical_seams_are_cut_not_smeared() {
             } else if d.x.hypot(d.z) > 1e-4 {
                 let u = 0.5 + d.x.atan2(d.z) / std::f32::consts::TAU;
                 let on_seam = d.x == 0.0 && d.z < 0.0;
-                assert!(
-                    (uv.x - u).abs() < 1e-5 || (on_seam && seam_u),
-                    "{name}: {p} has u {}, not {u}",
-                    uv.x
-                );
+                assert!((uv.x - u).abs() < 1e-5 || (on_seam && seam_u), "{name}: {p} has u {}, not {u}", uv.x);
             }
         }
     }
@@ -1199,16 +747,10 @@ fn box_projection_maps_each_cube_face_to_the_unit_square_unmirrored() {
     let uv_of = |p: Vec3, face: Vec3| {
         let t = (0..out.triangles.len())
             .find(|&t| {
-                out.face_normal_area2(t).normalize().dot(face) > 0.99
-                    && out.triangles[t]
-                        .iter()
-                        .any(|&i| out.positions[i as usize] == p)
+                out.face_normal_area2(t).normalize().dot(face) > 0.99 && out.triangles[t].iter().any(|&i| out.positions[i as usize] == p)
             })
             .expect("a triangle of the face at the corner");
-        let i = out.triangles[t]
-            .iter()
-            .find(|&&i| out.positions[i as usize] == p)
-            .unwrap();
+        let i = out.triangles[t].iter().find(|&&i| out.positions[i as usize] == p).unwrap();
         out.uvs[*i as usize]
     };
     // Each face's top-right corner, seen from outside, is uv (1, 1).
@@ -1224,12 +766,7 @@ fn box_projection_maps_each_cube_face_to_the_unit_square_unmirrored() {
 // ---------------------------------------------------------------- tangents, bump and normal maps
 
 fn plane(uv: impl Fn(Vec3) -> Vec2) -> TriMesh {
-    let positions = vec![
-        Vec3::new(0.0, 0.0, 0.0),
-        Vec3::new(1.0, 0.0, 0.0),
-        Vec3::new(1.0, 1.0, 0.0),
-        Vec3::new(0.0, 1.0, 0.0),
-    ];
+    let positions = vec![Vec3::new(0.0, 0.0, 0.0), Vec3::new(1.0, 0.0, 0.0), Vec3::new(1.0, 1.0, 0.0), Vec3::new(0.0, 1.0, 0.0)];
     TriMesh {
         uvs: positions.iter().map(|&p| uv(p)).collect(),
         normals: vec![Vec3::Z; 4],
@@ -1243,35 +780,16 @@ fn plane(uv: impl Fn(Vec3) -> Vec2) -> TriMesh {
 fn tangent_frames_on_a_plane_follow_the_uvs_with_their_handedness() {
     let cases = [
         ("uv = (x, y)", plane(|p| p.truncate()), Vec3::X, 1.0),
-        (
-            "u mirrored",
-            plane(|p| Vec2::new(1.0 - p.x, p.y)),
-            Vec3::NEG_X,
-            -1.0,
-        ),
+        ("u mirrored", plane(|p| Vec2::new(1.0 - p.x, p.y)), Vec3::NEG_X, -1.0),
         ("uv rotated", plane(|p| Vec2::new(p.y, -p.x)), Vec3::Y, 1.0),
     ];
     for (name, mesh, tangent, w) in cases {
         for (v, frame) in tangent_frames(&mesh).iter().enumerate() {
-            assert_close3(
-                frame.truncate(),
-                tangent,
-                1e-6,
-                &format!("{name}: vertex {v}"),
-            );
+            assert_close3(frame.truncate(), tangent, 1e-6, &format!("{name}: vertex {v}"));
             assert_eq!(frame.w, w, "{name}: handedness at vertex {v}");
             let bitangent = frame.w * Vec3::Z.cross(frame.truncate());
-            let dp_dv = if name == "uv rotated" {
-                Vec3::NEG_X
-            } else {
-                Vec3::Y
-            };
-            assert_close3(
-                bitangent,
-                dp_dv,
-                1e-6,
-                &format!("{name}: B = w·(n × T) is +v"),
-            );
+            let dp_dv = if name == "uv rotated" { Vec3::NEG_X } else { Vec3::Y };
+            assert_close3(bitangent, dp_dv, 1e-6, &format!("{name}: B = w·(n × T) is +v"));
         }
     }
 }
@@ -1280,31 +798,17 @@ fn tangent_frames_on_a_plane_follow_the_uvs_with_their_handedness() {
 fn tangent_frames_are_orthonormal_to_the_normals() {
     let sphere = merged(sphere(1.0, 24));
     let frames = tangent_frames(&sphere);
-    assert_eq!(
-        (frames.len(), sphere.normals.len()),
-        (sphere.positions.len(), sphere.positions.len())
-    );
+    assert_eq!((frames.len(), sphere.normals.len()), (sphere.positions.len(), sphere.positions.len()));
     for (f, n) in frames.iter().zip(&sphere.normals) {
-        assert!(
-            (f.truncate().length() - 1.0).abs() < 1e-5 && f.truncate().dot(*n).abs() < 1e-5,
-            "{f} at {n}"
-        );
+        assert!((f.truncate().length() - 1.0).abs() < 1e-5 && f.truncate().dot(*n).abs() < 1e-5, "{f} at {n}");
         assert!(f.w == 1.0 || f.w == -1.0);
     }
     // Degenerate uvs, and no uvs or normals at all: still a unit vector ⟂ n.
     let flat = plane(|_| Vec2::splat(0.5));
-    let no_uvs = TriMesh {
-        uvs: Vec::new(),
-        normals: Vec::new(),
-        ..plane(|p| p.truncate())
-    };
+    let no_uvs = TriMesh { uvs: Vec::new(), normals: Vec::new(), ..plane(|p| p.truncate()) };
     for mesh in [flat, no_uvs] {
         for f in tangent_frames(&mesh) {
-            assert!(
-                (f.truncate().length() - 1.0).abs() < 1e-6
-                    && f.truncate().dot(Vec3::Z).abs() < 1e-6,
-                "{f}"
-            );
+            assert!((f.truncate().length() - 1.0).abs() < 1e-6 && f.truncate().dot(Vec3::Z).abs() < 1e-6, "{f}");
         }
     }
 }
@@ -1322,53 +826,15 @@ fn bump_normal_of_a_linear_ramp_tilts_by_its_slope() {
     for strength in [0.5, 2.0] {
         let uv = Vec2::new(0.4, 0.6);
         let got = bump_normal(&along_u, &s, uv, Vec2::ZERO, Vec2::ZERO, n, t, strength);
-        assert_close3(
-            got,
-            Vec3::new(-strength * slope, 0.0, 1.0).normalize(),
-            1e-4,
-            "ramp along u",
-        );
+        assert_close3(got, Vec3::new(-strength * slope, 0.0, 1.0).normalize(), 1e-4, "ramp along u");
         let got = bump_normal(&along_v, &s, uv, Vec2::ZERO, Vec2::ZERO, n, t, strength);
-        assert_close3(
-            got,
-            Vec3::new(0.0, -strength * slope, 1.0).normalize(),
-            1e-4,
-            "ramp along v",
-        );
+        assert_close3(got, Vec3::new(0.0, -strength * slope, 1.0).normalize(), 1e-4, "ramp along v");
         let mirrored = Vec4::new(1.0, 0.0, 0.0, -1.0);
-        let got = bump_normal(
-            &along_v,
-            &s,
-            uv,
-            Vec2::ZERO,
-            Vec2::ZERO,
-            n,
-            mirrored,
-            strength,
-        );
-        assert_close3(
-            got,
-            Vec3::new(0.0, strength * slope, 1.0).normalize(),
-            1e-4,
-            "B = −(n × T)",
-        );
+        let got = bump_normal(&along_v, &s, uv, Vec2::ZERO, Vec2::ZERO, n, mirrored, strength);
+        assert_close3(got, Vec3::new(0.0, strength * slope, 1.0).normalize(), 1e-4, "B = −(n × T)");
     }
     let flat = gray(4, 4, &[90; 16]);
-    assert_close3(
-        bump_normal(
-            &flat,
-            &s,
-            Vec2::splat(0.5),
-            Vec2::ZERO,
-            Vec2::ZERO,
-            n,
-            t,
-            3.0,
-        ),
-        n,
-        1e-6,
-        "flat",
-    );
+    assert_close3(bump_normal(&flat, &s, Vec2::splat(0.5), Vec2::ZERO, Vec2::ZERO, n, t, 3.0), n, 1e-6, "flat");
 }
 
 #[test]
@@ -1377,22 +843,9 @@ fn normal_map_normals_map_rgb_through_the_tangent_frame() {
     let n = Vec3::new(0.0, 0.0, 1.0);
     let t = Vec4::new(0.0, 1.0, 0.0, 1.0); // T = +y, so B = n × T = −x
     let map = |rgb: [u8; 3]| texture(1, 1, &[[rgb[0], rgb[1], rgb[2], 255]], ColorSpace::Linear);
-    let cases = [
-        ([128, 128, 255], n),
-        ([255, 128, 128], Vec3::Y),
-        ([128, 255, 128], Vec3::NEG_X),
-        ([128, 0, 128], Vec3::X),
-    ];
+    let cases = [([128, 128, 255], n), ([255, 128, 128], Vec3::Y), ([128, 255, 128], Vec3::NEG_X), ([128, 0, 128], Vec3::X)];
     for (rgb, expected) in cases {
-        let got = normal_map_normal(
-            &map(rgb),
-            &s,
-            Vec2::splat(0.5),
-            Vec2::ZERO,
-            Vec2::ZERO,
-            n,
-            t,
-        );
+        let got = normal_map_normal(&map(rgb), &s, Vec2::splat(0.5), Vec2::ZERO, Vec2::ZERO, n, t);
         assert_close3(got, expected, 0.01, &format!("{rgb:?}"));
         assert!((got.length() - 1.0).abs() < 1e-5);
     }

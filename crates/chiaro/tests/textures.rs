@@ -6,8 +6,8 @@
 
 mod common;
 
-use chiaro::RgbImage;
 use chiaro::Renderer;
+use chiaro::RgbImage;
 use common::snippets::{ortho_from_y, AMBIENT};
 use common::{pixel, render, scene_path, Scratch};
 use glam::{Vec2, Vec3};
@@ -41,7 +41,11 @@ material = "c"
 /// The checker's colour at uv: colors[(⌊2su⌋ + ⌊2sv⌋) mod 2], white first.
 fn checker(uv: Vec2, scale: f32) -> f32 {
     let (a, b) = ((2.0 * scale * uv.x).floor() as i64, (2.0 * scale * uv.y).floor() as i64);
-    if (a + b).rem_euclid(2) == 0 { 1.0 } else { 0.0 }
+    if (a + b).rem_euclid(2) == 0 {
+        1.0
+    } else {
+        0.0
+    }
 }
 
 /// The plane's uv at a floor point.
@@ -210,10 +214,7 @@ fn a_missing_or_corrupt_scene_texture_is_a_one_line_error() {
     dir.write("bad.png", b"\x89PNG\r\n\x1a\nnot really");
     for name in ["missing.png", "bad.png"] {
         let file = dir.path(name);
-        let scene = format!(
-            "[materials.m]\ntexture = \"{}\"\n[[objects]]\nshape = \"sphere\"\nmaterial = \"m\"\n",
-            scene_path(&file)
-        );
+        let scene = format!("[materials.m]\ntexture = \"{}\"\n[[objects]]\nshape = \"sphere\"\nmaterial = \"m\"\n", scene_path(&file));
         let parsed = common::scene(&scene, &[]);
         let err = Renderer::new(&parsed).err().expect("a bad texture fails").to_string();
         assert!(err.contains(name) && !err.contains('\n'), "error: {err}");

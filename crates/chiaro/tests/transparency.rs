@@ -32,7 +32,9 @@ background = [{}, {}, {}]
 /// `c` and opacity `k`, with its own material.
 fn plane(name: &str, y: f32, rx: f32, c: Vec3, k: f32) -> String {
     flat_material(name, c.to_array(), k)
-        + &format!("[[objects]]\nshape = \"plane\"\nsize = [4, 4]\nposition = [0, {y}, 0]\nrotation = [{rx}, 0, 0]\nmaterial = \"{name}\"\n")
+        + &format!(
+            "[[objects]]\nshape = \"plane\"\nsize = [4, 4]\nposition = [0, {y}, 0]\nrotation = [{rx}, 0, 0]\nmaterial = \"{name}\"\n"
+        )
 }
 
 fn over(front: (Vec3, f32), back: Vec3) -> Vec3 {
@@ -126,7 +128,11 @@ material = "glass"
 }
 
 fn gcd(a: usize, b: usize) -> usize {
-    if b == 0 { a } else { gcd(b, a % b) }
+    if b == 0 {
+        a
+    } else {
+        gcd(b, a % b)
+    }
 }
 
 #[test]

@@ -6,15 +6,15 @@
 
 pub mod surface;
 
+use crate::camera::Bounds;
 use crate::camera::Camera;
+use crate::geometry::edges::EdgeGraph;
 use crate::geometry::{flips_winding, normal_matrix, TriMesh};
 use crate::lighting::{LightSet, ShadeMaterial};
-use crate::camera::Bounds;
-use crate::geometry::edges::EdgeGraph;
-use crate::scene::{EdgeModes, LineSettings, OutputEncoding, ShadowSettings, Shading, Transparency};
-use surface::SurfaceMaps;
+use crate::scene::{EdgeModes, LineSettings, OutputEncoding, Shading, ShadowSettings, Transparency};
 use glam::{Affine3A, Mat3, Vec3, Vec4};
 use std::sync::Arc;
+use surface::SurfaceMaps;
 
 /// One object ready to draw.
 #[derive(Clone, Debug)]

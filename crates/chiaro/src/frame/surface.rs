@@ -71,7 +71,11 @@ impl SurfaceMaps {
     /// The factor alpha puts on K: alpha itself when blended, else 1.
     #[inline]
     pub fn blend(&self, alpha: f32) -> f32 {
-        if self.alpha == AlphaUse::Blend { alpha } else { 1.0 }
+        if self.alpha == AlphaUse::Blend {
+            alpha
+        } else {
+            1.0
+        }
     }
 
     /// The shading normal `n` (front side) perturbed by the bump and normal maps.

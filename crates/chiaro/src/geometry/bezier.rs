@@ -10,9 +10,7 @@
 //! and `shape = "teapot"` does it for the built-in teapot).
 
 use crate::geometry::mesh::TriMesh;
-use crate::geometry::normals::{
-    normal_sheets, snap_positions, unify_coincident_normals, FALLBACK_NORMAL,
-};
+use crate::geometry::normals::{normal_sheets, snap_positions, unify_coincident_normals, FALLBACK_NORMAL};
 use crate::{Error, Result};
 use glam::{Vec2, Vec3};
 use std::path::Path;
@@ -92,12 +90,7 @@ impl BezierPatch {
 
     /// The edge length of the control points' bounding box (≥ tiny).
     fn size(&self) -> f32 {
-        let (lo, hi) = self
-            .points
-            .iter()
-            .fold((self.points[0], self.points[0]), |(lo, hi), &p| {
-                (lo.min(p), hi.max(p))
-            });
+        let (lo, hi) = self.points.iter().fold((self.points[0], self.points[0]), |(lo, hi), &p| (lo.min(p), hi.max(p)));
         (hi - lo).max_element().max(f32::MIN_POSITIVE)
     }
 
@@ -115,11 +108,7 @@ impl BezierPatch {
         };
         let toward_centre = |t: f32, step: f32| if t < 0.5 { t + step } else { t - step };
         normal_at(u, v)
-            .or_else(|| {
-                NUDGE_STEPS
-                    .iter()
-                    .find_map(|&h| normal_at(toward_centre(u, h), toward_centre(v, h)))
-            })
+            .or_else(|| NUDGE_STEPS.iter().find_map(|&h| normal_at(toward_centre(u, h), toward_centre(v, h))))
             .unwrap_or(Vec3::ZERO)
     }
 }
@@ -140,11 +129,7 @@ pub fn tessellate(patches: &[BezierPatch], segments: u32) -> TriMesh {
         push_patch_vertices(&mut mesh, &mut boundary, patch, segments);
     }
     if let Some((lo, hi)) = mesh.bounds() {
-        snap_positions(
-            &mut mesh.positions,
-            &boundary,
-            WELD_TOLERANCE_REL * lo.distance(hi),
-        );
+        snap_positions(&mut mesh.positions, &boundary, WELD_TOLERANCE_REL * lo.distance(hi));
     }
     for k in 0..patches.len() {
         push_patch_triangles(&mut mesh, k, segments);
@@ -163,12 +148,7 @@ pub fn patch_sheets(mesh: &TriMesh) -> Vec<u32> {
 }
 
 /// The (segments + 1)² grid of one patch; notes which vertices lie on its border.
-fn push_patch_vertices(
-    mesh: &mut TriMesh,
-    boundary: &mut Vec<u32>,
-    patch: &BezierPatch,
-    segments: u32,
-) {
+fn push_patch_vertices(mesh: &mut TriMesh, boundary: &mut Vec<u32>, patch: &BezierPatch, segments: u32) {
     for i in 0..=segments {
         for j in 0..=segments {
             let (u, v) = (i as f32 / segments as f32, j as f32 / segments as f32);
@@ -237,8 +217,7 @@ fn without_unused_vertices(mesh: &TriMesh) -> TriMesh {
             if new_index[v as usize] == u32::MAX {
                 new_index[v as usize] = out.positions.len() as u32;
                 out.positions.push(mesh.positions[v as usize]);
-                out.normals
-                    .push(mesh.normals[v as usize].normalize_or(FALLBACK_NORMAL));
+                out.normals.push(mesh.normals[v as usize].normalize_or(FALLBACK_NORMAL));
                 out.uvs.push(mesh.uvs[v as usize]);
             }
             new_index[v as usize]
@@ -255,8 +234,7 @@ pub const MAX_PATCH_FILE_BYTES: u64 = 64 << 20;
 pub fn read_patches(path: &Path) -> Result<Vec<BezierPatch>> {
     let limit = crate::files::Limit { bytes: MAX_PATCH_FILE_BYTES, name: "MAX_PATCH_FILE_BYTES" };
     let bytes = crate::files::read_limited(path, limit).map_err(|r| r.at(path))?;
-    let text = String::from_utf8(bytes)
-        .map_err(|_| Error::file(path, "not a text patch file (invalid UTF-8)"))?;
+    let text = String::from_utf8(bytes).map_err(|_| Error::file(path, "not a text patch file (invalid UTF-8)"))?;
     parse_patches(&text, path)
 }
 
@@ -273,17 +251,9 @@ pub fn read_patches(path: &Path) -> Result<Vec<BezierPatch>> {
 pub fn parse_patches(text: &str, path: &Path) -> Result<Vec<BezierPatch>> {
     let mut lines = Lines::new(text, path);
     let (line, count_text) = lines.next("the patch count")?;
-    let count: usize = count_text.parse().map_err(|_| {
-        lines.error(
-            line,
-            format!("expected the patch count, found '{count_text}'"),
-        )
-    })?;
+    let count: usize = count_text.parse().map_err(|_| lines.error(line, format!("expected the patch count, found '{count_text}'")))?;
     if count == 0 || count > MAX_PATCHES {
-        return Err(lines.error(
-            line,
-            format!("patch count {count} is not in 1..={MAX_PATCHES}"),
-        ));
+        return Err(lines.error(line, format!("patch count {count} is not in 1..={MAX_PATCHES}")));
     }
     let patches = match lines.peek() {
         Some(next) if next.contains(',') => parse_newell(&mut lines, count)?,
@@ -300,23 +270,16 @@ fn parse_newell(lines: &mut Lines, count: usize) -> Result<Vec<BezierPatch>> {
         let (line, text) = lines.next(&format!("the 16 indices of patch {}", k + 1))?;
         let fields: Vec<&str> = text.split(',').map(str::trim).collect();
         if fields.len() != 16 {
-            return Err(lines.error(
-                line,
-                format!("patch {} has {} indices, expected 16", k + 1, fields.len()),
-            ));
+            return Err(lines.error(line, format!("patch {} has {} indices, expected 16", k + 1, fields.len())));
         }
         let mut indices = [0usize; 16];
         for (slot, field) in indices.iter_mut().zip(&fields) {
-            *slot = field
-                .parse()
-                .map_err(|_| lines.error(line, format!("'{field}' is not a point index")))?;
+            *slot = field.parse().map_err(|_| lines.error(line, format!("'{field}' is not a point index")))?;
         }
         index_lines.push((line, indices));
     }
     let (line, text) = lines.next("the point count")?;
-    let point_count: usize = text
-        .parse()
-        .map_err(|_| lines.error(line, format!("expected the point count, found '{text}'")))?;
+    let point_count: usize = text.parse().map_err(|_| lines.error(line, format!("expected the point count, found '{text}'")))?;
     let mut points = Vec::with_capacity(point_count.min(1 << 16));
     for _ in 0..point_count {
         let (line, text) = lines.next("a point x,y,z")?;
@@ -324,15 +287,10 @@ fn parse_newell(lines: &mut Lines, count: usize) -> Result<Vec<BezierPatch>> {
     }
     let mut patches = Vec::with_capacity(index_lines.len());
     for (line, indices) in index_lines {
-        let mut patch = BezierPatch {
-            points: [Vec3::ZERO; 16],
-        };
+        let mut patch = BezierPatch { points: [Vec3::ZERO; 16] };
         for (slot, &index) in patch.points.iter_mut().zip(&indices) {
             if index == 0 || index > point_count {
-                return Err(lines.error(
-                    line,
-                    format!("point index {index} is out of range 1..={point_count}"),
-                ));
+                return Err(lines.error(line, format!("point index {index} is out of range 1..={point_count}")));
             }
             *slot = points[index - 1];
         }
@@ -348,20 +306,12 @@ fn parse_bpt(lines: &mut Lines, count: usize) -> Result<Vec<BezierPatch>> {
         let (line, text) = lines.next(&format!("the degree line '3 3' of patch {k}"))?;
         let degrees: Vec<&str> = text.split_whitespace().collect();
         if degrees.len() != 2 || degrees.iter().any(|d| d.parse::<u32>().is_err()) {
-            return Err(lines.error(
-                line,
-                format!("expected the degree line '3 3' of patch {k}, found '{text}'"),
-            ));
+            return Err(lines.error(line, format!("expected the degree line '3 3' of patch {k}, found '{text}'")));
         }
         if degrees != ["3", "3"] {
-            return Err(lines.error(
-                line,
-                format!("patch {k} has degree {text}; only bicubic (3 3) patches are supported"),
-            ));
+            return Err(lines.error(line, format!("patch {k} has degree {text}; only bicubic (3 3) patches are supported")));
         }
-        let mut patch = BezierPatch {
-            points: [Vec3::ZERO; 16],
-        };
+        let mut patch = BezierPatch { points: [Vec3::ZERO; 16] };
         for slot in &mut patch.points {
             let (line, text) = lines.next(&format!("a point 'x y z' of patch {k}"))?;
             *slot = lines.point(line, text.split_whitespace())?;
@@ -380,17 +330,9 @@ struct Lines<'a> {
 
 impl<'a> Lines<'a> {
     fn new(text: &'a str, path: &'a Path) -> Self {
-        let meaningful = text
-            .lines()
-            .enumerate()
-            .map(|(i, l)| (i + 1, l.trim()))
-            .filter(|(_, l)| !l.is_empty() && !l.starts_with('#'));
+        let meaningful = text.lines().enumerate().map(|(i, l)| (i + 1, l.trim())).filter(|(_, l)| !l.is_empty() && !l.starts_with('#'));
         let inner: Box<dyn Iterator<Item = (usize, &'a str)> + 'a> = Box::new(meaningful);
-        Lines {
-            path,
-            inner: inner.peekable(),
-            last_line: text.lines().count(),
-        }
+        Lines { path, inner: inner.peekable(), last_line: text.lines().count() }
     }
 
     fn error(&self, line: usize, why: impl std::fmt::Display) -> Error {
@@ -404,20 +346,12 @@ impl<'a> Lines<'a> {
     /// The next line, or an "unexpected end" error saying what was expected.
     fn next(&mut self, expected: &str) -> Result<(usize, &'a str)> {
         let after = self.last_line + 1;
-        self.inner.next().ok_or_else(|| {
-            self.error(
-                after,
-                format!("unexpected end of file, expected {expected}"),
-            )
-        })
+        self.inner.next().ok_or_else(|| self.error(after, format!("unexpected end of file, expected {expected}")))
     }
 
     fn expect_end(&mut self) -> Result<()> {
         match self.inner.next() {
-            Some((line, text)) => Err(self.error(
-                line,
-                format!("unexpected content after the last patch: '{text}'"),
-            )),
+            Some((line, text)) => Err(self.error(line, format!("unexpected content after the last patch: '{text}'"))),
             None => Ok(()),
         }
     }
@@ -426,20 +360,13 @@ impl<'a> Lines<'a> {
     fn point<'f>(&self, line: usize, fields: impl Iterator<Item = &'f str>) -> Result<Vec3> {
         let fields: Vec<&str> = fields.map(str::trim).collect();
         if fields.len() != 3 {
-            return Err(self.error(
-                line,
-                format!("expected 3 coordinates, found {}", fields.len()),
-            ));
+            return Err(self.error(line, format!("expected 3 coordinates, found {}", fields.len())));
         }
         let mut xyz = [0.0f32; 3];
         for (slot, field) in xyz.iter_mut().zip(&fields) {
-            *slot = field
-                .parse()
-                .map_err(|_| self.error(line, format!("'{field}' is not a number")))?;
+            *slot = field.parse().map_err(|_| self.error(line, format!("'{field}' is not a number")))?;
             if !slot.is_finite() {
-                return Err(
-                    self.error(line, format!("coordinate '{field}' is not a finite number"))
-                );
+                return Err(self.error(line, format!("coordinate '{field}' is not a finite number")));
             }
         }
         Ok(Vec3::from_array(xyz))

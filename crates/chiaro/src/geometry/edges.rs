@@ -76,14 +76,12 @@ fn edge_of(run: &[Side], topology: &Topology, normals: &[Vec3]) -> MeshEdge {
         if topology.runs_up(&run[1]) == topology.runs_up(&first) {
             n1 = -n1;
         }
-        if n0 == Vec3::ZERO || n1 == Vec3::ZERO { 1.0 } else { n0.dot(n1) }
+        if n0 == Vec3::ZERO || n1 == Vec3::ZERO {
+            1.0
+        } else {
+            n0.dot(n1)
+        }
     };
     let welded = |v: u32| topology.welded[v as usize];
-    MeshEdge {
-        ends: [first.a, first.b],
-        welded: [welded(first.a), welded(first.b)],
-        faces: [first.face, f1],
-        kind,
-        cos_angle,
-    }
+    MeshEdge { ends: [first.a, first.b], welded: [welded(first.a), welded(first.b)], faces: [first.face, f1], kind, cos_angle }
 }

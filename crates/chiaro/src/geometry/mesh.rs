@@ -132,8 +132,7 @@ impl TriMesh {
         }
         if !self.triangle_materials.is_empty() || !other.triangle_materials.is_empty() {
             self.triangle_materials.resize(self.triangles.len(), 0);
-            let ids = (0..other.triangles.len())
-                .map(|t| mat_base + other.triangle_materials.get(t).copied().unwrap_or(0));
+            let ids = (0..other.triangles.len()).map(|t| mat_base + other.triangle_materials.get(t).copied().unwrap_or(0));
             self.triangle_materials.extend(ids);
         }
         self.triangles.extend(other.triangles.iter().map(|t| t.map(|i| i + base)));

@@ -68,15 +68,8 @@ pub fn compute_normals(mesh: &TriMesh, mode: NormalMode, crease_angle_deg: Optio
 /// *and* a sheet id (`sheets[v]`, see `normal_sheets`): surfaces that merely
 /// touch at a point, like the teapot's handle ending on its body, do not
 /// average across. `None` (or a list of the wrong length) welds by position.
-pub fn compute_normals_by_sheet(
-    mesh: &TriMesh,
-    mode: NormalMode,
-    crease_angle_deg: Option<f32>,
-    sheets: Option<&[u32]>,
-) -> TriMesh {
-    let crease_cos = crease_angle_deg
-        .filter(|deg| deg.is_finite())
-        .map(|deg| deg.clamp(0.0, 180.0).to_radians().cos());
+pub fn compute_normals_by_sheet(mesh: &TriMesh, mode: NormalMode, crease_angle_deg: Option<f32>, sheets: Option<&[u32]>) -> TriMesh {
+    let crease_cos = crease_angle_deg.filter(|deg| deg.is_finite()).map(|deg| deg.clamp(0.0, 180.0).to_radians().cos());
     let sheets = sheets.filter(|s| s.len() == mesh.positions.len());
     let weighting = match mode {
         NormalMode::Flat => return flat_normals(mesh),
@@ -92,11 +85,7 @@ pub fn compute_normals_by_sheet(
 fn flat_normals(mesh: &TriMesh) -> TriMesh {
     let has_uvs = mesh.uvs.len() == mesh.positions.len() && !mesh.uvs.is_empty();
     let has_colors = mesh.colors.len() == mesh.positions.len() && !mesh.colors.is_empty();
-    let mut out = TriMesh {
-        triangle_materials: mesh.triangle_materials.clone(),
-        materials: mesh.materials.clone(),
-        ..TriMesh::default()
-    };
+    let mut out = TriMesh { triangle_materials: mesh.triangle_materials.clone(), materials: mesh.materials.clone(), ..TriMesh::default() };
     for (t, tri) in mesh.triangles.iter().enumerate() {
         let n = mesh.face_normal_area2(t).normalize_or(FALLBACK_NORMAL);
         let base = out.positions.len() as u32;
@@ -141,12 +130,7 @@ fn keep_normals(mesh: &TriMesh, crease_cos: Option<f32>, sheets: Option<&[u32]>)
 }
 
 /// `Average` / `Area` / `Angle`, with or without a crease angle.
-fn smooth_normals(
-    mesh: &TriMesh,
-    weighting: Weighting,
-    crease_cos: Option<f32>,
-    sheets: Option<&[u32]>,
-) -> TriMesh {
+fn smooth_normals(mesh: &TriMesh, weighting: Weighting, crease_cos: Option<f32>, sheets: Option<&[u32]>) -> TriMesh {
     let (welded, groups) = weld_vertices(&mesh.positions, sheets);
     let faces = face_data(mesh, weighting);
     match crease_cos {
@@ -158,10 +142,8 @@ fn smooth_normals(
         }
         Some(cos_max) => {
             let adjacency = CornerAdjacency::new(mesh, &faces, &welded, groups);
-            let corner_normals: Vec<Vec3> = (0..mesh.triangles.len() * 3)
-                .into_par_iter()
-                .map(|c| crease_corner_normal(c, &faces, &adjacency, cos_max))
-                .collect();
+            let corner_normals: Vec<Vec3> =
+                (0..mesh.triangles.len() * 3).into_par_iter().map(|c| crease_corner_normal(c, &faces, &adjacency, cos_max)).collect();
             split_vertices(mesh, &corner_normals)
         }
     }
@@ -174,15 +156,8 @@ struct FaceData {
 }
 
 fn face_data(mesh: &TriMesh, weighting: Weighting) -> FaceData {
-    let (unit_normals, corner_weights) = mesh
-        .triangles
-        .par_iter()
-        .map(|tri| face_and_weights(mesh, tri, weighting))
-        .unzip();
-    FaceData {
-        unit_normals,
-        corner_weights,
-    }
+    let (unit_normals, corner_weights) = mesh.triangles.par_iter().map(|tri| face_and_weights(mesh, tri, weighting)).unzip();
+    FaceData { unit_normals, corner_weights }
 }
 
 /// n = (b − a) × (c − a); area = |n| / 2; the corner angle at a is
@@ -217,9 +192,7 @@ fn position_normals(mesh: &TriMesh, faces: &FaceData, welded: &[u32], groups: us
             sums[welded[v as usize] as usize] += faces.corner_weights[t][k] * n;
         }
     }
-    sums.into_par_iter()
-        .map(|s| s.normalize_or(FALLBACK_NORMAL))
-        .collect()
+    sums.into_par_iter().map(|s| s.normalize_or(FALLBACK_NORMAL)).collect()
 }
 
 /// The welded group of every corner (3·t + k), and the corners around
@@ -235,22 +208,11 @@ impl CornerAdjacency {
     /// the lists (in an extra group no one asks for): a point where many
     /// degenerate faces meet costs nothing, instead of its degree squared.
     fn new(mesh: &TriMesh, faces: &FaceData, welded: &[u32], groups: usize) -> Self {
-        let group: Vec<u32> = mesh
-            .triangles
-            .iter()
-            .flat_map(|t| t.map(|v| welded[v as usize]))
-            .collect();
-        let listed: Vec<u32> = group
-            .iter()
-            .enumerate()
-            .map(|(c, &g)| if faces.unit_normals[c / 3] == Vec3::ZERO { groups as u32 } else { g })
-            .collect();
+        let group: Vec<u32> = mesh.triangles.iter().flat_map(|t| t.map(|v| welded[v as usize])).collect();
+        let listed: Vec<u32> =
+            group.iter().enumerate().map(|(c, &g)| if faces.unit_normals[c / 3] == Vec3::ZERO { groups as u32 } else { g }).collect();
         let (offsets, corners) = group_members(&listed, groups + 1);
-        CornerAdjacency {
-            group,
-            offsets,
-            corners,
-        }
+        CornerAdjacency { group, offsets, corners }
     }
 
     fn around(&self, group: usize) -> &[u32] {
@@ -260,12 +222,7 @@ impl CornerAdjacency {
 
 /// n_c = normalize(Σ w_f · n_f) over the faces f around c's position with
 /// n_f · n_own ≥ cos(crease). A corner of a zero-area face takes all faces.
-fn crease_corner_normal(
-    c: usize,
-    faces: &FaceData,
-    adjacency: &CornerAdjacency,
-    cos_max: f32,
-) -> Vec3 {
+fn crease_corner_normal(c: usize, faces: &FaceData, adjacency: &CornerAdjacency, cos_max: f32) -> Vec3 {
     let own = faces.unit_normals[c / 3];
     let group = adjacency.group[c] as usize;
     let (mut within, mut all) = (Vec3::ZERO, Vec3::ZERO);
@@ -287,11 +244,7 @@ fn crease_corner_normal(
 fn split_vertices(mesh: &TriMesh, corner_normals: &[Vec3]) -> TriMesh {
     let has_uvs = mesh.uvs.len() == mesh.positions.len() && !mesh.uvs.is_empty();
     let has_colors = mesh.colors.len() == mesh.positions.len() && !mesh.colors.is_empty();
-    let mut out = TriMesh {
-        triangle_materials: mesh.triangle_materials.clone(),
-        materials: mesh.materials.clone(),
-        ..TriMesh::default()
-    };
+    let mut out = TriMesh { triangle_materials: mesh.triangle_materials.clone(), materials: mesh.materials.clone(), ..TriMesh::default() };
     // first_copy[v]: the first output vertex made from v; next_copy chains the others.
     let mut first_copy = vec![NO_VERTEX; mesh.positions.len()];
     let mut next_copy: Vec<u32> = Vec::with_capacity(mesh.positions.len());
@@ -354,11 +307,7 @@ pub fn weld_vertices(positions: &[Vec3], sheets: Option<&[u32]>) -> (Vec<u32>, u
         let [x, y, z] = position_key(positions[i]);
         [x, y, z, sheets.map_or(0, |s| s[i])]
     };
-    let bits = (n / WELD_BUCKET_SIZE)
-        .max(1)
-        .next_power_of_two()
-        .trailing_zeros()
-        .min(MAX_WELD_BUCKET_BITS);
+    let bits = (n / WELD_BUCKET_SIZE).max(1).next_power_of_two().trailing_zeros().min(MAX_WELD_BUCKET_BITS);
     let bucket_of = |k: [u32; 4]| hash_key(k).checked_shr(64 - bits).unwrap_or(0) as usize;
     let mut offsets = vec![0usize; (1 << bits) + 1];
     for i in 0..n {
@@ -382,9 +331,7 @@ pub fn weld_vertices(positions: &[Vec3], sheets: Option<&[u32]>) -> (Vec<u32>, u
         buckets.push(bucket);
         rest = tail;
     }
-    buckets
-        .par_iter_mut()
-        .for_each(|bucket| bucket.sort_unstable());
+    buckets.par_iter_mut().for_each(|bucket| bucket.sort_unstable());
     let mut ids = vec![0u32; n];
     let mut count = 0u32;
     for bucket in &buckets {
@@ -443,13 +390,10 @@ pub fn normal_sheets(positions: &[Vec3], normals: &[Vec3], max_angle_deg: f32) -
         firsts.clear();
         for &v in &members[offsets[g] as usize..offsets[g + 1] as usize] {
             let n = normals[v as usize];
-            let sheet = firsts
-                .iter()
-                .position(|first| first.dot(n) >= cos_max)
-                .unwrap_or_else(|| {
-                    firsts.push(n);
-                    firsts.len() - 1
-                });
+            let sheet = firsts.iter().position(|first| first.dot(n) >= cos_max).unwrap_or_else(|| {
+                firsts.push(n);
+                firsts.len() - 1
+            });
             sheets[v as usize] = sheet as u32;
         }
     }
@@ -501,22 +445,11 @@ pub fn snap_positions(positions: &mut [Vec3], candidates: &[u32], tolerance: f32
 }
 
 /// The first representative within `tolerance` of `p` in the 27 cells around `cell`.
-fn find_within(
-    positions: &[Vec3],
-    heads: &HashMap<[i64; 3], u32>,
-    next: &[u32],
-    cell: [i64; 3],
-    p: Vec3,
-    tolerance: f32,
-) -> Option<u32> {
+fn find_within(positions: &[Vec3], heads: &HashMap<[i64; 3], u32>, next: &[u32], cell: [i64; 3], p: Vec3, tolerance: f32) -> Option<u32> {
     for dx in -1..=1 {
         for dy in -1..=1 {
             for dz in -1..=1 {
-                let key = [
-                    cell[0].wrapping_add(dx),
-                    cell[1].wrapping_add(dy),
-                    cell[2].wrapping_add(dz),
-                ];
+                let key = [cell[0].wrapping_add(dx), cell[1].wrapping_add(dy), cell[2].wrapping_add(dz)];
                 let mut rep = heads.get(&key).copied().unwrap_or(NO_VERTEX);
                 while rep != NO_VERTEX {
                     if positions[rep as usize].distance(p) <= tolerance {

@@ -41,9 +41,7 @@ pub fn triangulate_polygon(corners: &[Vec3], ids: &[u32], out: &mut Vec<[u32; 3]
 /// Newell's method: n = Σ p_i × p_{i+1} points the way the polygon faces
 /// (its length is twice the area); returned as a unit vector, or zero.
 fn newell_normal(corners: &[Vec3]) -> DVec3 {
-    let sum: DVec3 = (0..corners.len())
-        .map(|i| corners[i].as_dvec3().cross(corners[(i + 1) % corners.len()].as_dvec3()))
-        .sum();
+    let sum: DVec3 = (0..corners.len()).map(|i| corners[i].as_dvec3().cross(corners[(i + 1) % corners.len()].as_dvec3())).sum();
     sum.normalize_or_zero()
 }
 
@@ -60,7 +58,13 @@ fn is_convex(flat: &[DVec2]) -> bool {
 /// the first on a tie) least aligned with the normal, projected into the plane.
 pub fn plane_axes(normal: DVec3) -> (DVec3, DVec3) {
     let a = normal.abs();
-    let axis = if a.x <= a.y && a.x <= a.z { DVec3::X } else if a.y <= a.z { DVec3::Y } else { DVec3::Z };
+    let axis = if a.x <= a.y && a.x <= a.z {
+        DVec3::X
+    } else if a.y <= a.z {
+        DVec3::Y
+    } else {
+        DVec3::Z
+    };
     let u = (axis - normal * axis.dot(normal)).normalize();
     (u, normal.cross(u))
 }

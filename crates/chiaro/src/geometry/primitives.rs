@@ -58,18 +58,10 @@ fn lathe(profile: &[ProfilePoint], segments: u32) -> TriMesh {
     let mut starts = Vec::with_capacity(profile.len());
     for p in profile {
         starts.push(mesh.positions.len() as u32);
-        let (count, offset) = if p.r > 0.0 {
-            (segments + 1, 0.0)
-        } else {
-            (segments, 0.5)
-        };
+        let (count, offset) = if p.r > 0.0 { (segments + 1, 0.0) } else { (segments, 0.5) };
         for j in 0..count {
             let u = (j as f32 + offset) / segments as f32;
-            let phi = if p.r > 0.0 {
-                angle(j, segments)
-            } else {
-                TAU * u
-            };
+            let phi = if p.r > 0.0 { angle(j, segments) } else { TAU * u };
             mesh.positions.push(around(p.r, p.y, phi));
             mesh.normals.push(around(p.normal.x, p.normal.y, phi));
             mesh.uvs.push(Vec2::new(u, p.v));
@@ -102,26 +94,17 @@ fn disc(radius: f32, y: f32, up: bool, segments: u32) -> TriMesh {
     let segments = segments.max(MIN_SEGMENTS);
     let normal = if up { Vec3::Y } else { Vec3::NEG_Y };
     let v_sign = if up { 1.0 } else { -1.0 };
-    let mut mesh = TriMesh {
-        positions: vec![Vec3::new(0.0, y, 0.0)],
-        normals: vec![normal],
-        uvs: vec![Vec2::splat(0.5)],
-        ..TriMesh::default()
-    };
+    let mut mesh =
+        TriMesh { positions: vec![Vec3::new(0.0, y, 0.0)], normals: vec![normal], uvs: vec![Vec2::splat(0.5)], ..TriMesh::default() };
     for j in 0..segments {
         let (sin, cos) = angle(j, segments).sin_cos();
         mesh.positions.push(around(radius, y, angle(j, segments)));
         mesh.normals.push(normal);
-        mesh.uvs
-            .push(Vec2::new(0.5 + 0.5 * cos, 0.5 + 0.5 * v_sign * sin));
+        mesh.uvs.push(Vec2::new(0.5 + 0.5 * cos, 0.5 + 0.5 * v_sign * sin));
     }
     for j in 0..segments {
         let (ring_j, ring_next) = (1 + j, 1 + (j + 1) % segments);
-        let tri = if up {
-            [0, ring_j, ring_next]
-        } else {
-            [0, ring_next, ring_j]
-        };
+        let tri = if up { [0, ring_j, ring_next] } else { [0, ring_next, ring_j] };
         mesh.triangles.push(tri);
     }
     mesh
@@ -141,12 +124,7 @@ pub fn sphere(radius: f32, segments: u32) -> Vec<TriMesh> {
                 k if k == rings => Vec2::Y,
                 _ => Vec2::new(cos, sin),
             };
-            ProfilePoint {
-                r: radius * normal.x,
-                y: radius * normal.y,
-                normal,
-                v: k as f32 / rings as f32,
-            }
+            ProfilePoint { r: radius * normal.x, y: radius * normal.y, normal, v: k as f32 / rings as f32 }
         })
         .collect();
     vec![lathe(&profile, segments)]
@@ -155,20 +133,8 @@ pub fn sphere(radius: f32, segments: u32) -> Vec<TriMesh> {
 /// A cylinder along y from −h/2 to +h/2: the side, and two discs with `caps`.
 pub fn cylinder(radius: f32, height: f32, segments: u32, caps: bool) -> Vec<TriMesh> {
     let half = 0.5 * height;
-    let side = [
-        ProfilePoint {
-            r: radius,
-            y: -half,
-            normal: Vec2::X,
-            v: 0.0,
-        },
-        ProfilePoint {
-            r: radius,
-            y: half,
-            normal: Vec2::X,
-            v: 1.0,
-        },
-    ];
+    let side =
+        [ProfilePoint { r: radius, y: -half, normal: Vec2::X, v: 0.0 }, ProfilePoint { r: radius, y: half, normal: Vec2::X, v: 1.0 }];
     let mut parts = vec![lathe(&side, segments)];
     if caps {
         parts.push(disc(radius, -half, false, segments));
@@ -183,20 +149,7 @@ pub fn cylinder(radius: f32, height: f32, segments: u32, caps: bool) -> Vec<TriM
 pub fn cone(radius: f32, height: f32, segments: u32, cap: bool) -> Vec<TriMesh> {
     let half = 0.5 * height;
     let slant = Vec2::new(height, radius).normalize_or(Vec2::Y);
-    let side = [
-        ProfilePoint {
-            r: radius,
-            y: -half,
-            normal: slant,
-            v: 0.0,
-        },
-        ProfilePoint {
-            r: 0.0,
-            y: half,
-            normal: slant,
-            v: 1.0,
-        },
-    ];
+    let side = [ProfilePoint { r: radius, y: -half, normal: slant, v: 0.0 }, ProfilePoint { r: 0.0, y: half, normal: slant, v: 1.0 }];
     let mut parts = vec![lathe(&side, segments)];
     if cap {
         parts.push(disc(radius, -half, false, segments));
@@ -219,12 +172,7 @@ pub fn torus(radius: f32, tube: f32, segments: u32) -> Vec<TriMesh> {
         .map(|k| {
             let (sin, cos) = angle(k, tube_segments).sin_cos();
             let v = k as f32 / tube_segments as f32;
-            ProfilePoint {
-                r: radius + tube * cos,
-                y: tube * sin,
-                normal: Vec2::new(cos, sin),
-                v,
-            }
+            ProfilePoint { r: radius + tube * cos, y: tube * sin, normal: Vec2::new(cos, sin), v }
         })
         .collect();
     vec![lathe(&profile, segments)]
@@ -236,15 +184,9 @@ fn box_face(centre: Vec3, u: Vec3, v: Vec3, half_u: f32, half_v: f32) -> TriMesh
     let normal = u.cross(v);
     let corners = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)];
     TriMesh {
-        positions: corners
-            .iter()
-            .map(|&(a, b)| centre + a * half_u * u + b * half_v * v)
-            .collect(),
+        positions: corners.iter().map(|&(a, b)| centre + a * half_u * u + b * half_v * v).collect(),
         normals: vec![normal; 4],
-        uvs: corners
-            .iter()
-            .map(|&(a, b)| Vec2::new(0.5 + 0.5 * a, 0.5 + 0.5 * b))
-            .collect(),
+        uvs: corners.iter().map(|&(a, b)| Vec2::new(0.5 + 0.5 * a, 0.5 + 0.5 * b)).collect(),
         triangles: vec![[0, 1, 2], [0, 2, 3]],
         ..TriMesh::default()
     }
@@ -268,13 +210,7 @@ pub fn cuboid(size: Vec3) -> Vec<TriMesh> {
 /// A plane of size [sx, sz] in the xz-plane at y = 0, facing +y; u along +x,
 /// v along −z; 2 triangles.
 pub fn plane(size: Vec2) -> Vec<TriMesh> {
-    vec![box_face(
-        Vec3::ZERO,
-        Vec3::X,
-        Vec3::NEG_Z,
-        0.5 * size.x,
-        0.5 * size.y,
-    )]
+    vec![box_face(Vec3::ZERO, Vec3::X, Vec3::NEG_Z, 0.5 * size.x, 0.5 * size.y)]
 }
 
 /// A profile polyline of [r, y] points turned about the y axis: one part per
@@ -287,10 +223,7 @@ pub fn plane(size: Vec2) -> Vec<TriMesh> {
 /// produces nothing. v runs along the profile by arc length.
 pub fn revolution(profile: &[Vec2], segments: u32) -> Result<Vec<TriMesh>> {
     let points = clean_profile(profile)?;
-    Ok(profile_runs(&points)
-        .iter()
-        .map(|run| lathe(run, segments))
-        .collect())
+    Ok(profile_runs(&points).iter().map(|run| lathe(run, segments)).collect())
 }
 
 /// Checks the profile (finite, r ≥ 0, two distinct points), drops repeated
@@ -299,32 +232,20 @@ fn clean_profile(profile: &[Vec2]) -> Result<Vec<Vec2>> {
     let mut points: Vec<Vec2> = Vec::with_capacity(profile.len());
     for (i, &p) in profile.iter().enumerate() {
         if !p.is_finite() {
-            return Err(Error::invalid(format!(
-                "revolution: profile point {i} is not finite"
-            )));
+            return Err(Error::invalid(format!("revolution: profile point {i} is not finite")));
         }
         if p.x < 0.0 {
-            return Err(Error::invalid(format!(
-                "revolution: profile point {i} has r = {} < 0",
-                p.x
-            )));
+            return Err(Error::invalid(format!("revolution: profile point {i} has r = {} < 0", p.x)));
         }
         if points.last() != Some(&p) {
             points.push(p);
         }
     }
     if points.len() < 2 || points.windows(2).all(|w| w[0].x == 0.0 && w[1].x == 0.0) {
-        return Err(Error::invalid(
-            "revolution: the profile needs two distinct points off the axis",
-        ));
+        return Err(Error::invalid("revolution: the profile needs two distinct points off the axis"));
     }
     // V = Σ π (y₁ − y₀)(r₀² + r₀ r₁ + r₁²) / 3 (a frustum per segment).
-    let volume: f32 = points
-        .windows(2)
-        .map(|w| {
-            PI * (w[1].y - w[0].y) * (w[0].x * w[0].x + w[0].x * w[1].x + w[1].x * w[1].x) / 3.0
-        })
-        .sum();
+    let volume: f32 = points.windows(2).map(|w| PI * (w[1].y - w[0].y) * (w[0].x * w[0].x + w[0].x * w[1].x + w[1].x * w[1].x) / 3.0).sum();
     if volume < 0.0 {
         points.reverse();
     }
@@ -350,12 +271,7 @@ fn profile_runs(points: &[Vec2]) -> Vec<Vec<ProfilePoint>> {
         })
         .collect();
     let cos_sharp = PROFILE_SHARP_TURN_DEG.to_radians().cos();
-    let point = |i: usize, normal: Vec2| ProfilePoint {
-        r: points[i].x,
-        y: points[i].y,
-        normal,
-        v: arc[i] / total,
-    };
+    let point = |i: usize, normal: Vec2| ProfilePoint { r: points[i].x, y: points[i].y, normal, v: arc[i] / total };
     let (mut runs, mut run) = (Vec::new(), Vec::new());
     for (s, n) in normals.iter().enumerate() {
         let Some(n) = *n else { continue };
@@ -363,9 +279,7 @@ fn profile_runs(points: &[Vec2]) -> Vec<Vec<ProfilePoint>> {
             run.push(point(s, n));
         }
         match normals.get(s + 1).copied().flatten() {
-            Some(next) if n.dot(next) >= cos_sharp => {
-                run.push(point(s + 1, (n + next).normalize_or(n)))
-            }
+            Some(next) if n.dot(next) >= cos_sharp => run.push(point(s + 1, (n + next).normalize_or(n))),
             _ => {
                 run.push(point(s + 1, n));
                 runs.push(std::mem::take(&mut run));

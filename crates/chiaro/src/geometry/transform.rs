@@ -8,22 +8,17 @@ use glam::{Affine3A, Mat3, Quat, Vec3};
 /// rotate about x, then y, then z (degrees), then translate.
 pub fn object_transform(position: Vec3, rotation_deg: Vec3, scale: Vec3) -> Affine3A {
     let r = rotation_deg.to_array().map(f32::to_radians);
-    let rotation =
-        Quat::from_rotation_z(r[2]) * Quat::from_rotation_y(r[1]) * Quat::from_rotation_x(r[0]);
+    let rotation = Quat::from_rotation_z(r[2]) * Quat::from_rotation_y(r[1]) * Quat::from_rotation_x(r[0]);
     Affine3A::from_scale_rotation_translation(scale, rotation, position)
 }
 
 /// Checks that a placement makes an invertible, finite transform.
 pub fn check_placement(position: Vec3, rotation_deg: Vec3, scale: Vec3) -> Result<()> {
     if !(position.is_finite() && rotation_deg.is_finite() && scale.is_finite()) {
-        return Err(Error::invalid(
-            "object placement: position, rotation and scale must be finite",
-        ));
+        return Err(Error::invalid("object placement: position, rotation and scale must be finite"));
     }
     if scale.to_array().contains(&0.0) {
-        return Err(Error::invalid(format!(
-            "object placement: scale = {scale} has a zero component"
-        )));
+        return Err(Error::invalid(format!("object placement: scale = {scale} has a zero component")));
     }
     Ok(())
 }

@@ -36,8 +36,7 @@ use std::path::Path;
 
 /// Required extensions that change how geometry is stored: such a file
 /// cannot be read. Other unsupported required extensions are warnings.
-const GEOMETRY_EXTENSIONS: [&str; 3] =
-    ["KHR_draco_mesh_compression", "EXT_meshopt_compression", "KHR_meshopt_compression"];
+const GEOMETRY_EXTENSIONS: [&str; 3] = ["KHR_draco_mesh_compression", "EXT_meshopt_compression", "KHR_meshopt_compression"];
 /// Required extensions this reader handles (any component type is read).
 const SUPPORTED_EXTENSIONS: [&str; 1] = ["KHR_mesh_quantization"];
 
@@ -59,13 +58,9 @@ impl Doc<'_> {
 pub(super) fn read_gltf(path: &Path, warnings: &mut Vec<Warning>) -> Result<TriMesh> {
     let bytes = read_bytes(path)?;
     let fail = |why: String| Error::file(path, why);
-    let (json_bytes, bin) = if bytes.starts_with(b"glTF") {
-        buffers::split_glb(&bytes).map_err(fail)?
-    } else {
-        (&bytes[..], None)
-    };
-    let root: json::Root = serde_json::from_slice(json_bytes)
-        .map_err(|e| fail(format!("invalid glTF JSON: {}", crate::error::one_line(&e.to_string()))))?;
+    let (json_bytes, bin) = if bytes.starts_with(b"glTF") { buffers::split_glb(&bytes).map_err(fail)? } else { (&bytes[..], None) };
+    let root: json::Root =
+        serde_json::from_slice(json_bytes).map_err(|e| fail(format!("invalid glTF JSON: {}", crate::error::one_line(&e.to_string()))))?;
     check_asset(&root, path, warnings).map_err(fail)?;
     let buffers = buffers::load_buffers(path, &root, bin).map_err(fail)?;
     let doc = Doc { path, root, buffers };
@@ -73,8 +68,7 @@ pub(super) fn read_gltf(path: &Path, warnings: &mut Vec<Warning>) -> Result<TriM
     let mut meshes: Vec<Option<Vec<TriMesh>>> = vec![None; doc.root.meshes.len()];
     let mut out = TriMesh::default();
     for (mesh, world) in instances(&doc, warnings).map_err(fail)? {
-        let slot =
-            meshes.get_mut(mesh).ok_or_else(|| fail(format!("mesh {mesh} does not exist")))?;
+        let slot = meshes.get_mut(mesh).ok_or_else(|| fail(format!("mesh {mesh} does not exist")))?;
         if slot.is_none() {
             *slot = Some(primitive::read_mesh(&doc, mesh, &mut materials, warnings).map_err(fail)?);
         }
@@ -99,10 +93,7 @@ fn check_asset(root: &json::Root, path: &Path, warnings: &mut Vec<Warning>) -> R
             return Err(format!("requires the extension {name}, which is not supported"));
         }
         if !SUPPORTED_EXTENSIONS.contains(&name.as_str()) {
-            warnings.push(format!(
-                "{}: requires the extension {name}, which is not supported; ignored",
-                path.display()
-            ));
+            warnings.push(format!("{}: requires the extension {name}, which is not supported; ignored", path.display()));
         }
     }
     Ok(())
@@ -112,28 +103,20 @@ fn check_asset(root: &json::Root, path: &Path, warnings: &mut Vec<Warning>) -> R
 /// of the default scene, or every root node, each with its descendants.
 /// A node reached a second time (not allowed: nodes form trees) is skipped.
 fn instances(doc: &Doc, warnings: &mut Vec<Warning>) -> Result<Vec<(usize, Affine3A)>, String> {
-    let mut stack: Vec<(usize, Affine3A)> =
-        scene_roots(doc, warnings).into_iter().rev().map(|n| (n, Affine3A::IDENTITY)).collect();
+    let mut stack: Vec<(usize, Affine3A)> = scene_roots(doc, warnings).into_iter().rev().map(|n| (n, Affine3A::IDENTITY)).collect();
     let mut visited = vec![false; doc.root.nodes.len()];
     let mut out = Vec::new();
     while let Some((index, parent)) = stack.pop() {
-        let node =
-            doc.root.nodes.get(index).ok_or_else(|| format!("node {index} does not exist"))?;
+        let node = doc.root.nodes.get(index).ok_or_else(|| format!("node {index} does not exist"))?;
         let seen = visited.get_mut(index).map(|v| std::mem::replace(v, true)).unwrap_or(true);
         if seen {
-            doc.warn(
-                warnings,
-                format_args!("node {index} is reached twice (nodes must form trees); drawn once"),
-            );
+            doc.warn(warnings, format_args!("node {index} is reached twice (nodes must form trees); drawn once"));
             continue;
         }
         let world = parent * local_transform(node).map_err(|why| format!("node {index}: {why}"))?;
         if let Some(mesh) = node.mesh {
             if node.skin.is_some() {
-                doc.warn(
-                    warnings,
-                    format_args!("node {index}: skin ignored, the mesh is drawn unposed"),
-                );
+                doc.warn(warnings, format_args!("node {index}: skin ignored, the mesh is drawn unposed"));
             }
             out.push((mesh.value(), world));
         }
@@ -150,10 +133,7 @@ fn scene_roots(doc: &Doc, warnings: &mut Vec<Warning>) -> Vec<usize> {
     if let Some(index) = root.scene {
         match root.get(index) {
             Some(scene) => return scene.nodes.iter().map(|n| n.value()).collect(),
-            None => doc.warn(
-                warnings,
-                format_args!("scene {} does not exist; drawing every root node", index.value()),
-            ),
+            None => doc.warn(warnings, format_args!("scene {} does not exist; drawing every root node", index.value())),
         }
     }
     let mut is_child = vec![false; root.nodes.len()];
@@ -197,11 +177,7 @@ fn append_placed(path: &Path, out: &mut TriMesh, piece: &TriMesh, world: &Affine
         normals: piece.normals.iter().map(|&n| normal * n).collect(),
         uvs: piece.uvs.clone(),
         colors: piece.colors.clone(),
-        triangles: piece
-            .triangles
-            .iter()
-            .map(|&[a, b, c]| if flip { [a, c, b] } else { [a, b, c] })
-            .collect(),
+        triangles: piece.triangles.iter().map(|&[a, b, c]| if flip { [a, c, b] } else { [a, b, c] }).collect(),
         triangle_materials: piece.triangle_materials.clone(),
         ..TriMesh::default()
     };

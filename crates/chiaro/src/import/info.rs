@@ -66,9 +66,7 @@ impl MeshInfo {
     /// Closed and manifold: some triangle has an area, and every edge is
     /// shared by exactly two triangles.
     pub fn is_watertight(&self) -> bool {
-        self.triangles > self.defects.degenerate_triangles
-            && self.defects.boundary_edges == 0
-            && self.defects.non_manifold_edges == 0
+        self.triangles > self.defects.degenerate_triangles && self.defects.boundary_edges == 0 && self.defects.non_manifold_edges == 0
     }
 }
 
@@ -120,8 +118,7 @@ pub const WELD_TOLERANCE: f64 = 1e-6;
 /// value it first had), and for every input position its distinct index.
 pub fn weld_positions(positions: &[Vec3]) -> (Vec<Vec3>, Vec<u32>) {
     let key = grid_key(positions);
-    let mut order: Vec<(u64, u32)> =
-        positions.iter().enumerate().map(|(i, &p)| (key(p), i as u32)).collect();
+    let mut order: Vec<(u64, u32)> = positions.iter().enumerate().map(|(i, &p)| (key(p), i as u32)).collect();
     order.par_sort_unstable();
     // Within a run of equal keys the first entry has the smallest index: the
     // first appearance, which every later copy points at.
@@ -155,8 +152,7 @@ const _: () = assert!(1.0 / WELD_TOLERANCE < (1u64 << CELL_BITS) as f64);
 /// Non-finite coordinates (never in an imported mesh) land on the border.
 fn grid_key(positions: &[Vec3]) -> impl Fn(Vec3) -> u64 {
     let finite = positions.iter().filter(|p| p.is_finite()).map(|p| p.as_dvec3());
-    let (lo, hi) =
-        finite.fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), p| (lo.min(p), hi.max(p)));
+    let (lo, hi) = finite.fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), p| (lo.min(p), hi.max(p)));
     let step = (hi - lo).length() * WELD_TOLERANCE;
     // One distinct point (or none): every position is in cell 0.
     let scale = if step.is_finite() && step > 0.0 { 1.0 / step } else { 0.0 };
@@ -182,9 +178,7 @@ fn count_edges(n: usize, tris: &[[u32; 3]]) -> EdgeCounts {
     // Each directed triangle edge a → b is filed under its lower vertex as
     // (higher vertex << 1 | runs low → high): a counting sort by the lower
     // vertex, then a tiny sort per vertex, instead of one big sort.
-    let edges = || {
-        tris.iter().flat_map(|t| [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])]).filter(|(a, b)| a != b)
-    };
+    let edges = || tris.iter().flat_map(|t| [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])]).filter(|(a, b)| a != b);
     let mut start = vec![0usize; n + 1];
     for (a, b) in edges() {
         start[a.min(b) as usize + 1] += 1;
@@ -279,12 +273,7 @@ impl fmt::Display for MeshInfo {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let yes_no = |b: bool| if b { "yes" } else { "no" };
         writeln!(f, "triangles       {}", group(self.triangles))?;
-        writeln!(
-            f,
-            "vertices        {} ({} distinct positions)",
-            group(self.vertices),
-            group(self.welded_vertices)
-        )?;
+        writeln!(f, "vertices        {} ({} distinct positions)", group(self.vertices), group(self.welded_vertices))?;
         match self.bounds {
             Some((lo, hi)) => {
                 writeln!(f, "bounds          min {} max {}", vec3(lo), vec3(hi))?;
@@ -294,19 +283,13 @@ impl fmt::Display for MeshInfo {
         }
         writeln!(f, "normals         {}", yes_no(self.has_normals))?;
         writeln!(f, "uvs             {}", yes_no(self.has_uvs))?;
-        let names: Vec<&str> =
-            self.materials.iter().map(|n| if n.is_empty() { "(unnamed)" } else { n }).collect();
+        let names: Vec<&str> = self.materials.iter().map(|n| if n.is_empty() { "(unnamed)" } else { n }).collect();
         match names.len() {
             0 => writeln!(f, "materials       0")?,
             n => writeln!(f, "materials       {}: {}", n, names.join(", "))?,
         }
         writeln!(f, "components      {}", group(self.components))?;
-        writeln!(
-            f,
-            "edges           {} (Euler characteristic {})",
-            group(self.edges),
-            self.euler_characteristic
-        )?;
+        writeln!(f, "edges           {} (Euler characteristic {})", group(self.edges), self.euler_characteristic)?;
         writeln!(f, "watertight      {}", yes_no(self.is_watertight()))?;
         self.defects.fmt(f)
     }
@@ -336,8 +319,7 @@ impl fmt::Display for Defects {
 /// 1234567 → "1,234,567".
 fn group(n: usize) -> String {
     let digits: Vec<char> = n.to_string().chars().collect();
-    let groups: Vec<String> =
-        digits.rchunks(3).rev().map(|g| g.iter().collect::<String>()).collect();
+    let groups: Vec<String> = digits.rchunks(3).rev().map(|g| g.iter().collect::<String>()).collect();
     groups.join(",")
 }
 

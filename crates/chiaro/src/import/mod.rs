@@ -82,11 +82,7 @@ impl Format {
             "gltf" | "glb" => Ok(Format::Gltf),
             _ => Err(Error::file(
                 path,
-                format!(
-                    "unknown model format {:?}; supported extensions: .{}",
-                    ext,
-                    SUPPORTED_EXTENSIONS.join(", .")
-                ),
+                format!("unknown model format {:?}; supported extensions: .{}", ext, SUPPORTED_EXTENSIONS.join(", .")),
             )),
         }
     }
@@ -102,10 +98,7 @@ pub(crate) fn read_bytes(path: &Path) -> Result<Vec<u8>> {
 
 /// The error for a model with more than `MAX_TRIANGLES` triangles.
 pub(crate) fn too_many_triangles(path: &Path, count: impl std::fmt::Display) -> Error {
-    Error::file(
-        path,
-        format!("{count} triangles, over the limit of {MAX_TRIANGLES} (MAX_TRIANGLES)"),
-    )
+    Error::file(path, format!("{count} triangles, over the limit of {MAX_TRIANGLES} (MAX_TRIANGLES)"))
 }
 
 /// The error for a model with more than `MAX_VERTICES` vertices.
@@ -126,10 +119,7 @@ fn validate(path: &Path, mesh: &TriMesh) -> Result<()> {
     }
     let n = mesh.positions.len();
     if let Some(t) = mesh.triangles.iter().position(|t| t.iter().any(|&i| i as usize >= n)) {
-        return Err(Error::file(
-            path,
-            format!("triangle {} has a vertex index out of range", t + 1),
-        ));
+        return Err(Error::file(path, format!("triangle {} has a vertex index out of range", t + 1)));
     }
     let per_vertex_ok = |len: usize| len == 0 || len == n;
     let materials_ok = mesh.triangle_materials.is_empty()
@@ -147,10 +137,7 @@ pub(crate) fn normalise_normals(path: &Path, mesh: &mut TriMesh, warnings: &mut 
     let usable = |n: &Vec3| n.length_squared() > 0.0 && n.is_finite();
     let bad = mesh.normals.iter().filter(|n| !usable(n)).count();
     if bad > 0 {
-        warnings.push(format!(
-            "{}: {bad} zero-length or non-finite normal(s); ignoring the file's normals",
-            path.display()
-        ));
+        warnings.push(format!("{}: {bad} zero-length or non-finite normal(s); ignoring the file's normals", path.display()));
         mesh.normals.clear();
         return;
     }

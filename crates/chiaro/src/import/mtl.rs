@@ -45,11 +45,7 @@ impl MtlLib {
 
 /// Loads every library named by `mtllib` (`(argument, line)` pairs), resolved
 /// against the folder of `obj_path`. Failures become warnings.
-pub(super) fn load_libraries(
-    obj_path: &Path,
-    mtllibs: &[(String, usize)],
-    warnings: &mut Vec<Warning>,
-) -> MtlLib {
+pub(super) fn load_libraries(obj_path: &Path, mtllibs: &[(String, usize)], warnings: &mut Vec<Warning>) -> MtlLib {
     let folder = obj_path.parent().unwrap_or(Path::new(""));
     let mut lib = MtlLib::default();
     let mut loaded: Vec<PathBuf> = Vec::new();
@@ -155,12 +151,7 @@ fn parse_mtl(path: &Path, text: &str, lib: &mut MtlLib, warnings: &mut Vec<Warni
 }
 
 /// Applies one MTL statement to the material being read.
-fn apply_statement(
-    p: &mut Pending,
-    keyword: &str,
-    rest: &str,
-    folder: &Path,
-) -> Result<(), String> {
+fn apply_statement(p: &mut Pending, keyword: &str, rest: &str, folder: &Path) -> Result<(), String> {
     let m = &mut p.material;
     match keyword {
         "Ka" => m.ambient = parse_color(keyword, rest)?,
@@ -168,9 +159,7 @@ fn apply_statement(
         "Ks" => m.specular = parse_color(keyword, rest)?,
         "Ns" => m.shininess = parse_number(keyword, rest)?,
         // `d -halo 0.5`: the factor is the last word.
-        "d" => {
-            p.dissolve = Some(parse_number(keyword, rest.split_whitespace().last().unwrap_or(""))?)
-        }
+        "d" => p.dissolve = Some(parse_number(keyword, rest.split_whitespace().last().unwrap_or(""))?),
         "Tr" => p.transparency = Some(parse_number(keyword, rest)?),
         "map_Kd" => {
             let (texture, clamp) = resolve_texture(folder, keyword, rest)?;
@@ -178,9 +167,7 @@ fn apply_statement(
             m.wrap = [if clamp { TextureWrap::Clamp } else { TextureWrap::Repeat }; 2];
         }
         "map_d" => m.opacity_texture = Some(resolve_texture(folder, keyword, rest)?.0),
-        "bump" | "map_Bump" | "map_bump" => {
-            m.bump_texture = Some(resolve_texture(folder, keyword, rest)?.0)
-        }
+        "bump" | "map_Bump" | "map_bump" => m.bump_texture = Some(resolve_texture(folder, keyword, rest)?.0),
         _ => {}
     }
     Ok(())
@@ -200,9 +187,7 @@ fn parse_number(keyword: &str, rest: &str) -> Result<f32, String> {
 fn parse_color(keyword: &str, rest: &str) -> Result<Vec3, String> {
     let mut words = rest.split_whitespace().peekable();
     match words.peek() {
-        Some(&"spectral") => {
-            return Err(format!("{keyword}: spectral colours are not supported, ignored"))
-        }
+        Some(&"spectral") => return Err(format!("{keyword}: spectral colours are not supported, ignored")),
         Some(&"xyz") => {
             words.next();
         }
@@ -219,11 +204,7 @@ fn parse_color(keyword: &str, rest: &str) -> Result<Vec3, String> {
 /// The texture file of a `map_Kd`-like statement (options such as `-s 1 1 1`
 /// skipped), resolved against the .mtl's folder (it must exist), and whether
 /// the statement says `-clamp on`.
-fn resolve_texture(
-    folder: &Path,
-    keyword: &str,
-    rest: &str,
-) -> Result<(TextureSource, bool), String> {
+fn resolve_texture(folder: &Path, keyword: &str, rest: &str) -> Result<(TextureSource, bool), String> {
     let (name, clamp) = strip_map_options(rest);
     if name.is_empty() {
         return Err(format!("{keyword}: no file name, ignored"));

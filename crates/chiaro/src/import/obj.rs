@@ -80,8 +80,7 @@ pub(super) fn read_obj(path: &Path, warnings: &mut Vec<Warning>) -> Result<TriMe
     let mut data = ObjData::default();
     for (index, line) in text.lines().enumerate() {
         let line_no = index + 1;
-        parse_line(&mut data, line, line_no)
-            .map_err(|why| Error::file(path, format!("line {line_no}: {why}")))?;
+        parse_line(&mut data, line, line_no).map_err(|why| Error::file(path, format!("line {line_no}: {why}")))?;
         if data.triangles > MAX_TRIANGLES {
             return Err(too_many_triangles(path, format!("more than {MAX_TRIANGLES}")));
         }
@@ -93,10 +92,7 @@ pub(super) fn read_obj(path: &Path, warnings: &mut Vec<Warning>) -> Result<TriMe
         return Err(Error::file(path, no_faces_reason(&data)));
     }
     if let (count, Some((line, word))) = &data.unknown {
-        warnings.push(format!(
-            "{}: ignored {count} line(s) with unknown statements, the first at line {line}: {word:?}",
-            path.display()
-        ));
+        warnings.push(format!("{}: ignored {count} line(s) with unknown statements, the first at line {line}: {word:?}", path.display()));
     }
     let library = load_libraries(path, &data.mtllibs, warnings);
     build_mesh(path, &data, &library, warnings)
@@ -144,10 +140,9 @@ fn parse_line(data: &mut ObjData, line: &str, line_no: usize) -> Result<(), Stri
         "f" => parse_face(data, words, line_no)?,
         "usemtl" => set_usemtl(data, rest),
         "mtllib" if !rest.is_empty() => data.mtllibs.push((rest.to_string(), line_no)),
-        "o" | "g" | "s" | "l" | "p" | "mtllib" | "vp" | "cstype" | "deg" | "bmat" | "step"
-        | "curv" | "curv2" | "surf" | "parm" | "trim" | "hole" | "scrv" | "sp" | "end" | "con"
-        | "mg" | "bevel" | "c_interp" | "d_interp" | "lod" | "usemap" | "maplib" | "shadow_obj"
-        | "trace_obj" | "ctech" | "stech" => {}
+        "o" | "g" | "s" | "l" | "p" | "mtllib" | "vp" | "cstype" | "deg" | "bmat" | "step" | "curv" | "curv2" | "surf" | "parm"
+        | "trim" | "hole" | "scrv" | "sp" | "end" | "con" | "mg" | "bevel" | "c_interp" | "d_interp" | "lod" | "usemap" | "maplib"
+        | "shadow_obj" | "trace_obj" | "ctech" | "stech" => {}
         _ => {
             data.unknown.0 += 1;
             if data.unknown.1.is_none() {
@@ -160,16 +155,11 @@ fn parse_line(data: &mut ObjData, line: &str, line_no: usize) -> Result<(), Stri
 
 /// Up to N floats; at least `required` of them; missing ones are 0.
 /// Extra numbers (a `w`, vertex colours) are ignored.
-fn parse_floats<'a, const N: usize>(
-    words: impl Iterator<Item = &'a str>,
-    required: usize,
-    what: &str,
-) -> Result<[f32; N], String> {
+fn parse_floats<'a, const N: usize>(words: impl Iterator<Item = &'a str>, required: usize, what: &str) -> Result<[f32; N], String> {
     let mut out = [0.0f32; N];
     let mut found = 0;
     for (slot, word) in out.iter_mut().zip(words) {
-        *slot =
-            word.parse().map_err(|_| format!("bad {what} number {:?}", crate::error::one_line(word)))?;
+        *slot = word.parse().map_err(|_| format!("bad {what} number {:?}", crate::error::one_line(word)))?;
         found += 1;
     }
     if found < required {
@@ -189,11 +179,7 @@ fn set_usemtl(data: &mut ObjData, name: &str) {
 }
 
 /// Parses the corners of an `f` statement into `data`.
-fn parse_face<'a>(
-    data: &mut ObjData,
-    words: impl Iterator<Item = &'a str>,
-    line_no: usize,
-) -> Result<(), String> {
+fn parse_face<'a>(data: &mut ObjData, words: impl Iterator<Item = &'a str>, line_no: usize) -> Result<(), String> {
     let start = data.corners.len();
     for word in words {
         if data.corners.len() >= MAX_VERTICES {
@@ -250,10 +236,7 @@ fn resolve_index(text: &str, count_so_far: usize, what: &str) -> Result<u32, Str
     if index < 0 {
         return Err(format!("{what} index {raw} points before the first {what}"));
     }
-    u32::try_from(index)
-        .ok()
-        .filter(|&i| i != NONE)
-        .ok_or_else(|| format!("{what} index {raw} is too large"))
+    u32::try_from(index).ok().filter(|&i| i != NONE).ok_or_else(|| format!("{what} index {raw} is too large"))
 }
 
 /// Checks every index against the final counts; names the face's line.
@@ -285,23 +268,14 @@ fn check_ranges(path: &Path, data: &ObjData) -> Result<()> {
 
 /// Builds the indexed mesh: one vertex per distinct corner, polygons
 /// triangulated (`geometry::polygon`).
-fn build_mesh(
-    path: &Path,
-    data: &ObjData,
-    library: &MtlLib,
-    warnings: &mut Vec<Warning>,
-) -> Result<TriMesh> {
+fn build_mesh(path: &Path, data: &ObjData, library: &MtlLib, warnings: &mut Vec<Warning>) -> Result<TriMesh> {
     check_ranges(path, data)?;
     let with_uvs = data.corners.iter().any(|c| c.vt != NONE);
     let with_normals = data.corners.iter().all(|c| c.vn != NONE);
     let mut mesh = TriMesh::default();
     let mut vertex_of: FxHashMap<Corner, u32> = FxHashMap::default();
     let mut vertex = |c: Corner, mesh: &mut TriMesh| -> u32 {
-        let key = Corner {
-            v: c.v,
-            vt: if with_uvs { c.vt } else { NONE },
-            vn: if with_normals { c.vn } else { NONE },
-        };
+        let key = Corner { v: c.v, vt: if with_uvs { c.vt } else { NONE }, vn: if with_normals { c.vn } else { NONE } };
         *vertex_of.entry(key).or_insert_with(|| {
             mesh.positions.push(data.positions[c.v as usize]);
             if with_uvs {
@@ -343,11 +317,7 @@ fn warn_unused_vertices(path: &Path, data: &ObjData, warnings: &mut Vec<Warning>
     }
     let unused = used.iter().filter(|&&u| !u).count();
     if unused > 0 {
-        warnings.push(format!(
-            "{}: {unused} of {} vertices are used by no face and were dropped",
-            path.display(),
-            data.positions.len()
-        ));
+        warnings.push(format!("{}: {unused} of {} vertices are used by no face and were dropped", path.display(), data.positions.len()));
     }
 }
 

@@ -17,23 +17,18 @@ use crate::geometry::TriMesh;
 use crate::{Error, Result};
 use glam::{Vec2, Vec3};
 use ply_rs_bw::parser::{Parser, Reader};
-use ply_rs_bw::ply::{
-    BeginList, ElementDef, Encoding, Header, Property, PropertyAccess, PropertyAccessResult,
-    PropertyType, ScalarType,
-};
+use ply_rs_bw::ply::{BeginList, ElementDef, Encoding, Header, Property, PropertyAccess, PropertyAccessResult, PropertyType, ScalarType};
 use std::io::{BufRead, BufReader};
 use std::path::Path;
 
 /// The names a face's index list may have.
 const INDEX_LISTS: [&str; 2] = ["vertex_indices", "vertex_index"];
 /// The (u, v) property name pairs accepted for texture coordinates.
-const UV_NAMES: [(&str, &str); 4] =
-    [("u", "v"), ("s", "t"), ("texture_u", "texture_v"), ("texture_s", "texture_t")];
+const UV_NAMES: [(&str, &str); 4] = [("u", "v"), ("s", "t"), ("texture_u", "texture_v"), ("texture_s", "texture_t")];
 
 /// Reads the PLY file at `path`.
 pub(super) fn read_ply(path: &Path, warnings: &mut Vec<Warning>) -> Result<TriMesh> {
-    let (file, file_len) =
-        crate::files::open_regular(path, super::MODEL_FILE_LIMIT).map_err(|r| r.at(path))?;
+    let (file, file_len) = crate::files::open_regular(path, super::MODEL_FILE_LIMIT).map_err(|r| r.at(path))?;
     let mut reader = Reader::new(BufReader::new(file));
     check_magic(path, &mut reader)?;
     let header = Parser::<Skip>::new().read_header(&mut reader).map_err(|e| ply_error(path, e))?;
@@ -85,28 +80,17 @@ fn for_each_entry<E: PropertyAccess>(
                     Err(e) => Err(e.to_string()),
                 }
             }
-            Encoding::BinaryLittleEndian => {
-                parser.read_little_endian_element(reader, input.def).map_err(|e| e.to_string())
-            }
-            Encoding::BinaryBigEndian => {
-                parser.read_big_endian_element(reader, input.def).map_err(|e| e.to_string())
-            }
+            Encoding::BinaryLittleEndian => parser.read_little_endian_element(reader, input.def).map_err(|e| e.to_string()),
+            Encoding::BinaryBigEndian => parser.read_big_endian_element(reader, input.def).map_err(|e| e.to_string()),
         };
-        let entry = entry.map_err(|why| {
-            ply_error(input.path, format!("{name} {index} (counting from 0): {why}"))
-        })?;
+        let entry = entry.map_err(|why| ply_error(input.path, format!("{name} {index} (counting from 0): {why}")))?;
         each(index, entry)?;
     }
     Ok(())
 }
 
 /// Appends the vertex element's positions, normals and UVs to `mesh`.
-fn read_vertices(
-    input: &Input,
-    reader: &mut BufReader<std::fs::File>,
-    layout: &Layout,
-    mesh: &mut TriMesh,
-) -> Result<()> {
+fn read_vertices(input: &Input, reader: &mut BufReader<std::fs::File>, layout: &Layout, mesh: &mut TriMesh) -> Result<()> {
     let path = input.path;
     for_each_entry(input, reader, |i, v: PlyVertex| {
         let p = Vec3::from(v.position);
@@ -129,17 +113,12 @@ fn read_vertices(
 
 /// Appends the face element's polygons, triangulated (`geometry::polygon`),
 /// to `mesh` (whose vertices are read already).
-fn read_faces(
-    input: &Input,
-    reader: &mut BufReader<std::fs::File>,
-    layout: &Layout,
-    mesh: &mut TriMesh,
-) -> Result<()> {
+fn read_faces(input: &Input, reader: &mut BufReader<std::fs::File>, layout: &Layout, mesh: &mut TriMesh) -> Result<()> {
     let path = input.path;
     let mut corners = Vec::new();
     for_each_entry(input, reader, |f, face: PlyFace| {
-        let ids = face_indices(&face, layout.vertex_count)
-            .map_err(|why| Error::file(path, format!("face {f} (counting from 0): {why}")))?;
+        let ids =
+            face_indices(&face, layout.vertex_count).map_err(|why| Error::file(path, format!("face {f} (counting from 0): {why}")))?;
         corners.clear();
         corners.extend(ids.iter().map(|&i| mesh.positions.get(i as usize).copied().unwrap_or_default()));
         triangulate_polygon(&corners, &ids, &mut mesh.triangles);
@@ -155,20 +134,14 @@ fn read_faces(
 fn check_normals(path: &Path, mesh: &mut TriMesh, warnings: &mut Vec<Warning>) {
     let bad = mesh.normals.iter().filter(|n| **n == Vec3::ZERO).count();
     if bad > 0 {
-        warnings.push(format!(
-            "{}: {bad} zero-length or non-finite normal(s); ignoring the file's normals",
-            path.display()
-        ));
+        warnings.push(format!("{}: {bad} zero-length or non-finite normal(s); ignoring the file's normals", path.display()));
         mesh.normals.clear();
     }
 }
 
 /// Refuses files that do not begin with the line "ply".
 fn check_magic(path: &Path, reader: &mut Reader<BufReader<std::fs::File>>) -> Result<()> {
-    let start = reader
-        .get_mut()
-        .fill_buf()
-        .map_err(|e| Error::file(path, format!("cannot read file: {e}")))?;
+    let start = reader.get_mut().fill_buf().map_err(|e| Error::file(path, format!("cannot read file: {e}")))?;
     if start.starts_with(b"ply\n") || start.starts_with(b"ply\r") {
         Ok(())
     } else {
@@ -192,18 +165,9 @@ struct Layout {
 impl Layout {
     fn from_header(path: &Path, header: &Header, file_len: u64) -> Result<Layout> {
         let fail = |why: String| Error::file(path, why);
-        let vertex =
-            header.elements.get("vertex").ok_or_else(|| fail("no \"vertex\" element".into()))?;
-        let face = header
-            .elements
-            .get("face")
-            .ok_or_else(|| fail("no \"face\" element: a point cloud, nothing to render".into()))?;
-        let scalar = |name: &str| {
-            matches!(
-                vertex.properties.get(name).map(|p| &p.data_type),
-                Some(PropertyType::Scalar(_))
-            )
-        };
+        let vertex = header.elements.get("vertex").ok_or_else(|| fail("no \"vertex\" element".into()))?;
+        let face = header.elements.get("face").ok_or_else(|| fail("no \"face\" element: a point cloud, nothing to render".into()))?;
+        let scalar = |name: &str| matches!(vertex.properties.get(name).map(|p| &p.data_type), Some(PropertyType::Scalar(_)));
         if !["x", "y", "z"].iter().all(|n| scalar(n)) {
             return Err(fail("the vertex element has no x, y, z properties".into()));
         }
@@ -250,17 +214,12 @@ fn check_data_size(header: &Header, file_len: u64) -> Result<(), String> {
             })
             .sum();
         if per_entry == 0 && def.count > 0 {
-            return Err(format!(
-                "element \"{name}\" declares {} entries but no properties",
-                def.count
-            ));
+            return Err(format!("element \"{name}\" declares {} entries but no properties", def.count));
         }
         needed = needed.saturating_add(per_entry.saturating_mul(def.count as u64));
     }
     if needed > file_len {
-        return Err(format!(
-            "the header declares at least {needed} bytes of data, but the file has only {file_len} bytes (truncated?)"
-        ));
+        return Err(format!("the header declares at least {needed} bytes of data, but the file has only {file_len} bytes (truncated?)"));
     }
     Ok(())
 }
@@ -285,9 +244,7 @@ fn face_indices(face: &PlyFace, vertex_count: usize) -> Result<Vec<u32>, String>
         return Err(format!("a face needs at least 3 vertices, found {}", ids.len()));
     }
     if let Some(&bad) = ids.iter().find(|&&i| i < 0 || i >= vertex_count as i64) {
-        return Err(format!(
-            "vertex index {bad} is out of range (the file has {vertex_count} vertices)"
-        ));
+        return Err(format!("vertex index {bad} is out of range (the file has {vertex_count} vertices)"));
     }
     Ok(ids.into_iter().map(|i| i as u32).collect())
 }

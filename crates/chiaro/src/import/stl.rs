@@ -91,17 +91,12 @@ fn read_binary(path: &Path, bytes: &[u8]) -> Result<Vec<Vec3>> {
     let facets = bytes[BINARY_HEADER_BYTES..].chunks_exact(BINARY_FACET_BYTES);
     for (index, facet) in facets.enumerate() {
         // Bytes 0..12 are the facet normal, 48..50 the attribute word: unused.
-        let f32_at = |at: usize| {
-            f32::from_le_bytes([facet[at], facet[at + 1], facet[at + 2], facet[at + 3]])
-        };
+        let f32_at = |at: usize| f32::from_le_bytes([facet[at], facet[at + 1], facet[at + 2], facet[at + 3]]);
         for corner in 0..3 {
             let at = 12 + 12 * corner;
             let p = Vec3::new(f32_at(at), f32_at(at + 4), f32_at(at + 8));
             if !p.is_finite() {
-                return Err(Error::file(
-                    path,
-                    format!("facet {} has a non-finite vertex coordinate {p}", index + 1),
-                ));
+                return Err(Error::file(path, format!("facet {} has a non-finite vertex coordinate {p}", index + 1)));
             }
             corners.push(p);
         }
@@ -124,8 +119,7 @@ fn read_ascii(path: &Path, bytes: &[u8]) -> Result<Vec<Vec3>> {
     let mut state = AsciiState { in_facet: false, loop_corners: Vec::new(), corners: Vec::new() };
     for (index, line) in text.lines().enumerate() {
         let line_no = index + 1;
-        ascii_line(&mut state, line)
-            .map_err(|why| Error::file(path, format!("line {line_no}: {why}")))?;
+        ascii_line(&mut state, line).map_err(|why| Error::file(path, format!("line {line_no}: {why}")))?;
         if state.corners.len() > 3 * MAX_TRIANGLES {
             return Err(too_many_triangles(path, format!("more than {MAX_TRIANGLES}")));
         }
@@ -185,9 +179,7 @@ fn parse_vertex<'a>(mut words: impl Iterator<Item = &'a str>) -> Result<Vec3, St
     let mut xyz = [0.0f32; 3];
     for c in &mut xyz {
         let word = words.next().ok_or("a vertex needs 3 coordinates")?;
-        *c = word
-            .parse()
-            .map_err(|_| format!("bad vertex coordinate {:?}", crate::error::one_line(word)))?;
+        *c = word.parse().map_err(|_| format!("bad vertex coordinate {:?}", crate::error::one_line(word)))?;
     }
     if words.next().is_some() {
         return Err("a vertex has more than 3 coordinates".into());

@@ -73,4 +73,3 @@ impl TileBuffers {
         self.frags.clear();
     }
 }
-

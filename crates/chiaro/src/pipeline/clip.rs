@@ -46,15 +46,8 @@ impl ClipPlanes {
 
     #[inline]
     fn distances(&self, c: Vec4) -> [f32; 5] {
-        [
-            c.w - c.z,
-            self.guard_x * c.w - c.x,
-            self.guard_x * c.w + c.x,
-            self.guard_y * c.w - c.y,
-            self.guard_y * c.w + c.y,
-        ]
+        [c.w - c.z, self.guard_x * c.w - c.x, self.guard_x * c.w + c.x, self.guard_y * c.w - c.y, self.guard_y * c.w + c.y]
     }
-
 }
 
 /// Sutherland–Hodgman against each plane; a vertex on an edge a→b at

@@ -6,10 +6,10 @@
 //! front with eq. 12, so the result does not depend on triangle order.
 
 use super::buffers::{Fragment, TileBuffers};
-use super::tile::{sample_pos, TileRect, COMPOSITED, NO_TRIANGLE};
 use super::resolve::clamp_sample;
-use super::triangle::ShadeInputs;
 use super::samples::SUBPIXEL;
+use super::tile::{sample_pos, TileRect, COMPOSITED, NO_TRIANGLE};
+use super::triangle::ShadeInputs;
 use glam::Vec3;
 
 /// Shades and composites the tile's fragments into `buf.colors`; every
@@ -53,7 +53,13 @@ pub fn composite_tile<const N: usize>(inputs: &ShadeInputs, rect: &TileRect, off
 /// Shades every fragment, once per pixel and triangle: fragments are
 /// grouped by (pixel, triangle), the first of each group is shaded at its
 /// sample and the rest of the group copies it.
-fn shade_fragments<const N: usize>(inputs: &ShadeInputs, rect: &TileRect, offsets: &[(i32, i32); N], buf: &mut TileBuffers, frags: &mut [Fragment]) {
+fn shade_fragments<const N: usize>(
+    inputs: &ShadeInputs,
+    rect: &TileRect,
+    offsets: &[(i32, i32); N],
+    buf: &mut TileBuffers,
+    frags: &mut [Fragment],
+) {
     frags.sort_unstable_by_key(|f| (f.slot as usize / N, f.id, f.slot));
     let origin = (rect.x0 as i64 * SUBPIXEL, rect.y0 as i64 * SUBPIXEL);
     let (tri, batch, lit) = (&mut buf.cache, &mut buf.batch, &mut buf.frag_colors);

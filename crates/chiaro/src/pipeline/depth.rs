@@ -7,20 +7,19 @@
 
 use super::assemble::{assemble_chunk, chunk_ranges, SetupChunk};
 use super::bin::TileGrid;
-use crate::frame::Draw;
-use crate::simd;
 use super::raster::cover_samples;
-use super::tile::TileRect;
 use super::samples::SamplePattern;
 use super::setup::Viewport;
+use super::tile::TileRect;
 use super::vertex::{transform_vertices, DrawVertices};
+use crate::frame::Draw;
+use crate::simd;
 use glam::Mat4;
 use rayon::prelude::*;
 
 /// Renders the nearest depth of every caster through `clip_from_world`.
 pub fn render_depth(casters: &[&Draw], clip_from_world: Mat4, width: u32, height: u32) -> Vec<f32> {
-    let verts: Vec<DrawVertices> =
-        casters.iter().map(|d| transform_vertices(d, clip_from_world, width, height, false)).collect();
+    let verts: Vec<DrawVertices> = casters.iter().map(|d| transform_vertices(d, clip_from_world, width, height, false)).collect();
     let pattern = SamplePattern::new(1);
     let grid = TileGrid::new(width, height);
     let vp = Viewport::new(width, height, &pattern);
@@ -33,8 +32,15 @@ pub fn render_depth(casters: &[&Draw], clip_from_world: Mat4, width: u32, height
         })
         .collect();
     let offsets: [(i32, i32); 1] = [pattern.offsets[0]];
-    let tiles: Vec<Vec<f32>> =
-        (0..grid.count()).into_par_iter().map(|t| simd::wide(#[inline(always)] || depth_tile(casters, &chunks, &grid, t, &offsets))).collect();
+    let tiles: Vec<Vec<f32>> = (0..grid.count())
+        .into_par_iter()
+        .map(|t| {
+            simd::wide(
+                #[inline(always)]
+                || depth_tile(casters, &chunks, &grid, t, &offsets),
+            )
+        })
+        .collect();
     grid.place(tiles.iter().map(Vec::as_slice), 1)
 }
 

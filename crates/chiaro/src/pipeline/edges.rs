@@ -5,8 +5,8 @@
 //! most a pixel whose visibility the tiles decide (`overlay`), and binned.
 
 use super::bin::{bin_boxes, TileBins, TileGrid};
-use crate::frame::{Draw, Frame};
 use super::vertex::DrawVertices;
+use crate::frame::{Draw, Frame};
 use crate::geometry::edges::{EdgeKind, MeshEdge};
 use crate::scene::{EdgeModes, HiddenEdges, LineSettings, LineStyle};
 use glam::{Vec3, Vec4};
@@ -92,11 +92,8 @@ pub fn prepare_edges(frame: &Frame, verts: &[DrawVertices], grid: &TileGrid, cha
         return None;
     }
     // Chains give dashes their phase and drawings their paths; else order is free.
-    let mut segments = if chains || settings.hidden == HiddenEdges::Dashed {
-        link_chains(pieces)
-    } else {
-        pieces.into_iter().map(|(s, _)| s).collect()
-    };
+    let mut segments =
+        if chains || settings.hidden == HiddenEdges::Dashed { link_chains(pieces) } else { pieces.into_iter().map(|(s, _)| s).collect() };
     let mut steps = 0u32;
     for s in &mut segments {
         s.first_step = steps;
@@ -224,12 +221,8 @@ fn link_chains(mut pieces: Vec<(Segment, [u64; 2])>) -> Vec<Segment> {
 
 /// The joints shared by exactly two segments, each with those two.
 fn joint_links(pieces: &[(Segment, [u64; 2])]) -> FxHashMap<u64, [u32; 2]> {
-    let mut ends: Vec<(u64, u32)> = pieces
-        .iter()
-        .enumerate()
-        .flat_map(|(i, (_, j))| [(j[0], i as u32), (j[1], i as u32)])
-        .filter(|&(j, _)| j != NO_JOINT)
-        .collect();
+    let mut ends: Vec<(u64, u32)> =
+        pieces.iter().enumerate().flat_map(|(i, (_, j))| [(j[0], i as u32), (j[1], i as u32)]).filter(|&(j, _)| j != NO_JOINT).collect();
     ends.par_sort_unstable();
     ends.chunk_by(|a, b| a.0 == b.0)
         .filter(|run| run.len() == 2 && run[0].1 != run[1].1)

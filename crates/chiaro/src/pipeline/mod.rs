@@ -31,39 +31,39 @@ pub mod raster;
 #[cfg(test)]
 mod raster_tests;
 pub mod resolve;
+pub mod sample_test;
 pub mod samples;
 pub mod setup;
-pub mod shadows;
 pub mod shade;
+pub mod shadows;
 pub mod tile;
 pub mod triangle;
-pub mod sample_test;
 pub mod vertex;
 
-use assemble::{assemble_range, chunk_groups, chunk_ranges, ChunkRange, SetupChunk};
-use bin::{bin_triangles, TileGrid, TILE};
 use crate::cancel::CancelToken;
+use crate::frame::{Frame, Target};
+use crate::memory::{bytes_of, Budget, Use};
+use crate::scene::LineStyle;
 use crate::shadow::Shadows;
 use crate::simd;
-use crate::memory::{bytes_of, Budget, Use};
 use crate::{Error, Result};
-use crate::frame::{Frame, Target};
-use composite::composite_tile;
+use assemble::{assemble_range, chunk_groups, chunk_ranges, ChunkRange, SetupChunk};
+use bin::{bin_triangles, TileGrid, TILE};
 use buffers::TileBuffers;
-use raster::{collect_fragments, rasterize_tested, rasterize_triangle};
-use tile::{triangle_id, TileRect};
+use composite::composite_tile;
 use edges::{prepare_edges, ScreenEdges};
-use passes::{PassSet, Passes, PixelId, TilePasses};
 use overlay::{decide_visibility, draw_lines, line_paths, settle_short_runs, LineCoverage, LinePath};
-use crate::scene::LineStyle;
+use passes::{PassSet, Passes, PixelId, TilePasses};
+use raster::{collect_fragments, rasterize_tested, rasterize_triangle};
+use rayon::prelude::*;
 use resolve::{encode, resolve_background, resolve_tile};
 use sample_test::SampleTest;
-use rayon::prelude::*;
 use samples::SamplePattern;
 use setup::Viewport;
 use shade::shade_tile;
-use triangle::ShadeInputs;
 use std::time::{Duration, Instant};
+use tile::{triangle_id, TileRect};
+use triangle::ShadeInputs;
 use vertex::{run_vertex_stage, DrawVertices};
 
 /// How long each stage took, and how much work there was.
@@ -109,7 +109,12 @@ pub fn render_frame(frame: &Frame, shadows: &Shadows, cancel: &CancelToken) -> R
 }
 
 /// Renders one frame and the extra outputs `set` asks for.
-pub fn render_frame_with_passes(frame: &Frame, shadows: &Shadows, cancel: &CancelToken, set: PassSet) -> Result<(RgbImage, Passes, FrameStats)> {
+pub fn render_frame_with_passes(
+    frame: &Frame,
+    shadows: &Shadows,
+    cancel: &CancelToken,
+    set: PassSet,
+) -> Result<(RgbImage, Passes, FrameStats)> {
     let (image, _, passes, stats) = render(frame, shadows, cancel, false, set)?;
     Ok((image, passes, stats))
 }
@@ -131,7 +136,8 @@ pub fn take_frame_memory(frame: &Frame, set: PassSet, budget: &mut Budget) -> Re
     let (mut vertex_bytes, mut triangles) = (0u64, 0usize);
     for d in &frame.draws {
         let terms = if d.shading == crate::scene::Shading::Gouraud { 2 * groups } else { 0 };
-        let per_vertex = bytes_of::<(glam::Vec3, glam::Vec3, glam::Vec4, setup::ScreenVertex, u8)>(1) + bytes_of::<crate::lighting::Terms>(terms);
+        let per_vertex =
+            bytes_of::<(glam::Vec3, glam::Vec3, glam::Vec4, setup::ScreenVertex, u8)>(1) + bytes_of::<crate::lighting::Terms>(terms);
         vertex_bytes += per_vertex * d.mesh.positions.len() as u64;
         triangles += d.mesh.triangles.len();
     }
@@ -139,7 +145,8 @@ pub fn take_frame_memory(frame: &Frame, set: PassSet, budget: &mut Budget) -> Re
     budget.take(Use::Geometry, vertex_bytes + setup, || format!("the vertex and setup buffers of {triangles} triangles"))?;
     let target = &frame.target;
     let pixels = target.width as usize * target.height as usize;
-    let lines = if frame.draws.iter().any(|d| d.edges.is_some()) || frame.lines.style != LineStyle::Shaded { bytes_of::<f32>(3) } else { 0 };
+    let lines =
+        if frame.draws.iter().any(|d| d.edges.is_some()) || frame.lines.style != LineStyle::Shaded { bytes_of::<f32>(3) } else { 0 };
     let passes = set.rgba as u64 * bytes_of::<[f32; 4]>(1)
         + set.depth as u64 * bytes_of::<f32>(1)
         + set.ids as u64 * bytes_of::<PixelId>(1)
@@ -335,7 +342,14 @@ fn render_tiles<const N: usize>(
         .into_par_iter()
         .map_init(
             || TileBuffers::new(TILE, N),
-            |buf, t| (!cancel.is_cancelled()).then(|| simd::wide(#[inline(always)] || render_tile::<N>(inputs, edges, grid, t, &offsets, buf, set))),
+            |buf, t| {
+                (!cancel.is_cancelled()).then(|| {
+                    simd::wide(
+                        #[inline(always)]
+                        || render_tile::<N>(inputs, edges, grid, t, &offsets, buf, set),
+                    )
+                })
+            },
         )
         .collect::<Option<_>>()?;
     let (mut raster, mut shade) = (Duration::ZERO, Duration::ZERO);

@@ -6,8 +6,8 @@
 //! blends in the anti-aliased lines, visible ones solid and hidden ones
 //! dashed or faint as asked.
 
-use super::edges::{ScreenEdges, Segment, HIDDEN, OUTSIDE, VISIBLE};
 use super::buffers::TileBuffers;
+use super::edges::{ScreenEdges, Segment, HIDDEN, OUTSIDE, VISIBLE};
 use super::tile::{TileRect, NO_TRIANGLE};
 use super::triangle::ShadeInputs;
 use crate::scene::{HiddenEdges, LineSettings};

@@ -10,12 +10,12 @@
 //! a pane of glass picks the glass. The surface point is where the
 //! sample's ray meets the plane of the original (unclipped) triangle.
 
-use crate::frame::Frame;
 use super::buffers::TileBuffers;
-use super::tile::{TileRect, NO_TRIANGLE};
 use super::samples::SUBPIXEL;
 use super::setup::TriSetup;
+use super::tile::{TileRect, NO_TRIANGLE};
 use super::triangle::ShadeInputs;
+use crate::frame::Frame;
 use crate::scene::Shading;
 use crate::{Error, Result};
 use glam::{DMat4, DVec3, DVec4, Vec3};
@@ -55,12 +55,7 @@ impl PassSet {
                 "depth" => set.depth = true,
                 "id" => set.ids = true,
                 "normal" => set.normal = true,
-                _ => {
-                    return Err(Error::invalid(format!(
-                        "--pass: unknown pass `{name}`; the passes are {}",
-                        PassSet::NAMES.join(", ")
-                    )))
-                }
+                _ => return Err(Error::invalid(format!("--pass: unknown pass `{name}`; the passes are {}", PassSet::NAMES.join(", ")))),
             }
         }
         Ok(set)
@@ -126,7 +121,13 @@ impl TilePasses {
     /// Depth, ids, normals and coverage of the tile, from the visibility
     /// buffer before compositing (which overwrites the ids); the colour is
     /// added by `set_colour` once it is resolved.
-    pub fn gather<const N: usize>(inputs: &ShadeInputs, set: PassSet, rect: &TileRect, offsets: &[(i32, i32); N], buf: &TileBuffers) -> TilePasses {
+    pub fn gather<const N: usize>(
+        inputs: &ShadeInputs,
+        set: PassSet,
+        rect: &TileRect,
+        offsets: &[(i32, i32); N],
+        buf: &TileBuffers,
+    ) -> TilePasses {
         let w = (rect.x1 - rect.x0) as usize;
         let (nearest, covered) = nearest_samples::<N>(rect, buf);
         let mut out = TilePasses::default();

@@ -4,21 +4,15 @@
 //! Coverage is exact (integer edge functions, top-left rule); depth is a
 //! plane per triangle, nearer = greater (reversed depth).
 
+use super::buffers::{Fragment, TileBuffers, MAX_TILE_FRAGMENTS};
 use super::samples::SUBPIXEL;
 use super::setup::TriSetup;
-use super::buffers::{Fragment, TileBuffers, MAX_TILE_FRAGMENTS};
 use super::tile::TileRect;
 
 /// Rasterises `tri` (id `id`) into the tile: the depth test keeps the
 /// nearest (greatest) depth; ties go to the triangle drawn first.
 #[inline(always)]
-pub fn rasterize_triangle<const N: usize>(
-    tri: &TriSetup,
-    id: u32,
-    rect: &TileRect,
-    offsets: &[(i32, i32); N],
-    buf: &mut TileBuffers,
-) {
+pub fn rasterize_triangle<const N: usize>(tri: &TriSetup, id: u32, rect: &TileRect, offsets: &[(i32, i32); N], buf: &mut TileBuffers) {
     cover_samples(tri, rect, offsets, |slot, z| {
         if z > buf.depth[slot] && z <= 1.0 {
             buf.depth[slot] = z;
@@ -104,12 +98,7 @@ fn cover_spans(tri: &TriSetup, rect: &TileRect, (ox, oy): (i32, i32), [x0, y0, x
 /// for a pattern of N samples whose offsets from the pixel corner are
 /// `offsets`; slot = (row · pitch + column) · N + sample.
 #[inline(always)]
-pub fn cover_samples<const N: usize>(
-    tri: &TriSetup,
-    rect: &TileRect,
-    offsets: &[(i32, i32); N],
-    mut visit: impl FnMut(usize, f32),
-) {
+pub fn cover_samples<const N: usize>(tri: &TriSetup, rect: &TileRect, offsets: &[(i32, i32); N], mut visit: impl FnMut(usize, f32)) {
     let bbox = tri.pixel_box();
     let x0 = bbox[0].max(rect.x0);
     let y0 = bbox[1].max(rect.y0);

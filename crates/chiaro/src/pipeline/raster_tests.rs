@@ -4,9 +4,9 @@
 
 use super::bin::{bin_triangles, TileGrid, TILE};
 use super::raster::cover_samples;
-use super::tile::TileRect;
 use super::samples::{SamplePattern, SUBPIXEL};
 use super::setup::{project, setup_triangle, TriSetup, Viewport, NOT_CLIPPED};
+use super::tile::TileRect;
 use glam::Vec4;
 
 /// A power of two, so fixed-point positions survive the trip through clip space exactly.

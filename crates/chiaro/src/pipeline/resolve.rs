@@ -2,9 +2,9 @@
 //! pixels — each sample clamped to [0, 1] (eq. 7 output is min(I, 1)),
 //! averaged in linear light, then encoded linearly or with the sRGB curve.
 
-use crate::frame::Target;
 use super::buffers::TileBuffers;
 use super::tile::{TileRect, COMPOSITED, NO_TRIANGLE};
+use crate::frame::Target;
 use crate::lanes::{F32x8, LANES};
 use crate::scene::OutputEncoding;
 use glam::Vec3;

@@ -4,11 +4,11 @@
 //! where it blends). Consumes a set-up triangle and its material; decides
 //! for each sample it covers whether it counts.
 
-use crate::frame::Layer;
-use super::tile::{sample_pos, TileRect};
 use super::samples::screen_door;
+use super::tile::{sample_pos, TileRect};
 use super::triangle::{ShadeInputs, TriangleCache};
 use crate::frame::surface::AlphaUse;
+use crate::frame::Layer;
 
 /// What one triangle's samples must pass.
 pub struct SampleTest {
@@ -47,7 +47,14 @@ impl SampleTest {
 
     /// Sample `slot` of the tile counts.
     #[inline(always)]
-    pub fn keep<const N: usize>(&self, inputs: &ShadeInputs, cache: &TriangleCache, rect: &TileRect, offsets: &[(i32, i32); N], slot: usize) -> bool {
+    pub fn keep<const N: usize>(
+        &self,
+        inputs: &ShadeInputs,
+        cache: &TriangleCache,
+        rect: &TileRect,
+        offsets: &[(i32, i32); N],
+        slot: usize,
+    ) -> bool {
         let pixel = (slot / N) as u32;
         let (x, y) = (rect.x0 + pixel % rect.pitch, rect.y0 + pixel / rect.pitch);
         let alpha = if self.needs_alpha { cache.albedo_alpha(inputs, sample_pos(rect, x, y, offsets[slot % N])).1 } else { 1.0 };

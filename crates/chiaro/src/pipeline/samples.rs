@@ -13,8 +13,22 @@ const PATTERN_1: [(i32, i32); 1] = [(0, 0)];
 const PATTERN_4: [(i32, i32); 4] = [(-2, -6), (6, -2), (-6, 2), (2, 6)];
 const PATTERN_8: [(i32, i32); 8] = [(1, -3), (-1, 3), (5, 1), (-3, -5), (-5, 5), (-7, -1), (3, 7), (7, -7)];
 const PATTERN_16: [(i32, i32); 16] = [
-    (1, 1), (-1, -3), (-3, 2), (4, -1), (-5, -2), (2, 5), (5, 3), (3, -5),
-    (-2, 6), (0, -7), (-4, -6), (-6, 4), (-8, 0), (7, -4), (6, 7), (-7, -8),
+    (1, 1),
+    (-1, -3),
+    (-3, 2),
+    (4, -1),
+    (-5, -2),
+    (2, 5),
+    (5, 3),
+    (3, -5),
+    (-2, 6),
+    (0, -7),
+    (-4, -6),
+    (-6, 4),
+    (-8, 0),
+    (7, -4),
+    (6, 7),
+    (-7, -8),
 ];
 
 /// The sample counts chiaro supports.
@@ -47,10 +61,7 @@ impl SamplePattern {
     pub fn extent(&self) -> ((i32, i32), (i32, i32)) {
         let xs = self.offsets.iter().map(|o| o.0);
         let ys = self.offsets.iter().map(|o| o.1);
-        (
-            (xs.clone().min().unwrap_or(HALF), xs.max().unwrap_or(HALF)),
-            (ys.clone().min().unwrap_or(HALF), ys.max().unwrap_or(HALF)),
-        )
+        ((xs.clone().min().unwrap_or(HALF), xs.max().unwrap_or(HALF)), (ys.clone().min().unwrap_or(HALF), ys.max().unwrap_or(HALF)))
     }
 }
 

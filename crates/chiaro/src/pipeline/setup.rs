@@ -98,12 +98,7 @@ pub fn project(c: Vec4, width: u32, height: u32) -> ScreenVertex {
     let inv_w = 1.0 / c.w;
     let x_px = (c.x * inv_w + 1.0) * 0.5 * width as f32;
     let y_px = (1.0 - c.y * inv_w) * 0.5 * height as f32;
-    ScreenVertex {
-        x: (x_px * SUBPIXEL as f32).round() as i32,
-        y: (y_px * SUBPIXEL as f32).round() as i32,
-        z: c.z * inv_w,
-        inv_w,
-    }
+    ScreenVertex { x: (x_px * SUBPIXEL as f32).round() as i32, y: (y_px * SUBPIXEL as f32).round() as i32, z: c.z * inv_w, inv_w }
 }
 
 /// Sets up the triangle `v` (barycentric rows `clipped` when it is a
@@ -136,20 +131,7 @@ pub fn setup_triangle(v: &[ScreenVertex; 3], vp: &Viewport, draw: u32, tri: u32,
         return None;
     }
     let (z_origin, dz_dx, dz_dy) = depth_plane(&edges, &z, area, bbox);
-    Some(TriSetup {
-        edges,
-        bbox: bbox.map(|v| v as u16),
-        z_origin,
-        dz_dx,
-        dz_dy,
-        inv_w,
-        corner,
-        back_facing,
-        clipped,
-        draw,
-        tri,
-        layer: 0,
-    })
+    Some(TriSetup { edges, bbox: bbox.map(|v| v as u16), z_origin, dz_dx, dz_dy, inv_w, corner, back_facing, clipped, draw, tri, layer: 0 })
 }
 
 /// The edge j → k as E(p) = (Yj − Yk)·X + (Xk − Xj)·Y + (Xj·Yk − Xk·Yj).

@@ -84,7 +84,13 @@ impl Plan {
 /// unchanged, the others built (stopping when `cancel` is set), each
 /// counted against `budget` before it is made. The cache then holds the
 /// maps this frame uses, and the last BVH.
-pub fn build_shadows(frame: &Frame, casters_version: u64, cache: &mut ShadowCache, budget: &mut Budget, cancel: &CancelToken) -> Result<(Shadows, ShadowWork)> {
+pub fn build_shadows(
+    frame: &Frame,
+    casters_version: u64,
+    cache: &mut ShadowCache,
+    budget: &mut Budget,
+    cancel: &CancelToken,
+) -> Result<(Shadows, ShadowWork)> {
     let (settings, lights) = (&frame.shadow_settings, &frame.lights);
     let mut work = ShadowWork::default();
     if frame.bounds.is_none() {

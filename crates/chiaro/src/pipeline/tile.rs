@@ -48,4 +48,3 @@ pub type SamplePos = (f32, f32);
 pub fn sample_pos(rect: &TileRect, x: u32, y: u32, offset: (i32, i32)) -> SamplePos {
     (((x - rect.x0) as i64 * SUBPIXEL + offset.0 as i64) as f32, ((y - rect.y0) as i64 * SUBPIXEL + offset.1 as i64) as f32)
 }
-

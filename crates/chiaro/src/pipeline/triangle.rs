@@ -6,6 +6,7 @@
 //! one sample or eight: barycentrics, interpolation, eq. 7 (`lighting`).
 
 use super::assemble::SetupChunk;
+use super::samples::SUBPIXEL;
 use super::setup::{TriSetup, NOT_CLIPPED};
 use super::tile::{SamplePos, NO_TRIANGLE};
 use super::vertex::DrawVertices;
@@ -16,7 +17,6 @@ use crate::lighting::{combine_groups, illuminate, Terms};
 use crate::ray::terminator_point;
 use crate::scene::Shading;
 use crate::shadow::{ShadowPoint, Shadows};
-use super::samples::SUBPIXEL;
 use glam::{Vec2, Vec3, Vec4};
 
 /// Everything shading reads, bundled.
@@ -388,7 +388,14 @@ impl TriangleCache {
     /// Phong the intensity is None and the sample queued in `batch`, to be
     /// written to `out[slot]` when the batch is lit.
     #[inline(always)]
-    pub fn shade(&self, inputs: &ShadeInputs, sample: SamplePos, slot: usize, batch: &mut PhongBatch, out: &mut [Vec3]) -> (Option<Vec3>, f32) {
+    pub fn shade(
+        &self,
+        inputs: &ShadeInputs,
+        sample: SamplePos,
+        slot: usize,
+        batch: &mut PhongBatch,
+        out: &mut [Vec3],
+    ) -> (Option<Vec3>, f32) {
         let [b0, b1, b2] = self.barycentrics(sample.0, sample.1);
         let b = Vec3::new(b0, b1, b2);
         let p = Vec3::from(self.position([b0, b1, b2]));
@@ -448,7 +455,11 @@ impl TriangleCache {
         let at = ShadowPoint { p, ng: self.ng, origin };
         let visibility = |j: usize, light: V3<f32>| {
             // A light that adds nothing here needs no lookup.
-            if light == V3::default() { 1.0 } else { inputs.shadows.visibility(j, lights.shadow_source(j), &at) }
+            if light == V3::default() {
+                1.0
+            } else {
+                inputs.shadows.visibility(j, lights.shadow_source(j), &at)
+            }
         };
         combine_groups(self.groups, group, albedo.into(), visibility).into()
     }

@@ -4,8 +4,8 @@
 //! both sides of the surface. Runs in parallel over fixed chunks of vertices.
 
 use super::clip::ClipPlanes;
-use crate::frame::{groups_of, Draw, Frame};
 use super::setup::{project, ScreenVertex};
+use crate::frame::{groups_of, Draw, Frame};
 use crate::lanes::{F32x8, Vec3x8, LANES};
 use crate::lighting::{illuminate, Terms};
 use crate::scene::Shading;
@@ -116,11 +116,8 @@ fn light_vertices(frame: &Frame, draw: &Draw, out: &mut DrawVertices) {
     out.terms_front = vec![Terms::default(); n * g];
     out.terms_back = vec![Terms::default(); n * g];
     let (p_world, n_world) = (&out.p_world, &out.n_world);
-    out.terms_front
-        .par_chunks_mut(VERTEX_CHUNK * g)
-        .zip(out.terms_back.par_chunks_mut(VERTEX_CHUNK * g))
-        .enumerate()
-        .for_each(|(c, (front, back))| {
+    out.terms_front.par_chunks_mut(VERTEX_CHUNK * g).zip(out.terms_back.par_chunks_mut(VERTEX_CHUNK * g)).enumerate().for_each(
+        |(c, (front, back))| {
             let base = c * VERTEX_CHUNK;
             let count = front.len() / g;
             let mut lit = vec![Terms::<F32x8>::default(); g];
@@ -145,5 +142,6 @@ fn light_vertices(frame: &Frame, draw: &Draw, out: &mut DrawVertices) {
                 }
                 i += run;
             }
-        });
+        },
+    );
 }

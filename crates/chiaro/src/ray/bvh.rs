@@ -104,10 +104,7 @@ impl Occluders {
         let mut nodes = Vec::with_capacity(2 * prims.len() - 1);
         let root = extent(&prims);
         Builder::new().subtree(&mut prims, root, 0, 0, &mut nodes);
-        let tris = prims
-            .par_iter()
-            .filter_map(|p| blocking(&tris[p.index as usize], transmittance[p.index as usize]))
-            .collect();
+        let tris = prims.par_iter().filter_map(|p| blocking(&tris[p.index as usize], transmittance[p.index as usize])).collect();
         Occluders { nodes, tris }
     }
 
@@ -228,10 +225,7 @@ impl Builder {
         let Some((mid, [left_ext, right_ext])) = self.split(prims, ext, depth) else { return };
         let (left, right) = prims.split_at_mut(mid);
         let second = if n >= PARALLEL_MIN {
-            let (l, r) = rayon::join(
-                || detached(left, left_ext, first, depth + 1),
-                || detached(right, right_ext, first + mid, depth + 1),
-            );
+            let (l, r) = rayon::join(|| detached(left, left_ext, first, depth + 1), || detached(right, right_ext, first + mid, depth + 1));
             append_shifted(out, l);
             let second = out.len();
             append_shifted(out, r);
@@ -311,11 +305,15 @@ fn extent(prims: &[Prim]) -> Extent {
 /// ties broken by input index so that the halves are unique.
 fn median(prims: &mut [Prim], centers: Aabb) -> usize {
     let e = centers.hi - centers.lo;
-    let axis = if e.x >= e.y && e.x >= e.z { 0 } else if e.y >= e.z { 1 } else { 2 };
+    let axis = if e.x >= e.y && e.x >= e.z {
+        0
+    } else if e.y >= e.z {
+        1
+    } else {
+        2
+    };
     let mid = prims.len() / 2;
-    prims.select_nth_unstable_by(mid, |a, b| {
-        a.center()[axis].total_cmp(&b.center()[axis]).then(a.index.cmp(&b.index))
-    });
+    prims.select_nth_unstable_by(mid, |a, b| a.center()[axis].total_cmp(&b.center()[axis]).then(a.index.cmp(&b.index)));
     mid
 }
 

@@ -64,11 +64,7 @@ fn concentric(s: Vec2) -> Vec2 {
     if q == Vec2::ZERO {
         return Vec2::ZERO;
     }
-    let (r, phi) = if q.x.abs() > q.y.abs() {
-        (q.x, FRAC_PI_4 * (q.y / q.x))
-    } else {
-        (q.y, FRAC_PI_2 - FRAC_PI_4 * (q.x / q.y))
-    };
+    let (r, phi) = if q.x.abs() > q.y.abs() { (q.x, FRAC_PI_4 * (q.y / q.x)) } else { (q.y, FRAC_PI_2 - FRAC_PI_4 * (q.x / q.y)) };
     r * Vec2::from_angle(phi)
 }
 

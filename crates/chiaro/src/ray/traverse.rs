@@ -145,7 +145,13 @@ impl Ray {
             return None;
         }
         let m = dir.abs();
-        let kz = if m.x >= m.y && m.x >= m.z { 0 } else if m.y >= m.z { 1 } else { 2 };
+        let kz = if m.x >= m.y && m.x >= m.z {
+            0
+        } else if m.y >= m.z {
+            1
+        } else {
+            2
+        };
         let (mut kx, mut ky) = ((kz + 1) % 3, (kz + 2) % 3);
         if dir[kz] < 0.0 {
             std::mem::swap(&mut kx, &mut ky);

@@ -17,13 +17,17 @@
 //! and the rays' BVH are remade only after a change to a caster (its mesh,
 //! placement, visibility, opacity), or to the light or settings they came from.
 
-use super::place::{build_object, check_precision, draw_bounds, world_bounds, object_materials, place, set_edges, set_materials, transform_of, Placed};
+use super::place::{
+    build_object, check_precision, draw_bounds, object_materials, place, set_edges, set_materials, transform_of, world_bounds, Placed,
+};
 use super::{check_triangles, target_of, union_of_bounds, Renderer};
 use crate::camera::Camera;
+use crate::frame::Draw;
 use crate::geometry::{flips_winding, normal_matrix};
 use crate::materials::Prepared;
-use crate::frame::Draw;
-use crate::scene::{EdgeModes, ImageSettings, LineSettings, Material, Object, RenderSettings, Scene, SectionPlane, Shading, ShadowSettings};
+use crate::scene::{
+    EdgeModes, ImageSettings, LineSettings, Material, Object, RenderSettings, Scene, SectionPlane, Shading, ShadowSettings,
+};
 use crate::section;
 use crate::texture::tangent_frames;
 use crate::{Error, Result};
@@ -178,7 +182,8 @@ impl Renderer {
         self.check_change(|s| s.render = settings.clone())?;
         let previous = std::mem::replace(&mut self.scene.render, settings.clone());
         let p = &previous;
-        let materials = (p.terms, p.xray, p.xray_opacity, p.transparency) != (settings.terms, settings.xray, settings.xray_opacity, settings.transparency);
+        let materials = (p.terms, p.xray, p.xray_opacity, p.transparency)
+            != (settings.terms, settings.xray, settings.xray_opacity, settings.transparency);
         if materials {
             let all: Vec<usize> = (0..self.objects.len()).collect();
             if let Err(e) = self.refresh_materials(&all) {
@@ -346,7 +351,8 @@ impl Renderer {
         let placed = &self.objects[i];
         let (mut prepared, projection) = object_materials(&self.scene, i, &placed.built, &self.textures, &mut Vec::new())?;
         if projection != placed.projection {
-            return place(&self.scene, i, (placed.built.clone(), placed.loaded.clone()), &self.textures).map(|p| Refresh::Placed(Box::new(p)));
+            return place(&self.scene, i, (placed.built.clone(), placed.loaded.clone()), &self.textures)
+                .map(|p| Refresh::Placed(Box::new(p)));
         }
         for &s in &placed.capped {
             prepared.push(section::cap_material(&self.scene, i, &placed.built.materials, s, &self.textures)?);
@@ -356,7 +362,11 @@ impl Renderer {
 
     /// Places `list`'s objects again from their built meshes (all or none of them).
     fn place_again(&mut self, list: &[usize]) -> Result<()> {
-        let placed = self.in_pool(|| list.par_iter().map(|&i| place(&self.scene, i, (self.objects[i].built.clone(), self.objects[i].loaded.clone()), &self.textures)).collect::<Result<Vec<_>>>())?;
+        let placed = self.in_pool(|| {
+            list.par_iter()
+                .map(|&i| place(&self.scene, i, (self.objects[i].built.clone(), self.objects[i].loaded.clone()), &self.textures))
+                .collect::<Result<Vec<_>>>()
+        })?;
         for (&i, p) in list.iter().zip(placed) {
             self.put(i, p);
         }

@@ -4,17 +4,17 @@
 //! sections, and its draw (placement, Gouraud's split, tangents, edges).
 
 use crate::camera::Bounds;
+use crate::error::show_number;
+use crate::frame::Draw;
 use crate::geometry::edges::EdgeGraph;
 use crate::geometry::solid::is_closed_solid;
 use crate::geometry::topology::Topology;
 use crate::geometry::{object_transform, TriMesh};
-use crate::shapes::build_shape_reporting;
 use crate::materials::{prepare_file_material, prepare_scene_material, Prepared, TextureCache};
-use crate::frame::Draw;
 use crate::scene::{EdgeModes, Material, Object, Scene, UvProjection};
 use crate::section;
+use crate::shapes::build_shape_reporting;
 use crate::texture::{project_uvs, tangent_frames};
-use crate::error::show_number;
 use crate::{Error, Result};
 use glam::{Affine3A, Vec3};
 use std::sync::Arc;

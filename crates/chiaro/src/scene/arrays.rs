@@ -118,12 +118,7 @@ pub(crate) const KEY_UVS: &str = "uvs";
 pub(crate) const KEY_COLORS: &str = "vertex_colors";
 
 /// An optional per-vertex array: empty or `n` items, each component within `bounds`.
-fn per_vertex<const N: usize>(
-    key: &str,
-    n: usize,
-    items: impl ExactSizeIterator<Item = [f32; N]>,
-    bounds: Bounds,
-) -> Checked {
+fn per_vertex<const N: usize>(key: &str, n: usize, items: impl ExactSizeIterator<Item = [f32; N]>, bounds: Bounds) -> Checked {
     let len = items.len();
     if len != 0 && len != n {
         let why = format!("`{key}` has {len} items for {n} positions: give one per position, or none");

@@ -20,10 +20,7 @@ pub(crate) fn parse_json(text: &str) -> Result<Node, SyntaxError> {
     let mut scanner = Scanner { text, pos: 0, line: 1, depth: 0 };
     match scanner.value()? {
         Some(root @ Node { value: Value::Table(_), .. }) => Ok(Node { at: At::Unknown, ..root }),
-        _ => Err(SyntaxError {
-            line: Some(1),
-            message: "a JSON scene must be an object { ... }".into(),
-        }),
+        _ => Err(SyntaxError { line: Some(1), message: "a JSON scene must be an object { ... }".into() }),
     }
 }
 
@@ -158,9 +155,6 @@ impl Scanner<'_> {
         if let Ok(i) = literal.parse::<i64>() {
             return Ok(Value::Int(i));
         }
-        literal
-            .parse::<f64>()
-            .map(Value::Float)
-            .map_err(|_| self.error(format!("invalid JSON number `{literal}`")))
+        literal.parse::<f64>().map(Value::Float).map_err(|_| self.error(format!("invalid JSON number `{literal}`")))
     }
 }

@@ -3,11 +3,11 @@
 //! surface, alpha cut-out, bump and normal maps). Texture paths are joined to
 //! the scene's folder; whether the files exist is the texture loader's business.
 
+use super::checks::ANISOTROPY;
 use super::model::*;
 use super::names::*;
 use super::read::{type_error, Section};
 use super::tree::Value;
-use super::checks::ANISOTROPY;
 use super::validate::check_material;
 use crate::Result;
 use glam::Vec3;
@@ -122,8 +122,6 @@ fn read_colors(t: &Section, default: [Vec3; 2]) -> Result<[Vec3; 2]> {
     if items.len() != 2 {
         return Err(type_error(t.ctx, node, &key, "two colours [[r, g, b], [r, g, b]]"));
     }
-    let color = |i: usize| -> Result<Vec3> {
-        super::read::vector::<3>(t.ctx, &items[i], &format!("{key}.{i}")).map(Vec3::from)
-    };
+    let color = |i: usize| -> Result<Vec3> { super::read::vector::<3>(t.ctx, &items[i], &format!("{key}.{i}")).map(Vec3::from) };
     Ok([color(0)?, color(1)?])
 }

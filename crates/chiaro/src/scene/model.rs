@@ -62,13 +62,8 @@ pub struct ImageSettings {
 
 impl ImageSettings {
     /// The documented defaults of `[image]` (DESIGN.md §2).
-    pub const DEFAULT: ImageSettings = ImageSettings {
-        width: 800,
-        height: 600,
-        background: Vec3::new(0.08, 0.09, 0.11),
-        samples: 1,
-        output: OutputEncoding::Linear,
-    };
+    pub const DEFAULT: ImageSettings =
+        ImageSettings { width: 800, height: 600, background: Vec3::new(0.08, 0.09, 0.11), samples: 1, output: OutputEncoding::Linear };
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -254,8 +249,7 @@ pub struct ShadowSettings {
 }
 
 impl ShadowSettings {
-    pub const DEFAULT: ShadowSettings =
-        ShadowSettings { method: ShadowMethod::Map, resolution: 2048, softness: 1.0, samples: 16 };
+    pub const DEFAULT: ShadowSettings = ShadowSettings { method: ShadowMethod::Map, resolution: 2048, softness: 1.0, samples: 16 };
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -458,16 +452,47 @@ impl Object {
 /// A shape and its parameters, with every default applied.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Shape {
-    Sphere { radius: f32, segments: u32 },
-    Cylinder { radius: f32, height: f32, segments: u32, caps: bool },
-    Cone { radius: f32, height: f32, segments: u32, cap: bool },
-    Torus { radius: f32, tube: f32, segments: u32 },
-    Box { size: Vec3 },
-    Plane { size: Vec2 },
-    Teapot { segments: u32 },
-    Bezier { file: PathBuf, segments: u32 },
-    Revolution { profile: Vec<Vec2>, segments: u32 },
-    Mesh { file: PathBuf },
+    Sphere {
+        radius: f32,
+        segments: u32,
+    },
+    Cylinder {
+        radius: f32,
+        height: f32,
+        segments: u32,
+        caps: bool,
+    },
+    Cone {
+        radius: f32,
+        height: f32,
+        segments: u32,
+        cap: bool,
+    },
+    Torus {
+        radius: f32,
+        tube: f32,
+        segments: u32,
+    },
+    Box {
+        size: Vec3,
+    },
+    Plane {
+        size: Vec2,
+    },
+    Teapot {
+        segments: u32,
+    },
+    Bezier {
+        file: PathBuf,
+        segments: u32,
+    },
+    Revolution {
+        profile: Vec<Vec2>,
+        segments: u32,
+    },
+    Mesh {
+        file: PathBuf,
+    },
     /// A mesh given as arrays (built in code, or inline in the scene file).
     Arrays(Arc<MeshArrays>),
 }
@@ -574,12 +599,7 @@ impl Pattern {
 
     /// A pattern of `kind` with the defaults.
     pub fn new(kind: PatternKind) -> Pattern {
-        Pattern {
-            kind,
-            scale: Pattern::DEFAULT_SCALE,
-            colors: Pattern::DEFAULT_COLORS,
-            line_width: Pattern::DEFAULT_LINE_WIDTH,
-        }
+        Pattern { kind, scale: Pattern::DEFAULT_SCALE, colors: Pattern::DEFAULT_COLORS, line_width: Pattern::DEFAULT_LINE_WIDTH }
     }
 }
 

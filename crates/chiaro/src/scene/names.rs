@@ -4,17 +4,13 @@
 
 use super::model::*;
 
-pub const OUTPUTS: [(&str, OutputEncoding); 2] =
-    [("linear", OutputEncoding::Linear), ("srgb", OutputEncoding::Srgb)];
+pub const OUTPUTS: [(&str, OutputEncoding); 2] = [("linear", OutputEncoding::Linear), ("srgb", OutputEncoding::Srgb)];
 
-pub const PROJECTIONS: [(&str, Projection); 2] =
-    [("perspective", Projection::Perspective), ("orthographic", Projection::Orthographic)];
+pub const PROJECTIONS: [(&str, Projection); 2] = [("perspective", Projection::Perspective), ("orthographic", Projection::Orthographic)];
 
-pub const TRANSPARENCIES: [(&str, Transparency); 2] =
-    [("sorted", Transparency::Sorted), ("screen-door", Transparency::ScreenDoor)];
+pub const TRANSPARENCIES: [(&str, Transparency); 2] = [("sorted", Transparency::Sorted), ("screen-door", Transparency::ScreenDoor)];
 
-pub const SHADINGS: [(&str, Shading); 3] =
-    [("flat", Shading::Flat), ("gouraud", Shading::Gouraud), ("phong", Shading::Phong)];
+pub const SHADINGS: [(&str, Shading); 3] = [("flat", Shading::Flat), ("gouraud", Shading::Gouraud), ("phong", Shading::Phong)];
 
 pub const STYLES: [(&str, LineStyle); 3] =
     [("shaded", LineStyle::Shaded), ("wireframe", LineStyle::Wireframe), ("hidden-line", LineStyle::HiddenLine)];
@@ -32,11 +28,9 @@ pub const EDGE_MODES: [(&str, EdgeModes); 5] = [
 
 pub const SHADOW_METHODS: [(&str, ShadowMethod); 2] = [("map", ShadowMethod::Map), ("ray", ShadowMethod::Ray)];
 
-pub const SPECULAR_MODELS: [(&str, SpecularModel); 2] =
-    [("phong", SpecularModel::Phong), ("blinn", SpecularModel::Blinn)];
+pub const SPECULAR_MODELS: [(&str, SpecularModel); 2] = [("phong", SpecularModel::Phong), ("blinn", SpecularModel::Blinn)];
 
-pub const SPECULAR_WEIGHTS: [(&str, SpecularWeight); 2] =
-    [("constant", SpecularWeight::Constant), ("fresnel", SpecularWeight::Fresnel)];
+pub const SPECULAR_WEIGHTS: [(&str, SpecularWeight); 2] = [("constant", SpecularWeight::Constant), ("fresnel", SpecularWeight::Fresnel)];
 
 pub const UV_PROJECTIONS: [(&str, UvProjection); 5] = [
     ("mesh", UvProjection::Mesh),
@@ -49,11 +43,8 @@ pub const UV_PROJECTIONS: [(&str, UvProjection); 5] = [
 pub const WRAPS: [(&str, TextureWrap); 3] =
     [("repeat", TextureWrap::Repeat), ("clamp", TextureWrap::Clamp), ("mirror", TextureWrap::Mirror)];
 
-pub const FILTERS: [(&str, TextureFilter); 3] = [
-    ("nearest", TextureFilter::Nearest),
-    ("bilinear", TextureFilter::Bilinear),
-    ("trilinear", TextureFilter::Trilinear),
-];
+pub const FILTERS: [(&str, TextureFilter); 3] =
+    [("nearest", TextureFilter::Nearest), ("bilinear", TextureFilter::Bilinear), ("trilinear", TextureFilter::Trilinear)];
 
 pub const PATTERNS: [(&str, PatternKind); 3] =
     [("checker", PatternKind::Checker), ("grid", PatternKind::Grid), ("stripes", PatternKind::Stripes)];

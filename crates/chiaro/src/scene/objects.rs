@@ -5,11 +5,11 @@
 //! scene's folder; a mesh is a `file` or inline arrays (`positions` ...).
 
 use super::arrays::{self, MeshArrays, KEY_COLORS, KEY_NORMALS, KEY_POSITIONS, KEY_TRIANGLES, KEY_UVS};
+use super::checks::{number, Bounds, PATCH_SEGMENTS, SEGMENTS};
 use super::model::*;
 use super::names::{NORMAL_MODES, SHADINGS};
 use super::read::{choice_of, number_in, read_edge_modes, type_error, vector, Section};
 use super::tree::{At, Node, Value};
-use super::checks::{number, Bounds, PATCH_SEGMENTS, SEGMENTS};
 use super::validate::check_object;
 use crate::Result;
 use glam::{Vec2, Vec3};
@@ -45,22 +45,13 @@ const SHAPE_KEYS: [(&str, &[&str]); 10] = [
     ("mesh", &["file", KEY_POSITIONS, KEY_TRIANGLES, KEY_NORMALS, KEY_UVS, KEY_COLORS]),
 ];
 
-
 /// Reads every object; `materials` are the defined ones, `base_dir` the
 /// absolute folder that relative `file` paths start from.
-pub(crate) fn read_objects(
-    sections: &[Section],
-    materials: &BTreeMap<String, Material>,
-    base_dir: &Path,
-) -> Result<Vec<Object>> {
+pub(crate) fn read_objects(sections: &[Section], materials: &BTreeMap<String, Material>, base_dir: &Path) -> Result<Vec<Object>> {
     sections.iter().map(|s| read_object(s, materials, base_dir)).collect()
 }
 
-fn read_object(
-    s: &Section,
-    materials: &BTreeMap<String, Material>,
-    base_dir: &Path,
-) -> Result<Object> {
+fn read_object(s: &Section, materials: &BTreeMap<String, Material>, base_dir: &Path) -> Result<Object> {
     let shape_name = read_shape_name(s)?;
     check_object_keys(s, shape_name)?;
     let d = Object::new(read_shape(s, shape_name, base_dir)?);
@@ -109,23 +100,9 @@ fn read_shape(s: &Section, shape: &str, base_dir: &Path) -> Result<Shape> {
     let patch_segments = || s.integer("segments", Shape::DEFAULT_PATCH_SEGMENTS, PATCH_SEGMENTS);
     let shape = match shape {
         "sphere" => Shape::Sphere { radius: radius()?, segments: segments()? },
-        "cylinder" => Shape::Cylinder {
-            radius: radius()?,
-            height: height()?,
-            segments: segments()?,
-            caps: s.boolean("caps", true)?,
-        },
-        "cone" => Shape::Cone {
-            radius: radius()?,
-            height: height()?,
-            segments: segments()?,
-            cap: s.boolean("cap", true)?,
-        },
-        "torus" => Shape::Torus {
-            radius: radius()?,
-            tube: s.number("tube", Shape::DEFAULT_TUBE)?,
-            segments: segments()?,
-        },
+        "cylinder" => Shape::Cylinder { radius: radius()?, height: height()?, segments: segments()?, caps: s.boolean("caps", true)? },
+        "cone" => Shape::Cone { radius: radius()?, height: height()?, segments: segments()?, cap: s.boolean("cap", true)? },
+        "torus" => Shape::Torus { radius: radius()?, tube: s.number("tube", Shape::DEFAULT_TUBE)?, segments: segments()? },
         "box" => Shape::Box { size: s.vec3("size", Shape::DEFAULT_BOX_SIZE)? },
         "plane" => Shape::Plane { size: s.vec2("size", Shape::DEFAULT_PLANE_SIZE)? },
         "teapot" => Shape::Teapot { segments: patch_segments()? },
@@ -169,8 +146,7 @@ fn read_file(s: &Section, base_dir: &Path, why: &str) -> Result<PathBuf> {
 /// `profile = [[r, y], ...]`.
 fn read_profile(s: &Section) -> Result<Vec<Vec2>> {
     let node = s.required("profile", "a revolution needs a profile [[r, y], ...] to turn")?;
-    points::<2>(s, "profile", node, "an array of points [[r, y], ...]")
-        .map(|points| points.into_iter().map(Vec2::from).collect())
+    points::<2>(s, "profile", node, "an array of points [[r, y], ...]").map(|points| points.into_iter().map(Vec2::from).collect())
 }
 
 /// An inline mesh: `positions` and `triangles`, optional `vertex_normals`, `uvs`, `vertex_colors`.
@@ -223,9 +199,7 @@ fn read_triangles(s: &Section, vertex_count: usize) -> Result<Vec<[u32; 3]>> {
             let Value::Int(index) = corner.value else {
                 return Err(type_error(s.ctx, &located(corner, &item), &key, "a vertex index (a whole number)"));
             };
-            tri[k] = u32::try_from(index).map_err(|_| {
-                s.error(item.at, arrays::no_vertex(&key, index, vertex_count).why)
-            })?;
+            tri[k] = u32::try_from(index).map_err(|_| s.error(item.at, arrays::no_vertex(&key, index, vertex_count).why))?;
         }
         triangles.push(tri);
     }

@@ -14,9 +14,7 @@ use crate::error::echo;
 /// Applies override number `index`, `text` = `PATH=VALUE`, to `root`.
 /// The error is the reason only; the caller adds which override it was.
 pub(crate) fn apply_override(root: &mut Node, text: &str, index: usize) -> Result<(), String> {
-    let (path, value) = text
-        .split_once('=')
-        .ok_or_else(|| "expected PATH=VALUE, e.g. camera.fov=30".to_string())?;
+    let (path, value) = text.split_once('=').ok_or_else(|| "expected PATH=VALUE, e.g. camera.fov=30".to_string())?;
     let keys: Vec<&str> = path.trim().split('.').map(str::trim).collect();
     if keys.iter().any(|k| k.is_empty()) {
         return Err(format!("`{}` is not a dotted path like camera.fov", echo(path.trim())));
@@ -50,13 +48,7 @@ fn is_bare_word(text: &str) -> bool {
 }
 
 /// The child `key` of `node`, created as an empty table when missing.
-fn child_mut<'a>(
-    node: &'a mut Node,
-    path: &[&str],
-    key: &str,
-    next_is_index: bool,
-    index: usize,
-) -> Result<&'a mut Node, String> {
+fn child_mut<'a>(node: &'a mut Node, path: &[&str], key: &str, next_is_index: bool, index: usize) -> Result<&'a mut Node, String> {
     let shown = path.join(".");
     match &mut node.value {
         Value::Table(entries) => {
@@ -103,9 +95,7 @@ fn set_child(node: &mut Node, keys: &[&str], key: &str, value: Node) -> Result<(
 
 fn list_index(key: &str, len: usize, shown: &str) -> Result<usize, String> {
     let list = parent_of(shown);
-    let i: usize = key
-        .parse()
-        .map_err(|_| format!("`{list}` is a list: `{key}` must be an item number from 0"))?;
+    let i: usize = key.parse().map_err(|_| format!("`{list}` is a list: `{key}` must be an item number from 0"))?;
     if i >= len {
         let items = if len == 1 { "item" } else { "items" };
         return Err(format!("`{list}` has {len} {items}, so there is no item {i}"));

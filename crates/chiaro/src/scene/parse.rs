@@ -7,11 +7,11 @@
 //! (`image`, `camera`, `render`, `lights`, `materials` here, `objects` in
 //! `objects.rs`, `sections` in `sections.rs`). Errors are one line: "scene FILE line N: why".
 
+use super::checks::{IMAGE_SIDE, SAMPLES, SHADOW_MAP, SHADOW_SAMPLES};
 use super::model::*;
 use super::names::*;
 use super::read::{choice_of, read_edge_modes, type_error, vector, Ctx, Section};
 use super::tree::{At, Value};
-use super::checks::{IMAGE_SIDE, SAMPLES, SHADOW_MAP, SHADOW_SAMPLES};
 use super::validate as check;
 use super::{json, materials, objects, overrides, sections, tree};
 use crate::{Error, Result};
@@ -32,10 +32,7 @@ impl SceneFormat {
         match ext.as_deref() {
             Some("toml") => Ok(SceneFormat::Toml),
             Some("json") => Ok(SceneFormat::Json),
-            _ => Err(Error::scene(
-                path.display().to_string(),
-                "unknown scene format: the file name must end in .toml or .json",
-            )),
+            _ => Err(Error::scene(path.display().to_string(), "unknown scene format: the file name must end in .toml or .json")),
         }
     }
 }
@@ -47,20 +44,15 @@ pub fn load_scene(path: &Path, overrides: &[String]) -> Result<Scene> {
     let format = SceneFormat::from_path(path)?;
     let limit = crate::files::Limit { bytes: super::limits::MAX_SCENE_FILE_BYTES, name: "MAX_SCENE_FILE_BYTES" };
     let bytes = crate::files::read_limited(path, limit).map_err(|r| r.at(path))?;
-    let text = String::from_utf8(bytes).map_err(|e| Error::file(path, format!("not UTF-8 text (byte {})", e.utf8_error().valid_up_to())))?;
+    let text =
+        String::from_utf8(bytes).map_err(|e| Error::file(path, format!("not UTF-8 text (byte {})", e.utf8_error().valid_up_to())))?;
     let base_dir = path.parent().unwrap_or(Path::new(""));
     parse_scene(&text, format, base_dir, &path.display().to_string(), overrides)
 }
 
 /// The same from text; `origin` names the source in errors (a file name,
 /// "demo scene"); relative paths in the scene are taken from `base_dir`.
-pub fn parse_scene(
-    text: &str,
-    format: SceneFormat,
-    base_dir: &Path,
-    origin: &str,
-    overrides: &[String],
-) -> Result<Scene> {
+pub fn parse_scene(text: &str, format: SceneFormat, base_dir: &Path, origin: &str, overrides: &[String]) -> Result<Scene> {
     let ctx = Ctx { origin, overrides };
     let parsed = match format {
         SceneFormat::Toml => tree::parse_toml(text),
@@ -68,16 +60,14 @@ pub fn parse_scene(
     };
     let mut root = parsed.map_err(|e| ctx.syntax_error(e))?;
     for (index, text) in overrides.iter().enumerate() {
-        overrides::apply_override(&mut root, text, index)
-            .map_err(|why| ctx.error(At::Override(index), why))?;
+        overrides::apply_override(&mut root, text, index).map_err(|why| ctx.error(At::Override(index), why))?;
     }
     let top = Section::of(&ctx, &root, String::new())?;
     let scene = read_scene(&top, &absolute_dir(base_dir))?;
     Ok(Scene { origin: origin.to_string(), ..scene })
 }
 
-const TOP_KEYS: [&str; 8] =
-    ["image", "camera", "render", "shadows", "lights", "materials", "objects", "sections"];
+const TOP_KEYS: [&str; 8] = ["image", "camera", "render", "shadows", "lights", "materials", "objects", "sections"];
 
 fn read_scene(top: &Section, base_dir: &Path) -> Result<Scene> {
     top.check_keys(&TOP_KEYS)?;
@@ -124,8 +114,7 @@ fn read_image(s: &Section) -> Result<ImageSettings> {
     Ok(image)
 }
 
-const CAMERA_KEYS: [&str; 9] =
-    ["eye", "target", "up", "projection", "fov", "view_height", "near", "far", "fit"];
+const CAMERA_KEYS: [&str; 9] = ["eye", "target", "up", "projection", "fov", "view_height", "near", "far", "fit"];
 fn read_camera(s: &Section) -> Result<CameraSettings> {
     s.check_keys(&CAMERA_KEYS)?;
     let d = CameraSettings::DEFAULT;
@@ -174,7 +163,6 @@ fn read_render(s: &Section) -> Result<RenderSettings> {
     s.check(check::check_render(&render))?;
     Ok(render)
 }
-
 
 /// The edge keys of `[render]`. Without `edges`, a wireframe shows all
 /// edges, a hidden-line view its feature edges and silhouettes.
@@ -254,23 +242,17 @@ enum LightType {
     Directional,
 }
 
-const LIGHT_TYPES: [(&str, LightType); 3] = [
-    ("ambient", LightType::Ambient),
-    ("point", LightType::Point),
-    ("directional", LightType::Directional),
-];
+const LIGHT_TYPES: [(&str, LightType); 3] =
+    [("ambient", LightType::Ambient), ("point", LightType::Point), ("directional", LightType::Directional)];
 const AMBIENT_KEYS: [&str; 2] = ["type", "intensity"];
 const POINT_KEYS: [&str; 5] = ["type", "intensity", "position", "shadows", "radius"];
 const DIRECTIONAL_KEYS: [&str; 5] = ["type", "intensity", "direction", "shadows", "angle"];
 const LIGHT_KEYS: [&str; 7] = ["type", "intensity", "position", "direction", "shadows", "radius", "angle"];
 
 fn read_light(s: &Section) -> Result<Light> {
-    let type_node =
-        s.required("type", "every light needs a type: ambient, point or directional")?;
+    let type_node = s.required("type", "every light needs a type: ambient, point or directional")?;
     let light_type = choice_of(s.ctx, type_node, &s.key_path("type"), &LIGHT_TYPES)?;
-    let vec3_at = |key: &str, why: &str| -> Result<Vec3> {
-        vector::<3>(s.ctx, s.required(key, why)?, &s.key_path(key)).map(Vec3::from)
-    };
+    let vec3_at = |key: &str, why: &str| -> Result<Vec3> { vector::<3>(s.ctx, s.required(key, why)?, &s.key_path(key)).map(Vec3::from) };
     let light = match light_type {
         LightType::Ambient => {
             s.check_keys_for(&AMBIENT_KEYS, &LIGHT_KEYS, "an ambient light")?;
@@ -288,8 +270,7 @@ fn read_light(s: &Section) -> Result<Light> {
         }
         LightType::Directional => {
             s.check_keys_for(&DIRECTIONAL_KEYS, &LIGHT_KEYS, "a directional light")?;
-            let direction =
-                vec3_at("direction", "a directional light needs the direction it travels")?;
+            let direction = vec3_at("direction", "a directional light needs the direction it travels")?;
             let intensity = s.vec3("intensity", DEFAULT_LIGHT_INTENSITY)?;
             let mut light = Light::directional(direction, intensity);
             if let Light::Directional { shadows, angle_deg, .. } = &mut light {

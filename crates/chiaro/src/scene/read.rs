@@ -5,10 +5,10 @@
 //! becomes one `Error::scene` line: the file and line (or the override), the
 //! dotted key, and why.
 
+use super::checks::{not_finite, Checked, Whole};
 use super::model::EdgeModes;
 use super::names::EDGE_MODES;
 use super::tree::{At, Node, SyntaxError, Value};
-use super::checks::{not_finite, Checked, Whole};
 use crate::error::{echo, show_number};
 use crate::{Error, Result};
 use glam::{Vec2, Vec3};
@@ -54,9 +54,7 @@ impl<'a> Section<'a> {
     pub fn of(ctx: &'a Ctx<'a>, node: &'a Node, path: String) -> Result<Section<'a>> {
         match &node.value {
             Value::Table(entries) => Ok(Section { ctx, path, at: node.at, entries }),
-            other => Err(
-                ctx.error(node.at, format!("`{path}` must be a table, found {}", other.describe()))
-            ),
+            other => Err(ctx.error(node.at, format!("`{path}` must be a table, found {}", other.describe()))),
         }
     }
 
@@ -83,11 +81,7 @@ impl<'a> Section<'a> {
             return Err(type_error(self.ctx, node, &path, &format!("a list of tables [[{key}]]")));
         };
         let item_path = |i: usize| format!("{path}.{i}");
-        items
-            .iter()
-            .enumerate()
-            .map(|(i, item)| Section::of(self.ctx, item, item_path(i)))
-            .collect()
+        items.iter().enumerate().map(|(i, item)| Section::of(self.ctx, item, item_path(i))).collect()
     }
 
     /// "[camera]" for a table, "objects.2" for a list item, "the scene (top level)".
@@ -147,19 +141,9 @@ impl<'a> Section<'a> {
                 continue;
             }
             let why = if known.contains(&key.as_str()) {
-                format!(
-                    "key `{}` does not apply to {kind} in {}; it takes: {}",
-                    echo(key),
-                    self.label(),
-                    allowed.join(", ")
-                )
+                format!("key `{}` does not apply to {kind} in {}; it takes: {}", echo(key), self.label(), allowed.join(", "))
             } else {
-                format!(
-                    "unknown key `{}` in {}, expected one of: {}",
-                    echo(key),
-                    self.label(),
-                    allowed.join(", ")
-                )
+                format!("unknown key `{}` in {}, expected one of: {}", echo(key), self.label(), allowed.join(", "))
             };
             return Err(self.error(node.at, why));
         }
@@ -168,9 +152,7 @@ impl<'a> Section<'a> {
 
     /// The node at `key`, which must be present.
     pub fn required(&self, key: &str, why: &str) -> Result<&'a Node> {
-        self.node(key).ok_or_else(|| {
-            self.error(self.first_line(), format!("missing key `{key}` in {}: {why}", self.label()))
-        })
+        self.node(key).ok_or_else(|| self.error(self.first_line(), format!("missing key `{key}` in {}: {why}", self.label())))
     }
 
     pub fn number(&self, key: &str, default: f32) -> Result<f32> {
@@ -281,22 +263,14 @@ impl<'a> Section<'a> {
 }
 
 /// The word at `node`, which must be one of `options`.
-pub(crate) fn choice_of<T: Copy>(
-    ctx: &Ctx,
-    node: &Node,
-    key: &str,
-    options: &[(&str, T)],
-) -> Result<T> {
+pub(crate) fn choice_of<T: Copy>(ctx: &Ctx, node: &Node, key: &str, options: &[(&str, T)]) -> Result<T> {
     let names: Vec<&str> = options.iter().map(|(name, _)| *name).collect();
     let Value::Str(word) = &node.value else {
         return Err(type_error(ctx, node, key, &format!("one of {}", names.join(", "))));
     };
     match options.iter().find(|(name, _)| name == word) {
         Some((_, value)) => Ok(*value),
-        None => Err(ctx.error(
-            node.at,
-            format!("`{key}`: unknown value `{word}`, expected one of: {}", names.join(", ")),
-        )),
+        None => Err(ctx.error(node.at, format!("`{key}`: unknown value `{word}`, expected one of: {}", names.join(", ")))),
     }
 }
 
@@ -360,10 +334,9 @@ pub(crate) fn read_edge_modes(s: &Section, key: &str) -> Result<Option<EdgeModes
     };
     let path = s.key_path(key);
     match &node.value {
-        Value::Array(items) => items
-            .iter()
-            .try_fold(EdgeModes::NONE, |all, item| Ok(all.union(choice_of(s.ctx, item, &path, &EDGE_MODES)?)))
-            .map(Some),
+        Value::Array(items) => {
+            items.iter().try_fold(EdgeModes::NONE, |all, item| Ok(all.union(choice_of(s.ctx, item, &path, &EDGE_MODES)?))).map(Some)
+        }
         _ => choice_of(s.ctx, node, &path, &EDGE_MODES).map(Some),
     }
 }

@@ -2,17 +2,16 @@
 //! must not be zero), the objects it cuts (indices that must exist), and its
 //! cap: on or off, its colour, and its hatch lines.
 
+use super::checks::no_object;
 use super::limits::MAX_SECTIONS;
 use super::model::SectionPlane;
 use super::read::{type_error, Section};
 use super::tree::{At, Value};
-use super::checks::no_object;
 use super::validate::{check_section, check_section_count};
 use crate::Result;
 use glam::Vec3;
 
-const SECTION_KEYS: [&str; 8] =
-    ["point", "normal", "objects", "cap", "cap_color", "hatch", "hatch_spacing", "hatch_angle"];
+const SECTION_KEYS: [&str; 8] = ["point", "normal", "objects", "cap", "cap_color", "hatch", "hatch_spacing", "hatch_angle"];
 
 /// Reads every section plane of a scene with `object_count` objects.
 pub(crate) fn read_sections(sections: &[Section], object_count: usize) -> Result<Vec<SectionPlane>> {

@@ -85,8 +85,7 @@ pub(crate) fn parse_toml(text: &str) -> Result<Node, SyntaxError> {
 
 /// Parses one TOML value (the right-hand side of an override).
 pub(crate) fn parse_toml_value(text: &str) -> Result<Node, String> {
-    let value: toml_edit::Value =
-        text.parse().map_err(|e: toml_edit::TomlError| one_line(e.message()))?;
+    let value: toml_edit::Value = text.parse().map_err(|e: toml_edit::TomlError| one_line(e.message()))?;
     Ok(convert_value(&value, &LineIndex::new(""), At::Unknown))
 }
 
@@ -116,10 +115,7 @@ fn convert_item(item: &toml_edit::Item, lines: &LineIndex, key_at: At) -> Option
             Some(Node::new(table_value(table, lines), at))
         }
         toml_edit::Item::ArrayOfTables(array) => {
-            let items = array
-                .iter()
-                .map(|table| Node::new(table_value(table, lines), lines.at(table.span())))
-                .collect();
+            let items = array.iter().map(|table| Node::new(table_value(table, lines), lines.at(table.span()))).collect();
             Some(Node::new(Value::Array(items), key_at))
         }
     }
@@ -134,9 +130,7 @@ fn convert_value(value: &toml_edit::Value, lines: &LineIndex, key_at: At) -> Nod
         T::Float(f) => Value::Float(*f.value()),
         T::Boolean(b) => Value::Bool(*b.value()),
         T::Datetime(_) => Value::Date,
-        T::Array(array) => {
-            Value::Array(array.iter().map(|v| convert_value(v, lines, At::Unknown)).collect())
-        }
+        T::Array(array) => Value::Array(array.iter().map(|v| convert_value(v, lines, At::Unknown)).collect()),
         T::InlineTable(table) => {
             let entries = table.iter().map(|(key, v)| {
                 let key_at = lines.at(table.key(key).and_then(|k| k.span()));

@@ -57,10 +57,7 @@ pub(crate) fn check_image(im: &ImageSettings, given: &dyn Fn(&str) -> bool) -> C
     if pixels > MAX_IMAGE_PIXELS {
         let key = if given("width") { "image.width" } else { "image.height" };
         let mpx = MAX_IMAGE_PIXELS >> 20;
-        let why = format!(
-            "image {} × {} has {pixels} pixels, more than the limit of {MAX_IMAGE_PIXELS} ({mpx} Mpx)",
-            im.width, im.height
-        );
+        let why = format!("image {} × {} has {pixels} pixels, more than the limit of {MAX_IMAGE_PIXELS} ({mpx} Mpx)", im.width, im.height);
         return Err(Problem::new(key, why));
     }
     SAMPLES.check("image.samples", im.samples.into())?;
@@ -214,8 +211,7 @@ fn check_shape(shape: &Shape, path: &str) -> Checked {
             positive("radius", *radius)?;
             segments(*n)
         }
-        Shape::Cylinder { radius, height, segments: n, .. }
-        | Shape::Cone { radius, height, segments: n, .. } => {
+        Shape::Cylinder { radius, height, segments: n, .. } | Shape::Cone { radius, height, segments: n, .. } => {
             positive("radius", *radius)?;
             positive("height", *height)?;
             segments(*n)

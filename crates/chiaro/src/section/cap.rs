@@ -14,8 +14,8 @@
 use super::clip::{crossing, kept};
 use super::Plane;
 use crate::geometry::normals::position_key;
-use crate::geometry::TriMesh;
 use crate::geometry::polygon::plane_axes;
+use crate::geometry::TriMesh;
 use glam::{DVec2, DVec3, Vec3};
 use rustc_hash::{FxHashMap, FxHashSet};
 
@@ -137,7 +137,11 @@ pub fn triangulate(loops: &[Vec<Vec3>], normal: DVec3) -> Vec<[u32; 3]> {
         let first = triangles.len();
         triangles.extend(out.chunks_exact(3).map(|t| {
             let [a, b, c] = [t[0], t[1], t[2]].map(|i| global[i as usize]);
-            if flip { [a, c, b] } else { [a, b, c] }
+            if flip {
+                [a, c, b]
+            } else {
+                [a, b, c]
+            }
         }));
         let group_loops = ends.iter().scan(0, |start, &end| Some(&global[std::mem::replace(start, end as usize)..end as usize]));
         restore_dropped(&mut triangles, first, group_loops);
@@ -161,8 +165,7 @@ fn signed_area(triangles: &[u32], points: &[[f64; 2]]) -> f64 {
 /// others is an outer boundary, one inside an odd number is a hole of the
 /// innermost loop around it (the even–odd rule).
 fn nest(loops: &[Vec<DVec2>]) -> Vec<Vec<usize>> {
-    let boxes: Vec<(DVec2, DVec2)> =
-        loops.iter().map(|l| l.iter().fold((l[0], l[0]), |(lo, hi), &p| (lo.min(p), hi.max(p)))).collect();
+    let boxes: Vec<(DVec2, DVec2)> = loops.iter().map(|l| l.iter().fold((l[0], l[0]), |(lo, hi), &p| (lo.min(p), hi.max(p)))).collect();
     let inside = |i: usize, j: usize| {
         let p = loops[i][0];
         let (lo, hi) = boxes[j];
@@ -201,8 +204,7 @@ fn contains(polygon: &[DVec2], p: DVec2) -> bool {
 /// gets the zero-area fan (A, B₁, B₂), …, (A, Bₖ, C), so every loop edge is
 /// a cap edge. `loops` hold ids in loop order; the group's triangles start at `first`.
 fn restore_dropped<'a>(triangles: &mut Vec<[u32; 3]>, first: usize, loops: impl Iterator<Item = &'a [u32]>) {
-    let edges: FxHashSet<(u32, u32)> =
-        triangles[first..].iter().flat_map(|t| [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])]).collect();
+    let edges: FxHashSet<(u32, u32)> = triangles[first..].iter().flat_map(|t| [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])]).collect();
     // A boundary edge of the triangulation: used one way only.
     let boundary = |a: u32, b: u32| edges.contains(&(a, b)) && !edges.contains(&(b, a));
     for ids in loops {

@@ -6,10 +6,10 @@
 //! of it, filtered and mipmapped like any texture (so anti-aliased) — laid on
 //! by UVs from the plane's coordinates (`hatch_uv`).
 
+use crate::frame::surface::{AlphaUse, SurfaceMaps};
 use crate::geometry::polygon::plane_axes;
 use crate::geometry::FileMaterial;
 use crate::materials::{prepare_file_material, prepare_scene_material, Prepared, TextureCache};
-use crate::frame::surface::{AlphaUse, SurfaceMaps};
 use crate::scene::{Material, Object, Scene, SectionPlane, TextureFilter, TextureMapping, TextureWrap};
 use crate::texture::{Sampler, Texture};
 use crate::Result;
@@ -61,15 +61,7 @@ fn plain_file(m: &FileMaterial, color: Option<Vec3>) -> FileMaterial {
         }
         None => (m.ambient, m.diffuse),
     };
-    FileMaterial {
-        ambient,
-        diffuse,
-        diffuse_texture: None,
-        opacity_texture: None,
-        normal_texture: None,
-        bump_texture: None,
-        ..m.clone()
-    }
+    FileMaterial { ambient, diffuse, diffuse_texture: None, opacity_texture: None, normal_texture: None, bump_texture: None, ..m.clone() }
 }
 
 fn hatch_maps() -> SurfaceMaps {

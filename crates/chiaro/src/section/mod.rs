@@ -94,7 +94,13 @@ pub fn cap_material(scene: &Scene, index: usize, file_materials: &[FileMaterial]
 
 /// The cap of plane `k` over `mesh`, clipped by the other planes: vertices
 /// with the plane's normal and hatch coordinates (`material::hatch_uv`).
-fn cap_of(mesh: &TriMesh, planes: &[Plane], k: usize, section: &SectionPlane, world_from_object: &Affine3A) -> Result<TriMesh, cap::CapError> {
+fn cap_of(
+    mesh: &TriMesh,
+    planes: &[Plane],
+    k: usize,
+    section: &SectionPlane,
+    world_from_object: &Affine3A,
+) -> Result<TriMesh, cap::CapError> {
     let loops = cap::cut_loops(mesh, &planes[k])?;
     let triangles = cap::triangulate(&loops, planes[k].normal);
     let positions: Vec<Vec3> = loops.into_iter().flatten().collect();

@@ -98,9 +98,17 @@ impl LightMap {
 fn cube_face(d: Vec3) -> usize {
     let a = d.abs();
     if a.x >= a.y && a.x >= a.z {
-        if d.x >= 0.0 { 0 } else { 1 }
+        if d.x >= 0.0 {
+            0
+        } else {
+            1
+        }
     } else if a.y >= a.z {
-        if d.y >= 0.0 { 2 } else { 3 }
+        if d.y >= 0.0 {
+            2
+        } else {
+            3
+        }
     } else if d.z >= 0.0 {
         4
     } else {
@@ -165,7 +173,10 @@ impl DirectionalWindow {
 
 fn directional_face(w: &DirectionalWindow, depth: DepthPass) -> Result<Face> {
     let (near, far) = (w.near, w.far);
-    let depth = depth(w.clip_from_world, w.width, w.height)?.into_iter().map(|z| if z > 0.0 { far - z * (far - near) } else { f32::INFINITY }).collect();
+    let depth = depth(w.clip_from_world, w.width, w.height)?
+        .into_iter()
+        .map(|z| if z > 0.0 { far - z * (far - near) } else { f32::INFINITY })
+        .collect();
     Ok(Face::new(w.view, w.clip_from_world, (w.width, w.height), depth, Vec3::ZERO, w.texel, false))
 }
 
@@ -326,7 +337,15 @@ const MAX_SLOPE: f32 = 8.0;
 const BLOCK: usize = 8;
 
 impl Face {
-    fn new(view_from_world: Mat4, clip_from_world: Mat4, (width, height): (u32, u32), depth: Vec<f32>, origin: Vec3, texel_at_1: f32, perspective: bool) -> Face {
+    fn new(
+        view_from_world: Mat4,
+        clip_from_world: Mat4,
+        (width, height): (u32, u32),
+        depth: Vec<f32>,
+        origin: Vec3,
+        texel_at_1: f32,
+        perspective: bool,
+    ) -> Face {
         let w = width as usize;
         let blocks_x = w.div_ceil(BLOCK);
         let (block_min, block_max): (Vec<f32>, Vec<f32>) = depth
@@ -334,7 +353,9 @@ impl Face {
             .flat_map_iter(|rows| {
                 (0..blocks_x).map(move |bx| {
                     let columns = bx * BLOCK..((bx + 1) * BLOCK).min(w);
-                    rows.chunks(w).flat_map(|row| &row[columns.clone()]).fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), &d| (lo.min(d), hi.max(d)))
+                    rows.chunks(w)
+                        .flat_map(|row| &row[columns.clone()])
+                        .fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), &d| (lo.min(d), hi.max(d)))
                 })
             })
             .unzip();

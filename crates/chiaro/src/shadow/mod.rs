@@ -22,7 +22,9 @@ use std::sync::Arc;
 pub enum LightShadow {
     Map(Arc<LightMap>),
     /// Rays through the scene's BVH towards a light of this size (0: hard).
-    Ray { extent: f32 },
+    Ray {
+        extent: f32,
+    },
 }
 
 /// The shadow data of every shadow-casting light, indexed as

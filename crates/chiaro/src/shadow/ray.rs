@@ -4,8 +4,8 @@
 //! points of a light of some size (soft shadows), averaged.
 
 use super::ShadowPoint;
-use crate::lighting::SourceLight;
 use crate::frame::Draw;
+use crate::lighting::SourceLight;
 use crate::ray::{light_cone_samples, light_disk_samples, offset_origin, Occluders};
 use crate::scene::limits::MAX_SHADOW_SAMPLES;
 use glam::Vec3;
@@ -53,7 +53,11 @@ impl RayScene {
                 (n, targets[..n].iter().map(|&d| self.occluders.transmittance_dir(origin, d)).sum::<f32>())
             }
         };
-        if count == 0 { 1.0 } else { sum / count as f32 }
+        if count == 0 {
+            1.0
+        } else {
+            sum / count as f32
+        }
     }
 }
 

@@ -4,10 +4,10 @@
 
 use super::mip::{quantize, Level};
 use super::{ColorSpace, Texture, MAX_TEXTURE_SIDE, MAX_TEXTURE_TEXELS};
+use crate::error::one_line;
 use crate::error::{Error, Result};
 use crate::files::{read_limited, Limit};
 use crate::geometry::mesh::TextureSource;
-use crate::error::one_line;
 use image::{DynamicImage, ImageReader};
 use std::io::Cursor;
 use std::path::Path;
@@ -35,19 +35,11 @@ impl Texture {
 
     /// A texture of `width` × `height` RGBA8 texels, row by row from the top
     /// row down as in an image file; `space` encodes the colour channels.
-    pub fn from_rgba8(
-        width: u32,
-        height: u32,
-        texels: &[u8],
-        space: ColorSpace,
-    ) -> Result<Texture> {
+    pub fn from_rgba8(width: u32, height: u32, texels: &[u8], space: ColorSpace) -> Result<Texture> {
         check_size(width, height).map_err(Error::invalid)?;
         let expected = width as usize * height as usize * 4;
         if texels.len() != expected {
-            return Err(Error::invalid(format!(
-                "texture of {width}x{height} needs {expected} bytes of RGBA8, not {}",
-                texels.len()
-            )));
+            return Err(Error::invalid(format!("texture of {width}x{height} needs {expected} bytes of RGBA8, not {}", texels.len())));
         }
         let curves = Curves::new(space, 8);
         let base = Level::new(width, height, expand(texels, width, 4, &curves));
@@ -133,39 +125,23 @@ struct Curves {
 impl Curves {
     fn new(space: ColorSpace, bits: u32) -> Curves {
         let max = ((1u32 << bits) - 1) as f64;
-        let linear: Vec<u16> = (0..=max as u32)
-            .map(|c| quantize((c as f64 / max) as f32))
-            .collect();
+        let linear: Vec<u16> = (0..=max as u32).map(|c| quantize((c as f64 / max) as f32)).collect();
         let color = match space {
             ColorSpace::Linear => linear.clone(),
-            ColorSpace::Srgb => (0..=max as u32)
-                .map(|c| quantize(srgb_to_linear(c as f64 / max)))
-                .collect(),
+            ColorSpace::Srgb => (0..=max as u32).map(|c| quantize(srgb_to_linear(c as f64 / max))).collect(),
         };
-        Curves {
-            color,
-            alpha: linear,
-        }
+        Curves { color, alpha: linear }
     }
 }
 
 /// The exact sRGB decoding curve: c/12.92 up to 0.04045, else ((c + 0.055)/1.055)^2.4.
 fn srgb_to_linear(c: f64) -> f32 {
-    (if c <= 0.040_45 {
-        c / 12.92
-    } else {
-        ((c + 0.055) / 1.055).powf(2.4)
-    }) as f32
+    (if c <= 0.040_45 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) }) as f32
 }
 
 /// Texels of `channels`-channel rows (gray, gray + alpha, RGB, RGBA), the top
 /// row first, as RGBA with the bottom row first.
-fn expand<T: Copy + Into<usize>>(
-    raw: &[T],
-    width: u32,
-    channels: usize,
-    curves: &Curves,
-) -> Vec<[u16; 4]> {
+fn expand<T: Copy + Into<usize>>(raw: &[T], width: u32, channels: usize, curves: &Curves) -> Vec<[u16; 4]> {
     let (color, alpha) = (&curves.color, &curves.alpha);
     raw.chunks_exact(width as usize * channels)
         .rev()

@@ -24,13 +24,7 @@ impl Level {
     pub fn new(width: u32, height: u32, texels: Vec<[u16; 4]>) -> Level {
         debug_assert_eq!(texels.len(), width as usize * height as usize);
         let size = Vec2::new(width as f32, height as f32);
-        Level {
-            width,
-            height,
-            size,
-            texel_size: size.recip(),
-            texels,
-        }
+        Level { width, height, size, texel_size: size.recip(), texels }
     }
 
     #[inline(always)]
@@ -61,14 +55,11 @@ fn downsample(src: &Level) -> Option<Level> {
     let (w, h) = ((src.width / 2).max(1), (src.height / 2).max(1));
     let (tx, ty) = (taps(src.width, w), taps(src.height, h));
     let mut texels = vec![[0u16; 4]; w as usize * h as usize];
-    texels
-        .par_chunks_mut(w as usize)
-        .zip(&ty)
-        .for_each(|(row, y)| {
-            for (texel, x) in row.iter_mut().zip(&tx) {
-                *texel = box_mean(src, x, y);
-            }
-        });
+    texels.par_chunks_mut(w as usize).zip(&ty).for_each(|(row, y)| {
+        for (texel, x) in row.iter_mut().zip(&tx) {
+            *texel = box_mean(src, x, y);
+        }
+    });
     Some(Level::new(w, h, texels))
 }
 
@@ -95,11 +86,7 @@ fn taps(n: u32, m: u32) -> Vec<Taps> {
                 let s = (first + k) as f64;
                 *w = ((hi.min(s + 1.0) - lo.max(s)) / r) as f32;
             }
-            Taps {
-                first,
-                weights,
-                len: last - first,
-            }
+            Taps { first, weights, len: last - first }
         })
         .collect()
 }
@@ -116,11 +103,7 @@ fn box_mean(src: &Level, x: &Taps, y: &Taps) -> [u16; 4] {
             plain += t.truncate() * w;
         }
     }
-    let color = if premul.w > 0.0 {
-        premul.truncate() / premul.w
-    } else {
-        plain
-    };
+    let color = if premul.w > 0.0 { premul.truncate() / premul.w } else { plain };
     color.extend(premul.w).to_array().map(quantize)
 }
 
@@ -129,26 +112,18 @@ mod tests {
     use super::*;
 
     fn weights(n: u32, m: u32) -> Vec<(usize, Vec<f32>)> {
-        taps(n, m)
-            .iter()
-            .map(|t| (t.first, t.weights[..t.len].to_vec()))
-            .collect()
+        taps(n, m).iter().map(|t| (t.first, t.weights[..t.len].to_vec())).collect()
     }
 
     #[test]
     fn odd_sizes_weigh_source_texels_by_the_area_they_cover() {
         assert_eq!(weights(3, 1), [(0, vec![1.0 / 3.0; 3])]);
-        assert_eq!(
-            weights(5, 2),
-            [(0, vec![0.4, 0.4, 0.2]), (2, vec![0.2, 0.4, 0.4])]
-        );
+        assert_eq!(weights(5, 2), [(0, vec![0.4, 0.4, 0.2]), (2, vec![0.2, 0.4, 0.4])]);
         assert_eq!(weights(4, 2), [(0, vec![0.5, 0.5]), (2, vec![0.5, 0.5])]);
         assert_eq!(weights(1, 1), [(0, vec![1.0])]);
         for n in 2..40 {
             let taps = weights(n, n / 2);
-            assert!(taps
-                .iter()
-                .all(|(_, w)| (w.iter().sum::<f32>() - 1.0).abs() < 1e-6));
+            assert!(taps.iter().all(|(_, w)| (w.iter().sum::<f32>() - 1.0).abs() < 1e-6));
         }
     }
 }

@@ -83,12 +83,7 @@ impl Texture {
     /// A texture of `base` and the mip levels below it.
     fn new(base: Level, uv_scale: f32, always_repeat: bool) -> Texture {
         let has_alpha = base.texels.iter().any(|t| t[3] < u16::MAX);
-        Texture {
-            levels: mip::mip_chain(base),
-            has_alpha,
-            uv_scale,
-            always_repeat,
-        }
+        Texture { levels: mip::mip_chain(base), has_alpha, uv_scale, always_repeat }
     }
 
     /// Width of level 0, in texels.

@@ -24,13 +24,7 @@ impl Texture {
     pub fn from_pattern(p: &Pattern) -> Texture {
         let [c0, c1] = p.colors;
         let base = match p.kind {
-            PatternKind::Checker => bake(2 * CELL, 2 * CELL, |i, j| {
-                if (i / CELL + j / CELL).is_multiple_of(2) {
-                    c0
-                } else {
-                    c1
-                }
-            }),
+            PatternKind::Checker => bake(2 * CELL, 2 * CELL, |i, j| if (i / CELL + j / CELL).is_multiple_of(2) { c0 } else { c1 }),
             // Constant along v, so one row suffices.
             PatternKind::Stripes => bake(2 * CELL, 1, |i, _| if i / CELL == 0 { c0 } else { c1 }),
             PatternKind::Grid => grid(p.line_width, c0, c1),
@@ -54,10 +48,8 @@ impl Texture {
 
 /// A width × height level of colour(i, j), j counted up from the bottom.
 fn bake(width: u32, height: u32, color: impl Fn(u32, u32) -> Vec3) -> Level {
-    let texels = (0..height)
-        .flat_map(|j| (0..width).map(move |i| (i, j)))
-        .map(|(i, j)| color(i, j).extend(1.0).to_array().map(quantize))
-        .collect();
+    let texels =
+        (0..height).flat_map(|j| (0..width).map(move |i| (i, j))).map(|(i, j)| color(i, j).extend(1.0).to_array().map(quantize)).collect();
     Level::new(width, height, texels)
 }
 

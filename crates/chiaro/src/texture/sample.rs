@@ -26,11 +26,7 @@ pub struct Sampler {
 impl Default for Sampler {
     /// Repeat, trilinear, isotropic.
     fn default() -> Sampler {
-        Sampler {
-            wrap: [TextureWrap::Repeat; 2],
-            filter: TextureFilter::Trilinear,
-            anisotropy: 1,
-        }
+        Sampler { wrap: [TextureWrap::Repeat; 2], filter: TextureFilter::Trilinear, anisotropy: 1 }
     }
 }
 
@@ -39,11 +35,7 @@ impl Texture {
     /// footprint spans `duv_dx` and `duv_dy` (uv per pixel step along x and
     /// y; zero derivatives read level 0).
     pub fn sample(&self, s: &Sampler, uv: Vec2, duv_dx: Vec2, duv_dy: Vec2) -> Vec4 {
-        let (uv, dx, dy) = (
-            uv * self.uv_scale,
-            duv_dx * self.uv_scale,
-            duv_dy * self.uv_scale,
-        );
+        let (uv, dx, dy) = (uv * self.uv_scale, duv_dx * self.uv_scale, duv_dy * self.uv_scale);
         let wrap = self.wrap(s);
         let level0 = &self.levels[0];
         match s.filter {
@@ -81,21 +73,12 @@ impl Texture {
     // P ≥ Q the footprint's axis lengths in texels, N = min(⌈P/Q⌉, N_max)
     // trilinear probes at uv + ((k + ½)/N − ½)·major, k = 0..N,
     // each at λ = log2(P/N) (the minor axis's LOD while P/Q ≤ N_max), averaged.
-    fn anisotropic(
-        &self,
-        wrap: [TextureWrap; 2],
-        uv: Vec2,
-        major: Vec2,
-        n: u32,
-        lod: f32,
-    ) -> Vec4 {
+    fn anisotropic(&self, wrap: [TextureWrap; 2], uv: Vec2, major: Vec2, n: u32, lod: f32) -> Vec4 {
         let inv_n = 1.0 / n as f32;
         let step = major * inv_n;
         let start = uv - 0.5 * major + 0.5 * step;
         let lod = lod - (n as f32).log2();
-        let sum = (0..n).fold(Vec4::ZERO, |acc, k| {
-            acc + self.trilinear(wrap, start + step * k as f32, lod)
-        });
+        let sum = (0..n).fold(Vec4::ZERO, |acc, k| acc + self.trilinear(wrap, start + step * k as f32, lod));
         sum * inv_n
     }
 
@@ -126,11 +109,7 @@ impl Texture {
     fn nearest(&self, level: &Level, wrap: [TextureWrap; 2], uv: Vec2) -> Vec4 {
         let x = floor(fold(uv.x, wrap[0]) * level.size.x) as i32;
         let y = floor(fold(uv.y, wrap[1]) * level.size.y) as i32;
-        self.fetch(
-            level,
-            wrap_index(x, level.width, wrap[0]),
-            wrap_index(y, level.height, wrap[1]),
-        )
+        self.fetch(level, wrap_index(x, level.width, wrap[0]), wrap_index(y, level.height, wrap[1]))
     }
 
     // Bilinear: with (x, y) = uv ⊙ size − ½ in texels, (x0, y0) = ⌊(x, y)⌋ and
@@ -141,12 +120,8 @@ impl Texture {
     pub(super) fn bilinear(&self, level: &Level, wrap: [TextureWrap; 2], uv: Vec2) -> Vec4 {
         let (i0, i1, fx) = pair(uv.x, level.width, level.size.x, wrap[0]);
         let (j0, j1, fy) = pair(uv.y, level.height, level.size.y, wrap[1]);
-        let bottom = self
-            .fetch(level, i0, j0)
-            .lerp(self.fetch(level, i1, j0), fx);
-        let top = self
-            .fetch(level, i0, j1)
-            .lerp(self.fetch(level, i1, j1), fx);
+        let bottom = self.fetch(level, i0, j0).lerp(self.fetch(level, i1, j0), fx);
+        let top = self.fetch(level, i0, j1).lerp(self.fetch(level, i1, j1), fx);
         bottom.lerp(top, fy)
     }
 
@@ -275,11 +250,7 @@ mod tests {
                     assert_eq!(wrap_index(i, n, Repeat), i.rem_euclid(n_i) as usize);
                 }
                 assert_eq!(wrap_index(i, n, Clamp), i.clamp(0, n_i - 1) as usize);
-                assert_eq!(
-                    wrap_index(i, n, Mirror),
-                    mirror as usize,
-                    "mirror {i} of {n}"
-                );
+                assert_eq!(wrap_index(i, n, Mirror), mirror as usize, "mirror {i} of {n}");
             }
         }
     }

@@ -20,11 +20,7 @@ pub fn tangent_frames(mesh: &TriMesh) -> Vec<Vec4> {
             add_triangle(mesh, tri, &mut sums);
         }
     }
-    normals
-        .iter()
-        .zip(&sums)
-        .map(|(&n, &(t, b))| frame(n, t, b))
-        .collect()
+    normals.iter().zip(&sums).map(|(&n, &(t, b))| frame(n, t, b)).collect()
 }
 
 // With edges e1 = P1 − P0, e2 = P2 − P0 and uv edges d1, d2:
@@ -62,9 +58,7 @@ fn frame(n: Vec3, du: Vec3, dv: Vec3) -> Vec4 {
 /// when T is (nearly) parallel to n or zero.
 fn orthogonal_tangent(n: Vec3, t: Vec3) -> Vec3 {
     let n = n.normalize_or(Vec3::Z);
-    (t - n * n.dot(t))
-        .try_normalize()
-        .unwrap_or_else(|| n.any_orthonormal_vector())
+    (t - n * n.dot(t)).try_normalize().unwrap_or_else(|| n.any_orthonormal_vector())
 }
 
 /// The mesh's normals, or area-weighted face-normal means when it has none.
@@ -95,16 +89,7 @@ fn basis(n: Vec3, t: Vec4) -> (Vec3, Vec3) {
 /// level nearest the footprint's LOD, read bilinearly whatever the
 /// sampler's filter; they are in height per unit of uv.
 #[allow(clippy::too_many_arguments)] // the shading point's uv, footprint and frame
-pub fn bump_normal(
-    height: &Texture,
-    s: &Sampler,
-    uv: Vec2,
-    duv_dx: Vec2,
-    duv_dy: Vec2,
-    n: Vec3,
-    t: Vec4,
-    strength: f32,
-) -> Vec3 {
+pub fn bump_normal(height: &Texture, s: &Sampler, uv: Vec2, duv_dx: Vec2, duv_dy: Vec2, n: Vec3, t: Vec4, strength: f32) -> Vec3 {
     let (tangent, bitangent) = basis(n, t);
     let dh = height.height_slope(s, uv, duv_dx, duv_dy);
     // Blinn: n' = normalize(n − k·(∂h/∂u·T + ∂h/∂v·B)).
@@ -114,15 +99,7 @@ pub fn bump_normal(
 /// The unit normal of tangent-space normal map `map` (linear RGB) at the
 /// shading point with unit normal `n` and tangent `t`. OpenGL convention,
 /// as glTF: green points along +v (B).
-pub fn normal_map_normal(
-    map: &Texture,
-    s: &Sampler,
-    uv: Vec2,
-    duv_dx: Vec2,
-    duv_dy: Vec2,
-    n: Vec3,
-    t: Vec4,
-) -> Vec3 {
+pub fn normal_map_normal(map: &Texture, s: &Sampler, uv: Vec2, duv_dx: Vec2, duv_dy: Vec2, n: Vec3, t: Vec4) -> Vec3 {
     let (tangent, bitangent) = basis(n, t);
     // m = 2·rgb − 1 in tangent space; n' = normalize(m.x·T + m.y·B + m.z·n).
     let m = 2.0 * map.sample(s, uv, duv_dx, duv_dy).truncate() - Vec3::ONE;
@@ -134,11 +111,7 @@ impl Texture {
     // nearest the isotropic LOD (likewise v), then × the texture's uv scale,
     // so the slope is per unit of the caller's uv.
     fn height_slope(&self, s: &Sampler, uv: Vec2, duv_dx: Vec2, duv_dy: Vec2) -> Vec2 {
-        let (uv, dx, dy) = (
-            uv * self.uv_scale,
-            duv_dx * self.uv_scale,
-            duv_dy * self.uv_scale,
-        );
+        let (uv, dx, dy) = (uv * self.uv_scale, duv_dx * self.uv_scale, duv_dy * self.uv_scale);
         let (px, py) = self.footprint(dx, dy);
         let level = self.nearest_level(0.5 * px.max(py).log2());
         let wrap = self.wrap(s);
@@ -146,9 +119,6 @@ impl Texture {
             let at = uv + Vec2::new(du, dv) * level.texel_size;
             self.unpremultiply(self.bilinear(level, wrap, at)).x
         };
-        Vec2::new(h(1.0, 0.0) - h(-1.0, 0.0), h(0.0, 1.0) - h(0.0, -1.0))
-            * 0.5
-            * level.size
-            * self.uv_scale
+        Vec2::new(h(1.0, 0.0) - h(-1.0, 0.0), h(0.0, 1.0) - h(0.0, -1.0)) * 0.5 * level.size * self.uv_scale
     }
 }

@@ -17,11 +17,7 @@ pub struct UvTransform {
 }
 
 impl UvTransform {
-    pub const IDENTITY: UvTransform = UvTransform {
-        scale: Vec2::ONE,
-        offset: Vec2::ZERO,
-        rotation_deg: 0.0,
-    };
+    pub const IDENTITY: UvTransform = UvTransform { scale: Vec2::ONE, offset: Vec2::ZERO, rotation_deg: 0.0 };
 
     /// The linear part R(θ)·diag(scale), to hoist out of inner loops:
     /// uv' = matrix·uv + offset, and derivatives d' = matrix·d.
@@ -60,15 +56,8 @@ pub fn project_uvs(mesh: &TriMesh, projection: UvProjection) -> TriMesh {
         UvProjection::Mesh => mesh.clone(),
         UvProjection::Planar => {
             // Planar: (u, v) = ((x − lo.x)/(hi.x − lo.x), (y − lo.y)/(hi.y − lo.y)).
-            let uvs = mesh
-                .positions
-                .iter()
-                .map(|&p| bounds.unit(p).truncate())
-                .collect();
-            TriMesh {
-                uvs,
-                ..mesh.clone()
-            }
+            let uvs = mesh.positions.iter().map(|&p| bounds.unit(p).truncate()).collect();
+            TriMesh { uvs, ..mesh.clone() }
         }
         UvProjection::Box => rebuild(mesh, |b, t| {
             let corners = box_uvs(mesh, &bounds, t);
@@ -96,12 +85,7 @@ impl Bounds {
         let extent = hi - lo;
         let inv_extent = Vec3::select(extent.cmpgt(Vec3::ZERO), extent.recip(), Vec3::ZERO);
         let centre = 0.5 * (lo + hi);
-        Some(Bounds {
-            lo,
-            inv_extent,
-            centre,
-            axis_tolerance: 1e-6 * extent.length(),
-        })
+        Some(Bounds { lo, inv_extent, centre, axis_tolerance: 1e-6 * extent.length() })
     }
 
     /// `p` as a fraction of the bounds, in [0, 1]³.
@@ -115,10 +99,7 @@ impl Bounds {
     fn cylindrical(&self, p: Vec3) -> Angular {
         let d = p - self.centre;
         let uv = Vec2::new(0.5 + d.x.atan2(d.z) / TAU, self.unit(p).y);
-        Angular {
-            uv,
-            on_axis: d.x.hypot(d.z) <= self.axis_tolerance,
-        }
+        Angular { uv, on_axis: d.x.hypot(d.z) <= self.axis_tolerance }
     }
 
     // Spherical, about the centre c: u as cylindrical (longitude), and
@@ -128,10 +109,7 @@ impl Bounds {
         let d = p - self.centre;
         let r = d.x.hypot(d.z);
         let uv = Vec2::new(0.5 + d.x.atan2(d.z) / TAU, 0.5 + d.y.atan2(r) / PI);
-        Angular {
-            uv,
-            on_axis: r <= self.axis_tolerance,
-        }
+        Angular { uv, on_axis: r <= self.axis_tolerance }
     }
 }
 
@@ -175,12 +153,7 @@ fn wrapped(b: &mut Builder, t: usize, angular: impl Fn(Vec3) -> Angular) {
 // on the axis take the mean u' of the others, or 1 (the seam) when the
 // triangle crosses it, so that the cut runs through them.
 fn unwrap_seam(corners: [(u32, Angular); 3]) -> [Corner; 3] {
-    let off_axis = || {
-        corners
-            .iter()
-            .filter(|(_, a)| !a.on_axis)
-            .map(|(_, a)| a.uv.x)
-    };
+    let off_axis = || corners.iter().filter(|(_, a)| !a.on_axis).map(|(_, a)| a.uv.x);
     let (lo, hi) = off_axis().fold((f32::MAX, f32::MIN), |(lo, hi), u| (lo.min(u), hi.max(u)));
     let crosses = hi - lo > 0.5;
     let unwrapped = |u: f32| if crosses && u < 0.5 { u + 1.0 } else { u };
@@ -201,9 +174,7 @@ fn unwrap_seam(corners: [(u32, Angular); 3]) -> [Corner; 3] {
 // at t = (1 − u'_a)/(u'_b − u'_a) from its lower-numbered end a, so both
 // triangles on the edge cut it at the same point.
 fn split_at_seam(b: &mut Builder, t: usize, c: [Corner; 3]) {
-    let (lo, hi) = c.iter().fold((f32::MAX, f32::MIN), |(lo, hi), c| {
-        (lo.min(c.uv.x), hi.max(c.uv.x))
-    });
+    let (lo, hi) = c.iter().fold((f32::MAX, f32::MIN), |(lo, hi), c| (lo.min(c.uv.x), hi.max(c.uv.x)));
     if hi <= 1.0 {
         return b.polygon(t, &c);
     }
@@ -241,32 +212,19 @@ struct Corner {
 
 impl Corner {
     fn vertex(i: u32, uv: Vec2) -> Corner {
-        Corner {
-            a: i,
-            b: i,
-            t: 0.0,
-            uv,
-        }
+        Corner { a: i, b: i, t: 0.0, uv }
     }
 
     /// Where the edge p–q crosses u' = 1, measured from its lower vertex.
     fn on_seam(p: Corner, q: Corner) -> Corner {
         let (s, e) = if p.a <= q.a { (p, q) } else { (q, p) };
         let t = (1.0 - s.uv.x) / (e.uv.x - s.uv.x);
-        Corner {
-            a: s.a,
-            b: e.a,
-            t,
-            uv: Vec2::new(1.0, s.uv.y + (e.uv.y - s.uv.y) * t),
-        }
+        Corner { a: s.a, b: e.a, t, uv: Vec2::new(1.0, s.uv.y + (e.uv.y - s.uv.y) * t) }
     }
 
     /// u' − 1, for the part past the seam.
     fn past_seam(self) -> Corner {
-        Corner {
-            uv: Vec2::new(self.uv.x - 1.0, self.uv.y),
-            ..self
-        }
+        Corner { uv: Vec2::new(self.uv.x - 1.0, self.uv.y), ..self }
     }
 }
 
@@ -279,15 +237,8 @@ struct Builder<'m> {
 }
 
 fn rebuild(src: &TriMesh, mut emit: impl FnMut(&mut Builder, usize)) -> TriMesh {
-    let out = TriMesh {
-        materials: src.materials.clone(),
-        ..TriMesh::default()
-    };
-    let mut b = Builder {
-        src,
-        out,
-        index: FxHashMap::default(),
-    };
+    let out = TriMesh { materials: src.materials.clone(), ..TriMesh::default() };
+    let mut b = Builder { src, out, index: FxHashMap::default() };
     for t in 0..src.triangles.len() {
         emit(&mut b, t);
     }
@@ -314,9 +265,7 @@ impl Builder<'_> {
         }
         let (a, b) = (c.a as usize, c.b as usize);
         let i = self.out.positions.len() as u32;
-        self.out
-            .positions
-            .push(self.src.positions[a].lerp(self.src.positions[b], c.t));
+        self.out.positions.push(self.src.positions[a].lerp(self.src.positions[b], c.t));
         if let (Some(&na), Some(&nb)) = (self.src.normals.get(a), self.src.normals.get(b)) {
             self.out.normals.push(na.lerp(nb, c.t).normalize_or(na));
         }
@@ -331,32 +280,17 @@ mod tests {
     use super::*;
 
     fn angular(u: f32, on_axis: bool) -> Angular {
-        Angular {
-            uv: Vec2::new(u, 0.5),
-            on_axis,
-        }
+        Angular { uv: Vec2::new(u, 0.5), on_axis }
     }
 
     #[test]
     fn seam_triangles_unwrap_and_poles_take_their_neighbours_u() {
         let us = |c: [Corner; 3]| c.map(|c| c.uv.x);
-        let crossing = [
-            (0, angular(0.9, false)),
-            (1, angular(0.1, false)),
-            (2, angular(0.3, true)),
-        ];
+        let crossing = [(0, angular(0.9, false)), (1, angular(0.1, false)), (2, angular(0.3, true))];
         assert_eq!(us(unwrap_seam(crossing)), [0.9, 1.1, 1.0]);
-        let fan = [
-            (0, angular(0.2, false)),
-            (1, angular(0.4, false)),
-            (2, angular(0.9, true)),
-        ];
+        let fan = [(0, angular(0.2, false)), (1, angular(0.4, false)), (2, angular(0.9, true))];
         assert_eq!(us(unwrap_seam(fan)), [0.2, 0.4, 0.3]);
-        let all_axis = [
-            (0, angular(0.2, true)),
-            (1, angular(0.4, true)),
-            (2, angular(0.9, true)),
-        ];
+        let all_axis = [(0, angular(0.2, true)), (1, angular(0.4, true)), (2, angular(0.9, true))];
         assert_eq!(us(unwrap_seam(all_axis)), [0.5; 3]);
     }
 }

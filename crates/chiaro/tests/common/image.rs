@@ -51,11 +51,7 @@ pub fn differing_channels(a: &[u8], b: &[u8], tolerance: u8) -> usize {
 
 /// How many pixels of `a` and `b` differ by more than `tolerance` in some channel.
 pub fn differing_pixels(a: &RgbImage, b: &RgbImage, tolerance: u8) -> usize {
-    a.pixels
-        .chunks(3)
-        .zip(b.pixels.chunks(3))
-        .filter(|(p, q)| p.iter().zip(q.iter()).any(|(x, y)| x.abs_diff(*y) > tolerance))
-        .count()
+    a.pixels.chunks(3).zip(b.pixels.chunks(3)).filter(|(p, q)| p.iter().zip(q.iter()).any(|(x, y)| x.abs_diff(*y) > tolerance)).count()
 }
 
 /// How many pixels have a red channel in `partial`, and the mean red in [0, 1].

@@ -14,8 +14,8 @@ pub mod snippets;
 pub use image::{level, pixel, red};
 
 use chiaro::scene::{demo_scene, parse_scene, Scene, SceneFormat};
-use chiaro::RgbImage;
 use chiaro::Renderer;
+use chiaro::RgbImage;
 use std::path::{Path, PathBuf};
 
 // ------------------------------------------------------------------ files
@@ -38,10 +38,8 @@ pub fn model(relative: &str) -> PathBuf {
 /// The `.toml` files directly in `dir`, sorted.
 pub fn toml_files(dir: &Path) -> Vec<PathBuf> {
     let entries = std::fs::read_dir(dir).unwrap_or_else(|e| panic!("cannot read {}: {e}", dir.display()));
-    let mut files: Vec<PathBuf> = entries
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
-        .collect();
+    let mut files: Vec<PathBuf> =
+        entries.filter_map(|e| e.ok().map(|e| e.path())).filter(|p| p.extension().is_some_and(|x| x == "toml")).collect();
     files.sort();
     files
 }

@@ -3,10 +3,10 @@
 
 use super::*;
 use chiaro::geometry::bezier::{parse_patches, read_patches, tessellate, BezierPatch};
-use chiaro::shapes::build_shape;
 use chiaro::geometry::normals::weld_positions;
 use chiaro::geometry::teapot::{teapot, teapot_patches, z_up_to_y_up, TEAPOT_PATCH_COUNT};
 use chiaro::scene::{NormalMode, Shape};
+use chiaro::shapes::build_shape;
 use glam::Vec3;
 use std::path::Path;
 
@@ -37,15 +37,9 @@ fn a_flat_patch_evaluates_linearly_with_normal_z() {
     let patch = flat_patch(2.0);
     for (u, v) in [(0.0, 0.0), (0.25, 0.5), (1.0, 0.3), (0.7, 1.0)] {
         let p = patch.evaluate(u, v);
-        assert!(
-            (p - Vec3::new(2.0 * u, 2.0 * v, 0.0)).length() < 1e-6,
-            "P({u}, {v}) = {p}"
-        );
+        assert!((p - Vec3::new(2.0 * u, 2.0 * v, 0.0)).length() < 1e-6, "P({u}, {v}) = {p}");
         let (du, dv) = patch.derivatives(u, v);
-        assert!(
-            (du - Vec3::new(2.0, 0.0, 0.0)).length() < 1e-5
-                && (dv - Vec3::new(0.0, 2.0, 0.0)).length() < 1e-5
-        );
+        assert!((du - Vec3::new(2.0, 0.0, 0.0)).length() < 1e-5 && (dv - Vec3::new(0.0, 2.0, 0.0)).length() < 1e-5);
         assert!((patch.normal(u, v) - Vec3::Z).length() < 1e-6);
     }
 }
@@ -58,18 +52,10 @@ fn derivatives_match_finite_differences() {
         let (du, dv) = patch.derivatives(u, v);
         let fd_u = (patch.evaluate(u + h, v) - patch.evaluate(u - h, v)) / (2.0 * h);
         let fd_v = (patch.evaluate(u, v + h) - patch.evaluate(u, v - h)) / (2.0 * h);
-        assert!(
-            (du - fd_u).length() < 2e-3 * du.length().max(1.0),
-            "∂u {du} vs {fd_u}"
-        );
-        assert!(
-            (dv - fd_v).length() < 2e-3 * dv.length().max(1.0),
-            "∂v {dv} vs {fd_v}"
-        );
+        assert!((du - fd_u).length() < 2e-3 * du.length().max(1.0), "∂u {du} vs {fd_u}");
+        assert!((dv - fd_v).length() < 2e-3 * dv.length().max(1.0), "∂v {dv} vs {fd_v}");
         let n = patch.normal(u, v);
-        assert!(
-            n.dot(du).abs() < 1e-4 && n.dot(dv).abs() < 1e-4 && (n.length() - 1.0).abs() < 1e-6
-        );
+        assert!(n.dot(du).abs() < 1e-4 && n.dot(dv).abs() < 1e-4 && (n.length() - 1.0).abs() < 1e-6);
     }
 }
 
@@ -82,17 +68,11 @@ fn a_degenerate_row_still_has_a_normal() {
     }
     for v in [0.0, 0.5, 1.0] {
         let n = patch.normal(0.0, v);
-        assert!(
-            (n - Vec3::Z).length() < 1e-3,
-            "normal at the pole, v = {v}: {n}"
-        );
+        assert!((n - Vec3::Z).length() < 1e-3, "normal at the pole, v = {v}: {n}");
     }
     let mesh = tessellate(&[patch], 6);
     assert_no_zero_area(&mesh, "pole patch");
-    assert!(mesh
-        .normals
-        .iter()
-        .all(|n| n.is_finite() && (n.length() - 1.0).abs() < 1e-5));
+    assert!(mesh.normals.iter().all(|n| n.is_finite() && (n.length() - 1.0).abs() < 1e-5));
 }
 
 #[test]
@@ -103,12 +83,7 @@ fn newell_and_bpt_readers_give_identical_tessellations() {
     assert_eq!(newell, bpt);
     assert_eq!(tessellate(&newell, 7), tessellate(&bpt, 7));
     // The built-in teapot is the same data turned y-up.
-    let turned: Vec<BezierPatch> = newell
-        .iter()
-        .map(|p| BezierPatch {
-            points: p.points.map(z_up_to_y_up),
-        })
-        .collect();
+    let turned: Vec<BezierPatch> = newell.iter().map(|p| BezierPatch { points: p.points.map(z_up_to_y_up) }).collect();
     assert_eq!(turned, teapot_patches().unwrap());
 }
 
@@ -121,27 +96,17 @@ fn the_teapot_stands_y_up_on_y_0_about_6_wide_and_3_15_tall() {
     assert!((hi.y - KNOB_TOP_Y).abs() < 1e-5, "top at y = {}", hi.y);
     let width = hi.x - lo.x;
     assert!((5.5..6.6).contains(&width), "width {width}");
-    assert!(
-        (lo.z + 2.0).abs() < 0.05 && (hi.z - 2.0).abs() < 0.05,
-        "depth {lo} {hi}"
-    );
+    assert!((lo.z + 2.0).abs() < 0.05 && (hi.z - 2.0).abs() < 0.05, "depth {lo} {hi}");
 }
 
 #[test]
 fn the_teapot_is_wound_outwards_consistently() {
     let mesh = teapot(12).unwrap();
     assert_no_zero_area(&mesh, "teapot");
-    assert!(
-        signed_volume(&mesh) > 0.0,
-        "teapot volume {}",
-        signed_volume(&mesh)
-    );
+    assert!(signed_volume(&mesh) > 0.0, "teapot volume {}", signed_volume(&mesh));
     // Consistent winding: no edge is used twice in the same direction.
     for (&(a, b), &count) in &directed_edges(&mesh) {
-        assert_eq!(
-            count, 1,
-            "teapot edge {a}→{b} used {count} times in the same direction"
-        );
+        assert_eq!(count, 1, "teapot edge {a}→{b} used {count} times in the same direction");
     }
     // Body points face away from the axis; the lid faces up, the bottom down.
     for t in 0..mesh.triangles.len() {
@@ -158,12 +123,7 @@ fn the_teapot_is_wound_outwards_consistently() {
 
 #[test]
 fn teapot_normals_are_finite_unit_and_agree_with_the_winding() {
-    for mode in [
-        NormalMode::Exact,
-        NormalMode::Average,
-        NormalMode::Angle,
-        NormalMode::Flat,
-    ] {
+    for mode in [NormalMode::Exact, NormalMode::Average, NormalMode::Angle, NormalMode::Flat] {
         for crease in [None, Some(40.0)] {
             let mesh = build_shape(&Shape::Teapot { segments: 8 }, mode, crease).unwrap();
             assert_normals_sane(&mesh, &format!("teapot {mode:?} {crease:?}"));
@@ -184,10 +144,7 @@ fn teapot_patch_seams_share_one_normal() {
             Some(m) => {
                 seams += 1;
                 let angle = m.cross(n).length().atan2(m.dot(n)).to_degrees();
-                assert!(
-                    !(1e-3..=30.0).contains(&angle),
-                    "seam vertex {v}: twins differ by {angle}°"
-                );
+                assert!(!(1e-3..=30.0).contains(&angle), "seam vertex {v}: twins differ by {angle}°");
             }
         }
     }
@@ -196,31 +153,21 @@ fn teapot_patch_seams_share_one_normal() {
 
 #[test]
 fn bezier_shape_reads_a_file_as_written() {
-    let shape = Shape::Bezier {
-        file: data_path("teapot/teapot"),
-        segments: 8,
-    };
+    let shape = Shape::Bezier { file: data_path("teapot/teapot"), segments: 8 };
     let mesh = build_shape(&shape, NormalMode::Exact, None).unwrap();
     let (lo, hi) = mesh.bounds().unwrap();
-    assert!(
-        lo.z.abs() < 1e-6 && (hi.z - 3.15).abs() < 1e-5,
-        "z-up as written: {lo} {hi}"
-    );
+    assert!(lo.z.abs() < 1e-6 && (hi.z - 3.15).abs() < 1e-5, "z-up as written: {lo} {hi}");
     assert_normals_sane(&mesh, "bezier teapot");
 }
 
 /// 16 `.bpt` point lines of a flat patch.
 fn bpt_points() -> String {
-    (0..16)
-        .map(|k| format!("{} {} 0\n", k / 4, k % 4))
-        .collect()
+    (0..16).map(|k| format!("{} {} 0\n", k / 4, k % 4)).collect()
 }
 
 /// The 16 Newell point lines and their count.
 fn newell_points() -> String {
-    let points: String = (0..16)
-        .map(|k| format!("{},{},0\n", k / 4, k % 4))
-        .collect();
+    let points: String = (0..16).map(|k| format!("{},{},0\n", k / 4, k % 4)).collect();
     format!("16\n{points}")
 }
 
@@ -251,54 +198,18 @@ fn bad_patch_cases() -> Vec<(String, &'static str)> {
         ("1\n".into(), "line 2: unexpected end"),
         (format!("2\n3 3\n{pts}"), "line 19: unexpected end"),
         (format!("1\n2 3\n{pts}"), "line 2: patch 1 has degree 2 3"),
-        (
-            format!("1\nthree three\n{pts}"),
-            "line 2: expected the degree line",
-        ),
-        (
-            format!("1\n3 3\n{}nan 0 0\n", &pts[..pts.len() - 6]),
-            "line 18: coordinate 'nan' is not a finite",
-        ),
-        (
-            format!("1\n3 3\n1 x 0\n{pts}"),
-            "line 3: 'x' is not a number",
-        ),
-        (
-            format!("1\n3 3\n1 0\n{pts}"),
-            "line 3: expected 3 coordinates",
-        ),
-        (
-            format!("1\n3 3\n{pts}extra\n"),
-            "line 19: unexpected content",
-        ),
-        (
-            format!("1\n{}{}", indices("17"), newell_points()),
-            "line 2: point index 17 is out of range",
-        ),
-        (
-            format!("1\n{}{}", indices("0"), newell_points()),
-            "line 2: point index 0 is out of range",
-        ),
-        (
-            format!("1\n{}{}", indices("-3"), newell_points()),
-            "line 2: '-3' is not a point index",
-        ),
-        (
-            format!("1\n1,2,3\n{}", newell_points()),
-            "line 2: patch 1 has 3 indices",
-        ),
-        (
-            format!("1\n{}16\n0,0,0\n", indices("16")),
-            "line 5: unexpected end",
-        ),
-        (
-            format!("1\n{}16\n0,inf,0\n", indices("16")),
-            "line 4: coordinate 'inf' is not a finite",
-        ),
-        (
-            format!("1\n{}sixteen\n", indices("16")),
-            "line 3: expected the point count",
-        ),
+        (format!("1\nthree three\n{pts}"), "line 2: expected the degree line"),
+        (format!("1\n3 3\n{}nan 0 0\n", &pts[..pts.len() - 6]), "line 18: coordinate 'nan' is not a finite"),
+        (format!("1\n3 3\n1 x 0\n{pts}"), "line 3: 'x' is not a number"),
+        (format!("1\n3 3\n1 0\n{pts}"), "line 3: expected 3 coordinates"),
+        (format!("1\n3 3\n{pts}extra\n"), "line 19: unexpected content"),
+        (format!("1\n{}{}", indices("17"), newell_points()), "line 2: point index 17 is out of range"),
+        (format!("1\n{}{}", indices("0"), newell_points()), "line 2: point index 0 is out of range"),
+        (format!("1\n{}{}", indices("-3"), newell_points()), "line 2: '-3' is not a point index"),
+        (format!("1\n1,2,3\n{}", newell_points()), "line 2: patch 1 has 3 indices"),
+        (format!("1\n{}16\n0,0,0\n", indices("16")), "line 5: unexpected end"),
+        (format!("1\n{}16\n0,inf,0\n", indices("16")), "line 4: coordinate 'inf' is not a finite"),
+        (format!("1\n{}sixteen\n", indices("16")), "line 3: expected the point count"),
     ]
 }
 
@@ -310,14 +221,8 @@ fn bad_patch_files_name_the_line() {
         let path = dir.path().join(format!("case{k}.bpt"));
         std::fs::write(&path, text).unwrap();
         let message = read_patches(&path).expect_err(expected).to_string();
-        assert!(
-            message.contains(expected),
-            "case {k}: '{message}' lacks '{expected}'"
-        );
-        assert!(
-            message.contains(&format!("case{k}.bpt")) && !message.contains('\n'),
-            "{message}"
-        );
+        assert!(message.contains(expected), "case {k}: '{message}' lacks '{expected}'");
+        assert!(message.contains(&format!("case{k}.bpt")) && !message.contains('\n'), "{message}");
     }
 }
 
@@ -325,20 +230,11 @@ fn bad_patch_files_name_the_line() {
 fn missing_and_binary_patch_files_are_errors() {
     let dir = tempfile::tempdir().unwrap();
     let missing = dir.path().join("nope.bpt");
-    assert!(read_patches(&missing)
-        .unwrap_err()
-        .to_string()
-        .contains("nope.bpt"));
+    assert!(read_patches(&missing).unwrap_err().to_string().contains("nope.bpt"));
     let binary = dir.path().join("binary.bpt");
     std::fs::write(&binary, [0xff, 0xfe, 0x00, 0x80]).unwrap();
-    assert!(read_patches(&binary)
-        .unwrap_err()
-        .to_string()
-        .contains("UTF-8"));
-    let shape = Shape::Bezier {
-        file: missing,
-        segments: 8,
-    };
+    assert!(read_patches(&binary).unwrap_err().to_string().contains("UTF-8"));
+    let shape = Shape::Bezier { file: missing, segments: 8 };
     assert!(build_shape(&shape, NormalMode::Average, None).is_err());
 }
 
@@ -349,15 +245,7 @@ fn a_patch_file_too_big_to_tessellate_is_refused() {
     let patch = format!("3 3\n{}", bpt_points());
     std::fs::write(&path, format!("300\n{}", patch.repeat(300))).unwrap();
     assert_eq!(read_patches(&path).unwrap().len(), 300);
-    let shape = Shape::Bezier {
-        file: path,
-        segments: 256,
-    };
-    let message = build_shape(&shape, NormalMode::Average, None)
-        .unwrap_err()
-        .to_string();
-    assert!(
-        message.contains("many.bpt") && message.contains("triangles"),
-        "{message}"
-    );
+    let shape = Shape::Bezier { file: path, segments: 256 };
+    let message = build_shape(&shape, NormalMode::Average, None).unwrap_err().to_string();
+    assert!(message.contains("many.bpt") && message.contains("triangles"), "{message}");
 }

@@ -24,17 +24,13 @@ impl Layout {
 }
 
 /// Accessor `index` as vectors of `N` floats.
-pub(super) fn read_vectors<const N: usize>(
-    doc: &Doc,
-    index: Index<Accessor>,
-) -> Result<Vec<[f32; N]>, String> {
+pub(super) fn read_vectors<const N: usize>(doc: &Doc, index: Index<Accessor>) -> Result<Vec<[f32; N]>, String> {
     read(doc, index, to_float)
 }
 
 /// Accessor `index` as vertex indices: unsigned integer scalars.
 pub(super) fn read_indices(doc: &Doc, index: Index<Accessor>) -> Result<Vec<u32>, String> {
-    let layout =
-        layout(get(doc, index)?).map_err(|why| format!("accessor {}: {why}", index.value()))?;
+    let layout = layout(get(doc, index)?).map_err(|why| format!("accessor {}: {why}", index.value()))?;
     if !matches!(layout.component, ComponentType::U8 | ComponentType::U16 | ComponentType::U32) {
         return Err(format!("accessor {}: indices must be unsigned integers", index.value()));
     }
@@ -113,16 +109,12 @@ fn apply_sparse<const N: usize, T: Copy + Default>(
     };
     let index_type = index_type.0;
     let (indices, values) = (&sparse.indices, &sparse.values);
-    let indices =
-        elements(doc, indices.buffer_view, indices.byte_offset.0, count, index_type.size(), false)?;
-    let values =
-        elements(doc, values.buffer_view, values.byte_offset.0, count, layout.size(), false)?;
+    let indices = elements(doc, indices.buffer_view, indices.byte_offset.0, count, index_type.size(), false)?;
+    let values = elements(doc, values.buffer_view, values.byte_offset.0, count, layout.size(), false)?;
     let len = out.len();
     for (index, value) in indices.zip(values) {
         let i = component(index_type, index) as usize;
-        let slot = out
-            .get_mut(i)
-            .ok_or_else(|| format!("sparse index {i} is out of range ({len} elements)"))?;
+        let slot = out.get_mut(i).ok_or_else(|| format!("sparse index {i} is out of range ({len} elements)"))?;
         *slot = decode(layout, value, convert);
     }
     Ok(())
@@ -142,34 +134,23 @@ fn elements<'d>(
     let view_stride = doc.root.get(view).and_then(|v| v.byte_stride).map(|s| s.0);
     let stride = view_stride.filter(|_| strided).unwrap_or(size);
     if stride < size {
-        return Err(format!(
-            "buffer view {}: byteStride {stride} is less than the element size {size}",
-            view.value()
-        ));
+        return Err(format!("buffer view {}: byteStride {stride} is less than the element size {size}", view.value()));
     }
     // The last element ends at offset + stride·(count − 1) + size.
     let end = match count {
         0 => Some(offset),
-        n => (n as u64 - 1)
-            .checked_mul(stride as u64)
-            .and_then(|x| x.checked_add(offset)?.checked_add(size as u64)),
+        n => (n as u64 - 1).checked_mul(stride as u64).and_then(|x| x.checked_add(offset)?.checked_add(size as u64)),
     };
     let range = end.and_then(|end| Some(usize::try_from(offset).ok()?..usize::try_from(end).ok()?));
     let data = range.and_then(|r| bytes.get(r)).ok_or_else(|| {
         let (v, len) = (view.value(), bytes.len());
-        format!(
-            "{count} elements of {size} bytes at {offset} overrun buffer view {v} ({len} bytes)"
-        )
+        format!("{count} elements of {size} bytes at {offset} overrun buffer view {v} ({len} bytes)")
     })?;
     Ok(data.chunks(stride).map(move |chunk| chunk.get(..size).unwrap_or(chunk)))
 }
 
 /// One element: its components, each decoded and converted.
-fn decode<const N: usize, T: Copy + Default>(
-    layout: Layout,
-    bytes: &[u8],
-    convert: fn(Layout, f64) -> T,
-) -> [T; N] {
+fn decode<const N: usize, T: Copy + Default>(layout: Layout, bytes: &[u8], convert: fn(Layout, f64) -> T) -> [T; N] {
     let mut out = [T::default(); N];
     for (slot, c) in out.iter_mut().zip(bytes.chunks_exact(layout.component.size())) {
         *slot = convert(layout, component(layout.component, c));

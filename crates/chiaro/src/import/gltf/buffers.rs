@@ -2,12 +2,12 @@
 //! files named by relative (percent-encoded) URIs next to the .gltf file.
 
 use super::Doc;
+use crate::files::{inside_folder, open_regular, Limit};
 use crate::geometry::TextureSource;
 use crate::import::MAX_FILE_BYTES;
 use ::gltf::json;
 use base64::engine::{general_purpose::GeneralPurposeConfig, DecodePaddingMode, GeneralPurpose};
 use base64::Engine;
-use crate::files::{inside_folder, open_regular, Limit};
 use std::borrow::Cow;
 use std::io::Read;
 use std::path::{Path, PathBuf};
@@ -20,17 +20,14 @@ const CHUNK_BIN: u32 = 0x004E_4942;
 /// Base64 as files write it: padding optional, stray trailing bits allowed.
 const BASE64: GeneralPurpose = GeneralPurpose::new(
     &base64::alphabet::STANDARD,
-    GeneralPurposeConfig::new()
-        .with_decode_padding_mode(DecodePaddingMode::Indifferent)
-        .with_decode_allow_trailing_bits(true),
+    GeneralPurposeConfig::new().with_decode_padding_mode(DecodePaddingMode::Indifferent).with_decode_allow_trailing_bits(true),
 );
 
 /// The JSON and BIN chunks of a GLB file: a 12-byte header ("glTF", version
 /// 2, total length), then chunks of (length, type, data); unknown chunk
 /// types are skipped, as the specification asks.
 pub(super) fn split_glb(bytes: &[u8]) -> Result<(&[u8], Option<&[u8]>), String> {
-    let word =
-        |at: usize| bytes.get(at..at + 4).and_then(|b| b.try_into().ok()).map(u32::from_le_bytes);
+    let word = |at: usize| bytes.get(at..at + 4).and_then(|b| b.try_into().ok()).map(u32::from_le_bytes);
     let (Some(version), Some(length)) = (word(4), word(8)) else {
         return Err("truncated GLB header".into());
     };
@@ -39,10 +36,7 @@ pub(super) fn split_glb(bytes: &[u8]) -> Result<(&[u8], Option<&[u8]>), String> 
     }
     let length = length as usize;
     if length > bytes.len() {
-        return Err(format!(
-            "truncated: the GLB header says {length} bytes, the file has {}",
-            bytes.len()
-        ));
+        return Err(format!("truncated: the GLB header says {length} bytes, the file has {}", bytes.len()));
     }
     let (mut json, mut bin, mut at) = (None, None, 12);
     while at + 8 <= length {
@@ -67,11 +61,7 @@ pub(super) fn split_glb(bytes: &[u8]) -> Result<(&[u8], Option<&[u8]>), String> 
 /// chunk for a buffer without uri, else its data URI or the first
 /// `byteLength` bytes of its file. All buffers together are at most
 /// `MAX_FILE_BYTES`.
-pub(super) fn load_buffers<'a>(
-    path: &Path,
-    root: &json::Root,
-    bin: Option<&'a [u8]>,
-) -> Result<Vec<Cow<'a, [u8]>>, String> {
+pub(super) fn load_buffers<'a>(path: &Path, root: &json::Root, bin: Option<&'a [u8]>) -> Result<Vec<Cow<'a, [u8]>>, String> {
     let mut total: u64 = 0;
     let mut out = Vec::with_capacity(root.buffers.len());
     for (i, buffer) in root.buffers.iter().enumerate() {
@@ -82,15 +72,10 @@ pub(super) fn load_buffers<'a>(
         let bytes: Cow<[u8]> = match (&buffer.uri, bin) {
             (Some(uri), _) => Cow::Owned(uri_bytes(path, uri, wanted)?),
             (None, Some(bin)) => Cow::Borrowed(bin),
-            (None, None) => {
-                return Err(format!("buffer {i} has no uri and there is no GLB BIN chunk"))
-            }
+            (None, None) => return Err(format!("buffer {i} has no uri and there is no GLB BIN chunk")),
         };
         if (bytes.len() as u64) < wanted {
-            return Err(format!(
-                "buffer {i} has {} bytes, fewer than its byteLength {wanted}",
-                bytes.len()
-            ));
+            return Err(format!("buffer {i} has {} bytes, fewer than its byteLength {wanted}", bytes.len()));
         }
         total += bytes.len() as u64;
         out.push(bytes);
@@ -129,51 +114,33 @@ fn data_uri(uri: &str) -> Option<Result<Vec<u8>, String>> {
 /// .gltf file (`files::inside_folder`: no absolute paths, no `..`).
 fn uri_path(path: &Path, uri: &str) -> Result<PathBuf, String> {
     if uri.contains("://") {
-        return Err(format!(
-            "URI {:?}: only relative files and data URIs are read",
-            crate::error::one_line(uri)
-        ));
+        return Err(format!("URI {:?}: only relative files and data URIs are read", crate::error::one_line(uri)));
     }
     let name = percent_encoding::percent_decode_str(uri).decode_utf8_lossy();
     inside_folder(path.parent().unwrap_or(Path::new("")), &name).map_err(|why| format!("URI {why}"))
 }
 
 /// The bytes of buffer view `index`, checked against its buffer.
-pub(super) fn view_bytes<'d>(
-    doc: &'d Doc,
-    index: json::Index<json::buffer::View>,
-) -> Result<&'d [u8], String> {
+pub(super) fn view_bytes<'d>(doc: &'d Doc, index: json::Index<json::buffer::View>) -> Result<&'d [u8], String> {
     let i = index.value();
     let view = doc.root.get(index).ok_or_else(|| format!("buffer view {i} does not exist"))?;
-    let buffer = doc
-        .buffers
-        .get(view.buffer.value())
-        .ok_or_else(|| format!("buffer view {i}: buffer {} does not exist", view.buffer.value()))?;
+    let buffer =
+        doc.buffers.get(view.buffer.value()).ok_or_else(|| format!("buffer view {i}: buffer {} does not exist", view.buffer.value()))?;
     let start = view.byte_offset.map_or(0, |o| o.0);
     let length = view.byte_length.0;
-    let range = start
-        .checked_add(length)
-        .and_then(|end| Some((usize::try_from(start).ok()?, usize::try_from(end).ok()?)));
+    let range = start.checked_add(length).and_then(|end| Some((usize::try_from(start).ok()?, usize::try_from(end).ok()?)));
     range.and_then(|(s, e)| buffer.get(s..e)).ok_or_else(|| {
         let (b, len) = (view.buffer.value(), buffer.len());
-        format!(
-            "buffer view {i} ({length} bytes at {start}) does not fit in buffer {b} ({len} bytes)"
-        )
+        format!("buffer view {i} ({length} bytes at {start}) does not fit in buffer {b} ({len} bytes)")
     })
 }
 
 /// Where the encoded bytes of image `index` are: its data URI or buffer view
 /// (embedded), or a file next to the .gltf, which must exist.
-pub(super) fn image_source(
-    doc: &Doc,
-    index: json::Index<json::Image>,
-) -> Result<TextureSource, String> {
+pub(super) fn image_source(doc: &Doc, index: json::Index<json::Image>) -> Result<TextureSource, String> {
     let i = index.value();
     let image = doc.root.get(index).ok_or_else(|| format!("image {i} does not exist"))?;
-    let embedded = |bytes: &[u8]| TextureSource::Embedded {
-        name: format!("{}: image {i}", doc.path.display()),
-        bytes: Arc::from(bytes),
-    };
+    let embedded = |bytes: &[u8]| TextureSource::Embedded { name: format!("{}: image {i}", doc.path.display()), bytes: Arc::from(bytes) };
     match (&image.uri, image.buffer_view) {
         (Some(uri), _) => match data_uri(uri) {
             Some(bytes) => Ok(embedded(&bytes.map_err(|why| format!("image {i}: {why}"))?)),
@@ -186,9 +153,7 @@ pub(super) fn image_source(
                 }
             }
         },
-        (None, Some(view)) => {
-            Ok(embedded(view_bytes(doc, view).map_err(|why| format!("image {i}: {why}"))?))
-        }
+        (None, Some(view)) => Ok(embedded(view_bytes(doc, view).map_err(|why| format!("image {i}: {why}"))?)),
         (None, None) => Err(format!("image {i} has neither a uri nor a bufferView")),
     }
 }

@@ -22,12 +22,7 @@ pub(super) struct Materials {
 
 impl Materials {
     /// The mesh material id of glTF material `index` (None: the default).
-    pub(super) fn id(
-        &mut self,
-        doc: &Doc,
-        index: Option<Index<json::Material>>,
-        warnings: &mut Vec<Warning>,
-    ) -> u32 {
+    pub(super) fn id(&mut self, doc: &Doc, index: Option<Index<json::Material>>, warnings: &mut Vec<Warning>) -> u32 {
         let key = index.map(|i| i.value());
         if let Some(&id) = self.ids.get(&key) {
             return id;
@@ -36,10 +31,7 @@ impl Materials {
             None => default_material(),
             Some((i, Some(material))) => file_material(doc, i, material, warnings),
             Some((i, None)) => {
-                doc.warn(
-                    warnings,
-                    format_args!("material {i} does not exist; the default is used"),
-                );
+                doc.warn(warnings, format_args!("material {i} does not exist; the default is used"));
                 default_material()
             }
         };
@@ -60,38 +52,24 @@ fn default_material() -> FileMaterial {
 }
 
 /// Material `i` as Phong colours: ambient = diffuse = the base colour.
-fn file_material(
-    doc: &Doc,
-    i: usize,
-    m: &json::Material,
-    warnings: &mut Vec<Warning>,
-) -> FileMaterial {
+fn file_material(doc: &Doc, i: usize, m: &json::Material, warnings: &mut Vec<Warning>) -> FileMaterial {
     let pbr = &m.pbr_metallic_roughness;
     let [r, g, b, a] = pbr.base_color_factor.0;
     let base = Vec3::new(r, g, b);
     let metallic = pbr.metallic_factor.0.clamp(0.0, 1.0);
     let alpha = match m.alpha_mode {
         Checked::Valid(GltfAlpha::Opaque) => AlphaMode::Opaque,
-        Checked::Valid(GltfAlpha::Mask) => {
-            AlphaMode::Mask { cutoff: m.alpha_cutoff.map_or(0.5, |c| c.0) }
-        }
+        Checked::Valid(GltfAlpha::Mask) => AlphaMode::Mask { cutoff: m.alpha_cutoff.map_or(0.5, |c| c.0) },
         Checked::Valid(GltfAlpha::Blend) => AlphaMode::Blend,
         Checked::Invalid => {
             doc.warn(warnings, format_args!("material {i}: unknown alphaMode; OPAQUE is used"));
             AlphaMode::Opaque
         }
     };
-    let mut read_texture = |slot: &str, index, tex_coord| {
-        texture(doc, &format!("material {i} {slot}"), index, tex_coord, warnings)
-    };
-    let base_texture = pbr
-        .base_color_texture
-        .as_ref()
-        .and_then(|t| read_texture("baseColorTexture", t.index, t.tex_coord));
-    let normal_texture =
-        m.normal_texture.as_ref().and_then(|t| read_texture("normalTexture", t.index, t.tex_coord));
-    let wrap =
-        base_texture.as_ref().or(normal_texture.as_ref()).map_or([TextureWrap::Repeat; 2], |t| t.1);
+    let mut read_texture = |slot: &str, index, tex_coord| texture(doc, &format!("material {i} {slot}"), index, tex_coord, warnings);
+    let base_texture = pbr.base_color_texture.as_ref().and_then(|t| read_texture("baseColorTexture", t.index, t.tex_coord));
+    let normal_texture = m.normal_texture.as_ref().and_then(|t| read_texture("normalTexture", t.index, t.tex_coord));
+    let wrap = base_texture.as_ref().or(normal_texture.as_ref()).map_or([TextureWrap::Repeat; 2], |t| t.1);
     FileMaterial {
         name: m.name.clone().unwrap_or_else(|| format!("material {i}")),
         ambient: base,
@@ -127,21 +105,13 @@ fn texture(
     warnings: &mut Vec<Warning>,
 ) -> Option<(TextureSource, [TextureWrap; 2])> {
     if tex_coord != 0 {
-        doc.warn(
-            warnings,
-            format_args!("{slot}: uses TEXCOORD_{tex_coord}; TEXCOORD_0 is used instead"),
-        );
+        doc.warn(warnings, format_args!("{slot}: uses TEXCOORD_{tex_coord}; TEXCOORD_0 is used instead"));
     }
     let Some(texture) = doc.root.get(index) else {
-        doc.warn(
-            warnings,
-            format_args!("{slot}: texture {} does not exist; ignored", index.value()),
-        );
+        doc.warn(warnings, format_args!("{slot}: texture {} does not exist; ignored", index.value()));
         return None;
     };
-    let source = image_source(doc, texture.source)
-        .map_err(|why| doc.warn(warnings, format_args!("{slot}: {why}; ignored")))
-        .ok()?;
+    let source = image_source(doc, texture.source).map_err(|why| doc.warn(warnings, format_args!("{slot}: {why}; ignored"))).ok()?;
     let sampler = texture.sampler.and_then(|s| {
         let found = doc.root.get(s);
         if found.is_none() {

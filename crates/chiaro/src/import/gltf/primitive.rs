@@ -11,18 +11,12 @@ use ::gltf::json::{accessor::Accessor, Index};
 use glam::{Vec2, Vec3};
 
 /// The pieces of mesh `index`: one per primitive with triangles.
-pub(super) fn read_mesh(
-    doc: &Doc,
-    index: usize,
-    materials: &mut Materials,
-    warnings: &mut Vec<Warning>,
-) -> Result<Vec<TriMesh>, String> {
+pub(super) fn read_mesh(doc: &Doc, index: usize, materials: &mut Materials, warnings: &mut Vec<Warning>) -> Result<Vec<TriMesh>, String> {
     let mesh = doc.root.meshes.get(index).ok_or_else(|| format!("mesh {index} does not exist"))?;
     let mut pieces = Vec::new();
     for (p, primitive) in mesh.primitives.iter().enumerate() {
         let name = format!("mesh {index} primitive {p}");
-        let piece = read_primitive(doc, primitive, &name, warnings)
-            .map_err(|why| format!("{name}: {why}"))?;
+        let piece = read_primitive(doc, primitive, &name, warnings).map_err(|why| format!("{name}: {why}"))?;
         if let Some(mut piece) = piece {
             let id = materials.id(doc, primitive.material, warnings);
             piece.triangle_materials = vec![id; piece.triangles.len()];
@@ -34,19 +28,11 @@ pub(super) fn read_mesh(
 
 /// One primitive's vertices and triangles; None (with a warning) when it
 /// draws no triangles.
-fn read_primitive(
-    doc: &Doc,
-    primitive: &Primitive,
-    name: &str,
-    warnings: &mut Vec<Warning>,
-) -> Result<Option<TriMesh>, String> {
+fn read_primitive(doc: &Doc, primitive: &Primitive, name: &str, warnings: &mut Vec<Warning>) -> Result<Option<TriMesh>, String> {
     let mode = match primitive.mode {
         Checked::Valid(m @ (Mode::Triangles | Mode::TriangleStrip | Mode::TriangleFan)) => m,
         Checked::Valid(m) => {
-            doc.warn(
-                warnings,
-                format_args!("{name}: mode {m:?} skipped (only triangles are drawn)"),
-            );
+            doc.warn(warnings, format_args!("{name}: mode {m:?} skipped (only triangles are drawn)"));
             return Ok(None);
         }
         Checked::Invalid => {
@@ -62,8 +48,7 @@ fn read_primitive(
     let positions: Vec<Vec3> = read_vectors(doc, position)?.into_iter().map(Vec3::from).collect();
     let n = positions.len();
     let normals = optional::<3>(doc, attribute(Semantic::Normals), n, name, "NORMAL", warnings)?;
-    let uvs =
-        optional::<2>(doc, attribute(Semantic::TexCoords(0)), n, name, "TEXCOORD_0", warnings)?;
+    let uvs = optional::<2>(doc, attribute(Semantic::TexCoords(0)), n, name, "TEXCOORD_0", warnings)?;
     let normals = normals.into_iter().map(Vec3::from).collect();
     // glTF's v runs down the image, chiaro's (like OBJ's) up it: v ← 1 − v.
     let uvs = uvs.into_iter().map(|[u, v]| Vec2::new(u, 1.0 - v)).collect();
@@ -76,13 +61,7 @@ fn read_primitive(
     }
     if mode == Mode::Triangles && indices.len() % 3 != 0 {
         let extra = indices.len() % 3;
-        doc.warn(
-            warnings,
-            format_args!(
-                "{name}: {} indices, not a multiple of 3; the last {extra} ignored",
-                indices.len()
-            ),
-        );
+        doc.warn(warnings, format_args!("{name}: {} indices, not a multiple of 3; the last {extra} ignored", indices.len()));
     }
     if primitive.targets.as_ref().is_some_and(|t| !t.is_empty()) {
         doc.warn(warnings, format_args!("{name}: morph targets ignored"));
@@ -109,10 +88,7 @@ fn optional<const N: usize>(
     let values = read_vectors::<N>(doc, accessor)?;
     if values.len() != vertices {
         let count = values.len();
-        doc.warn(
-            warnings,
-            format_args!("{name}: {count} {what} values for {vertices} vertices; ignored"),
-        );
+        doc.warn(warnings, format_args!("{name}: {count} {what} values for {vertices} vertices; ignored"));
         return Ok(Vec::new());
     }
     Ok(values)
@@ -134,10 +110,7 @@ fn assemble(mode: Mode, indices: &[u32]) -> Vec<[u32; 3]> {
             })
             .collect(),
         Mode::TriangleFan => match indices.split_first() {
-            Some((&first, rest)) => rest
-                .windows(2)
-                .filter_map(|w| <[u32; 2]>::try_from(w).ok().map(|[b, c]| [b, c, first]))
-                .collect(),
+            Some((&first, rest)) => rest.windows(2).filter_map(|w| <[u32; 2]>::try_from(w).ok().map(|[b, c]| [b, c, first])).collect(),
             None => Vec::new(),
         },
         _ => indices.chunks_exact(3).filter_map(triple).collect(),
