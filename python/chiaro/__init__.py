@@ -1,0 +1,30 @@
+"""chiaro: a fast CPU renderer for the visual realism of CAD and geometric
+models, from Python. Scenes in the scene format (`Scene.load`,
+`Scene.from_toml`, `Scene.from_dict`, or built in code with `add_mesh` and
+`add_shape`), meshes from numpy, trimesh and PyVista, STEP and IGES parts
+through OpenCASCADE (`load_step`, the `step` extra), frames as numpy arrays
+(`Scene.render`, `Renderer` for many frames with live changes), and batches
+on any `concurrent.futures` executor, Dask's included (`render_many`).
+Everything that renders is the Rust engine; docs/python.md is the guide."""
+
+from ._chiaro import ChiaroError, __version__
+from ._arrays import Mesh
+from ._image import Image
+from ._scene import Renderer, Scene
+from .batch import BatchError, Job, render_many, turntable
+from .step import StepMesh, load_step
+
+__all__ = [
+    "BatchError",
+    "ChiaroError",
+    "Image",
+    "Job",
+    "Mesh",
+    "Renderer",
+    "Scene",
+    "StepMesh",
+    "load_step",
+    "render_many",
+    "turntable",
+    "__version__",
+]
