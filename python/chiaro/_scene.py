@@ -22,6 +22,11 @@ _ARRAY_KEYS = ("positions", "triangles", "vertex_normals", "uvs", "vertex_colors
 # What an object given as a Python mesh is sent as; the engine then swaps in the mesh.
 _PLACEHOLDER = {"positions": [[0, 0, 0], [1, 0, 0], [0, 1, 0]], "triangles": [[0, 1, 2]]}
 _SHADINGS = ("flat", "gouraud", "phong")
+_DEFAULT_EDGES = {"shaded": ("none",), "wireframe": ("all",), "hidden-line": ("feature", "silhouette")}
+
+
+def _edges(value) -> tuple:
+    return (value,) if isinstance(value, str) else tuple(value or ())
 
 
 def _cpos(value):
@@ -41,6 +46,14 @@ class RenderTable(Table):
     def __init__(self, d: dict, owner, framer):
         super().__init__(d, owner)
         object.__setattr__(self, "_framer", framer)
+
+    def __setitem__(self, key: str, value) -> None:
+        # `edges` defaults by style (docs/scene-format.md): a style change
+        # carries a default `edges` along, as the parser would choose it.
+        old = self._d.get("style")
+        if key == "style" and _edges(self._d.get("edges")) == _DEFAULT_EDGES.get(old) and value in _DEFAULT_EDGES:
+            self._owner._edit(self._d, "edges", list(_DEFAULT_EDGES[value]))
+        super().__setitem__(key, value)
 
     def __call__(self, width=None, height=None, samples=None, passes=None, threads=None) -> Image:
         """Renders a frame: see `Scene.render_image`."""
@@ -250,7 +263,8 @@ class Scene:
             value = {**value, **hidden}
         container[key] = value
         try:
-            self._renormalize() if isinstance(value, (dict, list)) else self._check()
+            tables = isinstance(value, dict) or (isinstance(value, list) and any(isinstance(v, dict) for v in value))
+            self._renormalize() if tables else self._check()
         except Exception:
             if old is _MISSING:
                 del container[key]
@@ -293,8 +307,7 @@ class Scene:
             if _MESH in old:
                 for k in _ARRAY_KEYS:
                     new.pop(k, None)
-        self._doc.clear()
-        self._doc.update(doc)
+        _merge(self._doc, doc)
 
     def __eq__(self, other) -> bool:
         return isinstance(other, Scene) and self._doc == other._doc
@@ -311,6 +324,22 @@ class Scene:
 
 
 _MISSING = object()
+
+
+def _merge(old, new):
+    """`new` written into `old` in place, so tables already handed out stay
+    tables of the scene; returns what takes `old`'s place."""
+    if isinstance(old, dict) and isinstance(new, dict):
+        for k in [k for k in old if k not in new and not k.startswith("__")]:
+            del old[k]
+        for k, v in new.items():
+            old[k] = _merge(old[k], v) if k in old else v
+        return old
+    if isinstance(old, list) and isinstance(new, list) and all(isinstance(v, dict) for v in old + new):
+        kept = [_merge(o, n) for o, n in zip(old, new)]
+        old[:] = kept + new[len(old):]
+        return old
+    return new
 
 
 def _normalized(text: str, format: str, base: str, origin: str) -> dict:
