@@ -235,11 +235,19 @@ def _tessellate(path, shape, styles) -> StepMesh:
         for fi, s in start.items():
             end = min((v for v in start.values() if v > s), default=len(vertices))
             colours[s:end] = per_face[fi - 1]
+    vertices = np.array(vertices, dtype=np.float64)
+    triangles = np.array(triangles, dtype=np.int64)
+    # OpenCASCADE leaves zero-area triangles at poles and apexes (two corners
+    # at one point, as the renderer welds them in float32): left out, the
+    # solid stays closed.
+    corners = vertices.astype(np.float32)[triangles]
+    kept = ~((corners[:, 0] == corners[:, 1]).all(1) | (corners[:, 1] == corners[:, 2]).all(1)
+             | (corners[:, 0] == corners[:, 2]).all(1))
     return StepMesh(
-        vertices=np.array(vertices, dtype=np.float64),
-        faces=np.array(triangles, dtype=np.int64),
+        vertices=vertices,
+        faces=triangles[kept],
         normals=np.array(normals, dtype=np.float64),
-        face_ids=np.array(face_ids, dtype=np.int64),
+        face_ids=np.array(face_ids, dtype=np.int64)[kept],
         edges=edges,
         colors=colours,
         face_colors=face_colors,
