@@ -10,7 +10,8 @@ Everything that renders is the Rust engine; docs/python.md is the guide."""
 from ._chiaro import ChiaroError, __version__
 from ._arrays import Mesh
 from ._image import Image
-from ._scene import Renderer, Scene
+from ._scene import RenderTable, Renderer, Scene
+from ._tables import Table, TableList, TableMap
 from .batch import BatchError, Job, render_many, turntable
 from .step import StepMesh, load_step
 
@@ -20,8 +21,12 @@ __all__ = [
     "Image",
     "Job",
     "Mesh",
+    "RenderTable",
     "Renderer",
     "Scene",
+    "Table",
+    "TableList",
+    "TableMap",
     "StepMesh",
     "load_step",
     "render_many",

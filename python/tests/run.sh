@@ -14,7 +14,7 @@ if [ ! -x "$venv/bin/python" ]; then
 fi
 "$venv/bin/python" -m pip install --quiet --upgrade pip
 "$venv/bin/python" -m pip install --quiet "maturin>=1.5,<2" numpy pytest
-for optional in trimesh "dask[distributed]" cadquery-ocp-novtk; do
+for optional in trimesh "dask[distributed]" cadquery-ocp-novtk mypy; do
     "$venv/bin/python" -m pip install --quiet "$optional" ||
         echo "run.sh: could not install $optional; the tests that need it will skip" >&2
 done
