@@ -83,16 +83,8 @@ class Scene:
         """Reads a scene file (.toml or .json); relative paths in it are taken
         from its folder, as the `chiaro` command does."""
         path = os.fspath(path)
-        ext = os.path.splitext(path)[1].lower()
-        if ext not in (".toml", ".json"):
-            raise _chiaro.ChiaroError(f"scene {path}: unknown scene format: the file name must end in .toml or .json")
-        try:
-            with open(path, encoding="utf-8") as f:
-                text = f.read()
-        except OSError as e:
-            raise _chiaro.ChiaroError(f"{path}: {e.strerror}") from None
         base = os.path.dirname(os.path.abspath(path))
-        return cls(_normalized(text, ext[1:], base, path), base, path)
+        return cls(_filled(json.loads(_chiaro.load(path))), base, path)
 
     @classmethod
     def from_toml(cls, text: str, base_dir=None, name="python scene") -> "Scene":
@@ -344,7 +336,10 @@ def _merge(old, new):
 
 def _normalized(text: str, format: str, base: str, origin: str) -> dict:
     """The scene's tables with every key (the engine's writer leaves empty arrays out)."""
-    doc = json.loads(_chiaro.normalize(text, format, base, origin))
+    return _filled(json.loads(_chiaro.normalize(text, format, base, origin)))
+
+
+def _filled(doc: dict) -> dict:
     for key in _LISTS:
         doc.setdefault(key, [])
     doc.setdefault("materials", {})

@@ -82,15 +82,17 @@ def test_errors_are_value_errors_with_the_parser_s_line():
     assert str(e.value) == "scene part.toml line 2: `camera.fov` must be strictly between 0 and 180, got 300"
 
 
-def test_load_gives_the_same_message_as_the_command(tmp_path):
+@pytest.mark.parametrize("case", ["bad value", "missing file"])
+def test_load_gives_the_same_message_as_the_command(tmp_path, case):
     bad = tmp_path / "bad.toml"
     bad.write_text('[[objects]]\nshape = "sphere"\nradius = -1.0\n')
+    path = {"bad value": bad, "missing file": tmp_path / "none.toml"}[case]
     with pytest.raises(chiaro.ChiaroError) as e:
-        chiaro.Scene.load(str(bad))
+        chiaro.Scene.load(str(path))
     command = cli()
     if command is None:
         pytest.skip("the chiaro command is not built (cargo build --release)")
-    run = subprocess.run([command, "render", str(bad), "-o", str(tmp_path / "x.png")], capture_output=True, text=True)
+    run = subprocess.run([command, "render", str(path), "-o", str(tmp_path / "x.png")], capture_output=True, text=True)
     assert run.returncode != 0
     assert str(e.value) in run.stderr.strip()
 

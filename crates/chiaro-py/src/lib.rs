@@ -127,6 +127,16 @@ fn normalize(py: Python<'_>, text: &str, format: &str, base_dir: &str, origin: &
     toml_json(&toml_text)
 }
 
+/// A scene file read as `chiaro render` reads it (same checks, same
+/// messages), written back as `normalize` writes it, relative to its folder.
+#[pyfunction]
+fn load(py: Python<'_>, path: &str) -> PyResult<String> {
+    let path = Path::new(path);
+    let base = path.parent().unwrap_or(Path::new(""));
+    let toml_text = py.allow_threads(|| chiaro::load_scene(path, &[]).map(|scene| scene.to_toml_relative_to(base)));
+    toml_json(&toml_text.map_err(error)?)
+}
+
 /// TOML text as JSON text.
 fn toml_json(text: &str) -> PyResult<String> {
     let value: toml::Value = toml::from_str(text).map_err(|e| PyValueError::new_err(e.to_string()))?;
@@ -267,6 +277,7 @@ fn _chiaro(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(to_toml, m)?)?;
     m.add_function(wrap_pyfunction!(png_bytes, m)?)?;
     m.add_function(wrap_pyfunction!(check, m)?)?;
+    m.add_function(wrap_pyfunction!(load, m)?)?;
     m.add("DEMO_SCENE_TOML", chiaro::scene::DEMO_SCENE_TOML)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
