@@ -1,6 +1,7 @@
 """Benchmark (not a test): 200 turntable frames of the demo scene rendered
 with chiaro.render_many on a Dask LocalCluster of 1 and of 2 workers (one
-thread each, on loopback), and the speed-up.
+thread each, on loopback; each worker's engine on one thread too, so
+workers are the only parallelism), and the speed-up.
 
     python python/bench/dask_turntable.py [--frames 200] [--width 480 --height 270]
 """
@@ -18,9 +19,9 @@ def run(workers: int, jobs) -> float:
                                   dashboard_address=None, silence_logs=40) as cluster:
         with distributed.Client(cluster) as client:
             executor = client.get_executor()
-            chiaro.render_many(jobs[:workers], executor)  # workers started and warm
+            chiaro.render_many(jobs[:workers], executor, threads=1)  # workers started and warm
             start = time.perf_counter()
-            images = chiaro.render_many(jobs, executor)
+            images = chiaro.render_many(jobs, executor, threads=1)
             seconds = time.perf_counter() - start
     assert len(images) == len(jobs)
     return seconds

@@ -69,11 +69,13 @@ def turntable(scene: Scene, frames: int = 72, axis: str = "y", degrees: float = 
     return jobs
 
 
-def render_many(jobs, executor=None, chunks=None, return_exceptions=False) -> list:
+def render_many(jobs, executor=None, chunks=None, return_exceptions=False, threads=None) -> list:
     """Renders `jobs` (`Job`s or `Scene`s) and returns their results in
     order: `Image`s, or the paths the workers wrote. `executor` is any
     `concurrent.futures.Executor` (None: here, one job after another).
-    `chunks` per scene defaults to the executor's worker count. A failed job
+    `chunks` per scene defaults to the executor's worker count; `threads`
+    bounds each worker's engine threads (default: every core of its
+    machine, so one worker per machine uses them all). A failed job
     raises `BatchError` once all are done, naming its scene; with
     `return_exceptions=True` its place holds the `ChiaroError` instead."""
     jobs = [j if isinstance(j, Job) else Job(j) for j in jobs]
@@ -87,11 +89,11 @@ def render_many(jobs, executor=None, chunks=None, return_exceptions=False) -> li
         size = math.ceil(len(indices) / min(n, len(indices)))
         for start in range(0, len(indices), size):
             part = [(i, jobs[i].changes, jobs[i].output, jobs[i].name) for i in indices[start:start + size]]
-            tasks.append((scene, part))
+            tasks.append((scene, part, threads))
     if executor is None:
-        outcomes = [_render_chunk(scene, part) for scene, part in tasks]
+        outcomes = [_render_chunk(*task) for task in tasks]
     else:
-        futures = [executor.submit(_render_chunk, scene, part) for scene, part in tasks]
+        futures = [executor.submit(_render_chunk, *task) for task in tasks]
         outcomes = [f.result() for f in futures]
     results: list = [None] * len(jobs)
     errors = {}
@@ -117,12 +119,12 @@ def _workers(executor) -> int:
     return getattr(executor, "_max_workers", None) or os.cpu_count() or 1
 
 
-def _render_chunk(scene: Scene, part: list) -> list:
+def _render_chunk(scene: Scene, part: list, threads=None) -> list:
     """Renders the jobs of one chunk with one renderer: (index, ok, Image,
     path or message) for each; runs on a worker."""
     out = []
     try:
-        renderer = Renderer(scene)
+        renderer = Renderer(scene, threads=threads)
     except Exception as e:
         return [(i, False, f"{name or scene._origin}: {e}") for i, _, _, name in part]
     base = scene.copy()

@@ -87,7 +87,7 @@ def test_a_failed_job_names_its_scene_and_the_others_complete():
 def test_workers_write_files(tmp_path):
     jobs = chiaro.turntable(demo(), frames=3, output=str(tmp_path / "spin_%03d.png"))
     with cf.ThreadPoolExecutor(2) as pool:
-        paths = chiaro.render_many(jobs, pool)
+        paths = chiaro.render_many(jobs, pool, threads=1)
     assert paths == [str(tmp_path / f"spin_{i:03d}.png") for i in range(3)]
     for path, expected in zip(paths, local_frames(jobs)):
         img = chiaro.Image(expected.shape[1], expected.shape[0], expected.reshape(-1))
