@@ -19,7 +19,7 @@ for optional in trimesh "dask[distributed]" cadquery-ocp-novtk mypy; do
         echo "run.sh: could not install $optional; the tests that need it will skip" >&2
 done
 # The chiaro command too: some tests compare with its output.
-(cd "$repo" && cargo build --release --quiet -p chiaro-cli)
+(cd "$repo" && cargo build --release --quiet --workspace --bins)
 (cd "$repo" && VIRTUAL_ENV="$venv" "$venv/bin/maturin" develop --release --quiet)
 cd "$repo"
 exec "$venv/bin/python" -m pytest -q python/tests "$@"
