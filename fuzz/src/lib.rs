@@ -1,8 +1,6 @@
 //! Helpers shared by the fuzz targets: a fresh scratch folder per input (the
-//! library reads files), input splitting, one rayon thread, and shrinking a
-//! parsed scene so that one iteration stays fast.
+//! library reads files), input splitting, and one rayon thread.
 
-use chiaro::scene::{Scene, Shape};
 use chiaro::{parse_scene, Renderer, SceneFormat};
 use std::path::{Path, PathBuf};
 use std::sync::Once;
@@ -46,28 +44,6 @@ pub fn one_thread() {
     });
 }
 
-/// A parsed scene made cheap to render: a tiny image, few samples, coarse
-/// tessellation and small shadow maps. Every value stays within the limits,
-/// so a valid scene stays valid.
-pub fn shrink(scene: &mut Scene) {
-    scene.image.width = scene.image.width.min(24);
-    scene.image.height = scene.image.height.min(24);
-    scene.image.samples = scene.image.samples.min(4);
-    scene.shadows.resolution = scene.shadows.resolution.min(32);
-    scene.shadows.samples = scene.shadows.samples.min(4);
-    for object in &mut scene.objects {
-        match &mut object.shape {
-            Shape::Sphere { segments, .. }
-            | Shape::Cylinder { segments, .. }
-            | Shape::Cone { segments, .. }
-            | Shape::Torus { segments, .. }
-            | Shape::Revolution { segments, .. } => *segments = (*segments).min(8),
-            Shape::Teapot { segments } | Shape::Bezier { segments, .. } => *segments = (*segments).min(2),
-            _ => {}
-        }
-    }
-}
-
 /// The scene targets: `data` is the scene text in `format`, then up to two
 /// `--set` overrides (PATH=VALUE), each after a NUL. A scene that parses is
 /// shrunk (tiny image, coarse tessellation) and rendered.
@@ -80,7 +56,7 @@ pub fn scene_input(data: &[u8], format: SceneFormat, name: &str) {
     let Ok(mut scene) = parse_scene(&text, format, dir.path(), name, &overrides) else {
         return;
     };
-    shrink(&mut scene);
+    scene.make_draft(24);
     if let Ok(renderer) = Renderer::with_threads(&scene, 1) {
         let _ = renderer.render();
     }

@@ -12,7 +12,7 @@ use chiaro::geometry::{read_patches, TextureSource};
 use chiaro::scene::{NormalMode, SceneFormat, Shape, TextureFilter};
 use chiaro::shapes::build_shape;
 use chiaro::texture::{ColorSpace, Sampler, Texture};
-use chiaro::{parse_scene, Renderer, Scene};
+use chiaro::{parse_scene, Renderer};
 use common::{data, repo, toml_files, Lcg, Scratch};
 use glam::Vec2;
 
@@ -71,30 +71,6 @@ fn mutated_textures_decode_or_fail_cleanly() {
     assert!(decoded > 0, "no mutant decoded: the run tried nothing but errors");
 }
 
-/// `scene` made small (image, tessellation, shadow maps) so a mutant that
-/// asks for much renders in a moment; None when a model file is involved
-/// (the mesh readers have their own mutation tests).
-fn small(mut scene: Scene) -> Option<Scene> {
-    scene.image.width = scene.image.width.min(16);
-    scene.image.height = scene.image.height.min(16);
-    scene.image.samples = scene.image.samples.min(4);
-    scene.shadows.resolution = scene.shadows.resolution.min(32);
-    scene.shadows.samples = scene.shadows.samples.min(2);
-    for object in &mut scene.objects {
-        match &mut object.shape {
-            Shape::Sphere { segments, .. }
-            | Shape::Cylinder { segments, .. }
-            | Shape::Cone { segments, .. }
-            | Shape::Torus { segments, .. }
-            | Shape::Revolution { segments, .. } => *segments = (*segments).min(8),
-            Shape::Teapot { segments } | Shape::Bezier { segments, .. } => *segments = (*segments).min(2),
-            Shape::Mesh { .. } => return None,
-            _ => {}
-        }
-    }
-    Some(scene)
-}
-
 #[test]
 fn mutated_scenes_parse_or_fail_cleanly() {
     let scenes = repo().join("tests/scenes");
@@ -110,12 +86,16 @@ fn mutated_scenes_parse_or_fail_cleanly() {
             let set: Vec<String> = overrides.get(rng.below(2 * overrides.len())).map(|o| o.to_string()).into_iter().collect();
             let text = String::from_utf8_lossy(&bytes);
             // The scene's own folder: its models and textures are found.
-            let Ok(scene) = parse_scene(&text, *format, &scenes, "mutant", &set) else { continue };
+            let Ok(mut scene) = parse_scene(&text, *format, &scenes, "mutant", &set) else { continue };
             parsed += 1;
-            if let Some(scene) = small(scene) {
-                if let Ok(renderer) = Renderer::with_threads(&scene, 1) {
-                    let _ = renderer.render();
-                }
+            // Made small so a mutant that asks for much renders in a moment;
+            // models are left out (the mesh readers have their own tests).
+            scene.make_draft(16);
+            if scene.objects.iter().any(|o| matches!(o.shape, Shape::Mesh { .. })) {
+                continue;
+            }
+            if let Ok(renderer) = Renderer::with_threads(&scene, 1) {
+                let _ = renderer.render();
             }
         }
     }

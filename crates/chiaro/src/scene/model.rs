@@ -41,6 +41,30 @@ impl Scene {
             sections: Vec::new(),
         }
     }
+
+    /// Makes the scene cheap to render, for previews and tests of everything
+    /// but the picture: the image at most `side` pixels a side and 4 samples,
+    /// shadow maps at most 32 texels and 2 soft samples, curved shapes at
+    /// most 8 segments and patches 2. Every value stays within the limits,
+    /// so a valid scene stays valid.
+    pub fn make_draft(&mut self, side: u32) {
+        self.image.width = self.image.width.min(side);
+        self.image.height = self.image.height.min(side);
+        self.image.samples = self.image.samples.min(4);
+        self.shadows.resolution = self.shadows.resolution.min(32);
+        self.shadows.samples = self.shadows.samples.min(2);
+        for object in &mut self.objects {
+            match &mut object.shape {
+                Shape::Sphere { segments, .. }
+                | Shape::Cylinder { segments, .. }
+                | Shape::Cone { segments, .. }
+                | Shape::Torus { segments, .. }
+                | Shape::Revolution { segments, .. } => *segments = (*segments).min(8),
+                Shape::Teapot { segments } | Shape::Bezier { segments, .. } => *segments = (*segments).min(2),
+                _ => {}
+            }
+        }
+    }
 }
 
 impl Default for Scene {
@@ -661,5 +685,19 @@ impl SectionPlane {
     /// True when this plane cuts object `index`.
     pub fn cuts(&self, index: usize) -> bool {
         self.objects.as_ref().is_none_or(|list| list.contains(&index))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::demo::demo_scene;
+
+    #[test]
+    fn a_draft_is_small_and_still_valid() {
+        let mut scene = demo_scene(&["image.samples=16".into(), "shadows.samples=64".into()]).unwrap();
+        scene.make_draft(24);
+        scene.validate().unwrap();
+        assert_eq!((scene.image.width, scene.image.height, scene.image.samples), (24, 24, 4));
+        assert_eq!((scene.shadows.resolution, scene.shadows.samples), (32, 2));
     }
 }
