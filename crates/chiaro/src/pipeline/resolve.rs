@@ -22,26 +22,26 @@ pub fn clamp_sample(c: Vec3) -> Vec3 {
 #[inline(always)]
 pub fn resolve_tile<const N: usize>(target: &Target, rect: &TileRect, buf: &mut TileBuffers) {
     let background = clamp_sample(target.background);
-    let resolved = &mut buf.resolved;
-    resolved.clear();
-    for y in rect.y0..rect.y1 {
-        let row = ((y - rect.y0) * rect.pitch) as usize;
-        for x in rect.x0..rect.x1 {
-            let base = (row + (x - rect.x0) as usize) * N;
-            let ids = &buf.ids[base..base + N];
+    let width = (rect.x1 - rect.x0) as usize;
+    let (resolved, ids, colors) = (&mut buf.resolved, &buf.ids, &buf.colors);
+    resolved.resize(3 * width * (rect.y1 - rect.y0) as usize, 0.0);
+    for (r, out_row) in resolved.chunks_exact_mut(3 * width).enumerate() {
+        let row = r * rect.pitch as usize;
+        for (x, out) in out_row.chunks_exact_mut(3).enumerate() {
+            let base = (row + x) * N;
+            let ids = &ids[base..base + N];
             let mut sum = Vec3::ZERO;
             for s in 0..N {
                 sum += if ids[s] == NO_TRIANGLE {
                     background
                 } else if N == 1 || ids[s] == COMPOSITED {
-                    clamp_sample(buf.colors[base + s])
+                    clamp_sample(colors[base + s])
                 } else {
                     let first = ids.iter().position(|&i| i == ids[s]).unwrap_or(s);
-                    clamp_sample(buf.colors[base + first])
+                    clamp_sample(colors[base + first])
                 };
             }
-            let c = sum * (1.0 / N as f32);
-            resolved.extend_from_slice(&[c.x, c.y, c.z]);
+            out.copy_from_slice(&(sum * (1.0 / N as f32)).to_array());
         }
     }
 }
@@ -66,14 +66,28 @@ pub fn encode(values: &[f32], output: OutputEncoding, out: &mut [u8]) {
 /// q = ⌊255·f(v) + ½⌋ for v in [0, 1], eight values at a time.
 #[inline(always)]
 fn quantize(values: &[f32], out: &mut [u8], f: impl Fn(F32x8) -> F32x8) {
-    let mut block = F32x8::ZERO;
-    for (o, v) in out.chunks_mut(LANES).zip(values.chunks(LANES)) {
-        block.0[..v.len()].copy_from_slice(v);
-        let q = f(block) * F32x8::splat(255.0) + F32x8::splat(0.5);
-        for (byte, &level) in o.iter_mut().zip(&q.0) {
-            *byte = level.clamp(0.0, 255.0) as u8;
-        }
+    let (mut blocks, mut bytes) = (values.chunks_exact(LANES), out.chunks_exact_mut(LANES));
+    for (v, o) in (&mut blocks).zip(&mut bytes) {
+        o.copy_from_slice(&levels(f(F32x8(v.try_into().expect("a block of LANES values")))));
     }
+    let (rest, rest_out) = (blocks.remainder(), bytes.into_remainder());
+    if !rest.is_empty() {
+        let mut block = F32x8::ZERO;
+        block.0[..rest.len()].copy_from_slice(rest);
+        rest_out.copy_from_slice(&levels(f(block))[..rest.len()]);
+    }
+}
+
+/// ⌊255·v + ½⌋ held to 0..=255 (NaN: 0), as bytes.
+#[inline(always)]
+fn levels(v: F32x8) -> [u8; LANES] {
+    let q = v * F32x8::splat(255.0) + F32x8::splat(0.5);
+    let mut out = [0u8; LANES];
+    for (byte, &q) in out.iter_mut().zip(&q.0) {
+        let low = if q > 0.0 { q } else { 0.0 };
+        *byte = (if low < 255.0 { low } else { 255.0 }) as i32 as u8;
+    }
+    out
 }
 
 /// The sRGB transfer curve: 12.92·c up to 0.0031308, else 1.055·c^(1/2.4) − 0.055.
