@@ -21,7 +21,9 @@ use crate::pipeline::passes::{PassSet, Passes};
 use crate::pipeline::resolve::{clamp_sample, encode};
 use crate::pipeline::samples::SUPPORTED_SAMPLES;
 use crate::pipeline::shadows::{build_shadows, ShadowCache, ShadowWork};
-use crate::pipeline::{render_frame, render_frame_with_lines, render_frame_with_passes, take_frame_memory, FrameStats, RgbImage};
+use crate::pipeline::{
+    render_frame, render_frame_with_lines, render_frame_with_passes, take_frame_memory, FrameStats, RgbImage, VertexBuffers,
+};
 use crate::scene::limits::{MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE_PX as MAX_IMAGE_EDGE};
 use crate::scene::{CameraSettings, HiddenEdges, Light, LineStyle, Scene};
 use crate::shadow::Shadows;
@@ -77,6 +79,8 @@ pub struct Renderer {
     /// Changes whenever a shadow caster's geometry, placement, visibility or opacity does.
     casters_version: u64,
     shadow_cache: Mutex<ShadowCache>,
+    /// The vertex stage's buffers, kept between frames.
+    vertex_buffers: VertexBuffers,
     /// The renderer's own threads (None: rayon's global pool).
     pool: Option<rayon::ThreadPool>,
     cancel: CancelToken,
@@ -118,6 +122,7 @@ impl Renderer {
             textures,
             casters_version: 0,
             shadow_cache: Mutex::default(),
+            vertex_buffers: VertexBuffers::default(),
             pool: None,
             cancel: CancelToken::new(),
             memory_limit: memory::default_limit(),
@@ -237,7 +242,7 @@ impl Renderer {
             let mut budget = self.budget(PassSet::NONE)?;
             let (shadows, work) = self.shadows(&mut budget)?;
             let shadow_ms = start.elapsed().as_secs_f64() * 1e3;
-            let (image, stats) = render_frame(&self.frame, &shadows, &self.cancel)?;
+            let (image, stats) = render_frame(&self.frame, &self.vertex_buffers, &shadows, &self.cancel)?;
             Ok((image, with_shadow_stats(stats, shadow_ms, work, &budget)))
         })
     }
@@ -251,7 +256,7 @@ impl Renderer {
             let mut budget = self.budget(passes)?;
             let (shadows, work) = self.shadows(&mut budget)?;
             let shadow_ms = start.elapsed().as_secs_f64() * 1e3;
-            let (image, mut extra, stats) = render_frame_with_passes(&self.frame, &shadows, &self.cancel, passes)?;
+            let (image, mut extra, stats) = render_frame_with_passes(&self.frame, &self.vertex_buffers, &shadows, &self.cancel, passes)?;
             self.draw_ids_to_object_ids(&mut extra);
             Ok((image, extra, with_shadow_stats(stats, shadow_ms, work, &budget)))
         })
@@ -272,7 +277,8 @@ impl Renderer {
             return Err(Error::invalid("a vector drawing needs a line view: set render.style to \"wireframe\" or \"hidden-line\""));
         }
         let budget = self.budget(PassSet::NONE)?;
-        let (_, paths, stats) = self.in_pool(|| render_frame_with_lines(&self.frame, &Shadows::default(), &self.cancel))?;
+        let (_, paths, stats) =
+            self.in_pool(|| render_frame_with_lines(&self.frame, &self.vertex_buffers, &Shadows::default(), &self.cancel))?;
         let stats = FrameStats { memory_bytes: budget.used(), ..stats };
         let target = &self.frame.target;
         let bytes = |c: Vec3| {

@@ -19,7 +19,8 @@ use rayon::prelude::*;
 
 /// Renders the nearest depth of every caster through `clip_from_world`.
 pub fn render_depth(casters: &[&Draw], clip_from_world: Mat4, width: u32, height: u32) -> Vec<f32> {
-    let verts: Vec<DrawVertices> = casters.iter().map(|d| transform_vertices(d, clip_from_world, width, height, false)).collect();
+    let verts: Vec<DrawVertices> =
+        casters.iter().map(|d| transform_vertices(d, clip_from_world, width, height, false, DrawVertices::default())).collect();
     let pattern = SamplePattern::new(1);
     let grid = TileGrid::new(width, height);
     let vp = Viewport::new(width, height, &pattern);

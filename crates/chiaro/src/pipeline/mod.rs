@@ -64,6 +64,7 @@ use shade::shade_tile;
 use std::time::{Duration, Instant};
 use tile::{triangle_id, TileRect};
 use triangle::ShadeInputs;
+pub use vertex::VertexBuffers;
 use vertex::{run_vertex_stage, DrawVertices};
 
 /// How long each stage took, and how much work there was.
@@ -103,26 +104,32 @@ pub struct RgbImage {
 
 /// Renders one frame with the lights' `shadows`; fails with
 /// `Error::Cancelled` when `cancel` is set before the frame is done.
-pub fn render_frame(frame: &Frame, shadows: &Shadows, cancel: &CancelToken) -> Result<(RgbImage, FrameStats)> {
-    let (image, _, _, stats) = render(frame, shadows, cancel, false, PassSet::NONE)?;
+pub fn render_frame(frame: &Frame, buffers: &VertexBuffers, shadows: &Shadows, cancel: &CancelToken) -> Result<(RgbImage, FrameStats)> {
+    let (image, _, _, stats) = render(frame, buffers, shadows, cancel, false, PassSet::NONE)?;
     Ok((image, stats))
 }
 
 /// Renders one frame and the extra outputs `set` asks for.
 pub fn render_frame_with_passes(
     frame: &Frame,
+    buffers: &VertexBuffers,
     shadows: &Shadows,
     cancel: &CancelToken,
     set: PassSet,
 ) -> Result<(RgbImage, Passes, FrameStats)> {
-    let (image, _, passes, stats) = render(frame, shadows, cancel, false, set)?;
+    let (image, _, passes, stats) = render(frame, buffers, shadows, cancel, false, set)?;
     Ok((image, passes, stats))
 }
 
 /// Renders one frame, and the visible (and hidden) runs of its edges as
 /// polylines in pixels, for vector output.
-pub fn render_frame_with_lines(frame: &Frame, shadows: &Shadows, cancel: &CancelToken) -> Result<(RgbImage, Vec<LinePath>, FrameStats)> {
-    let (image, paths, _, stats) = render(frame, shadows, cancel, true, PassSet::NONE)?;
+pub fn render_frame_with_lines(
+    frame: &Frame,
+    buffers: &VertexBuffers,
+    shadows: &Shadows,
+    cancel: &CancelToken,
+) -> Result<(RgbImage, Vec<LinePath>, FrameStats)> {
+    let (image, paths, _, stats) = render(frame, buffers, shadows, cancel, true, PassSet::NONE)?;
     Ok((image, paths, stats))
 }
 
@@ -160,6 +167,7 @@ pub fn take_frame_memory(frame: &Frame, set: PassSet, budget: &mut Budget) -> Re
 
 fn render(
     frame: &Frame,
+    buffers: &VertexBuffers,
     shadows: &Shadows,
     cancel: &CancelToken,
     with_paths: bool,
@@ -168,7 +176,8 @@ fn render(
     cancel.check()?;
     let start = Instant::now();
     let mut stats = FrameStats { triangles: frame.draws.iter().map(|d| d.mesh.triangles.len()).sum(), ..Default::default() };
-    let verts: Vec<DrawVertices> = frame.draws.iter().map(|d| run_vertex_stage(frame, d)).collect();
+    let mut reuse = buffers.take().into_iter();
+    let verts: Vec<DrawVertices> = frame.draws.iter().map(|d| run_vertex_stage(frame, d, reuse.next().unwrap_or_default())).collect();
     let t_vertex = Instant::now();
     let pattern = SamplePattern::new(frame.target.samples);
     let grid = TileGrid::new(frame.target.width, frame.target.height);
@@ -196,6 +205,8 @@ fn render(
         None => (grid.place(tiles.iter().map(|t| t.rgb8.as_slice()), 3), Vec::new()),
     };
     let passes = place_passes(set, &grid, &tiles);
+    drop(edges);
+    buffers.give(verts);
     let end = Instant::now();
     stats.vertex_ms = ms(t_vertex - start);
     stats.setup_ms = ms(t_setup - t_vertex);

@@ -11,6 +11,7 @@ use crate::lighting::{illuminate, Terms};
 use crate::scene::Shading;
 use glam::{Mat4, Vec3, Vec4};
 use rayon::prelude::*;
+use std::sync::Mutex;
 
 /// Outcode bits: outside the view volume beyond one plane…
 pub const OUT_LEFT: u8 = 1;
@@ -56,9 +57,27 @@ pub struct DrawVertices {
     pub groups: usize,
 }
 
-/// Transforms (and for Gouraud, lights) every vertex of `draw`.
-pub fn run_vertex_stage(frame: &Frame, draw: &Draw) -> DrawVertices {
-    let mut out = transform_vertices(draw, frame.camera.clip_from_world, frame.target.width, frame.target.height, true);
+/// The vertex stage's buffers, kept from frame to frame: a frame takes them
+/// and gives them back, so a large mesh does not get fresh memory (and its
+/// page faults) every frame. Contents never carry over: every value is written again.
+#[derive(Default)]
+pub struct VertexBuffers(Mutex<Vec<DrawVertices>>);
+
+impl VertexBuffers {
+    /// The buffers kept (none at first, or while another frame holds them).
+    pub fn take(&self) -> Vec<DrawVertices> {
+        std::mem::take(&mut *self.0.lock().unwrap_or_else(|e| e.into_inner()))
+    }
+
+    /// Keeps `buffers` for the next frame.
+    pub fn give(&self, buffers: Vec<DrawVertices>) {
+        *self.0.lock().unwrap_or_else(|e| e.into_inner()) = buffers;
+    }
+}
+
+/// Transforms (and for Gouraud, lights) every vertex of `draw`, into `reuse`'s buffers.
+pub fn run_vertex_stage(frame: &Frame, draw: &Draw, reuse: DrawVertices) -> DrawVertices {
+    let mut out = transform_vertices(draw, frame.camera.clip_from_world, frame.target.width, frame.target.height, true, reuse);
     if draw.shading == Shading::Gouraud {
         light_vertices(frame, draw, &mut out);
     }
@@ -67,18 +86,26 @@ pub fn run_vertex_stage(frame: &Frame, draw: &Draw) -> DrawVertices {
 
 /// World-space positions (and, `with_normals`, normals), clip and screen
 /// positions and outcodes of every vertex of `draw`, seen through
-/// `clip_from_world` on a `width` × `height` target.
-pub fn transform_vertices(draw: &Draw, clip_from_world: Mat4, width: u32, height: u32, with_normals: bool) -> DrawVertices {
+/// `clip_from_world` on a `width` × `height` target, in `reuse`'s buffers.
+pub fn transform_vertices(
+    draw: &Draw,
+    clip_from_world: Mat4,
+    width: u32,
+    height: u32,
+    with_normals: bool,
+    reuse: DrawVertices,
+) -> DrawVertices {
     let mesh = &draw.mesh;
     let n = mesh.positions.len();
-    let mut out = DrawVertices {
-        p_world: vec![Vec3::ZERO; n],
-        n_world: vec![Vec3::ZERO; n],
-        clip: vec![Vec4::ZERO; n],
-        screen: vec![ScreenVertex::default(); n],
-        outcode: vec![0; n],
-        ..Default::default()
-    };
+    let mut out = reuse;
+    out.p_world.resize(n, Vec3::ZERO);
+    out.n_world.resize(n, Vec3::ZERO);
+    out.clip.resize(n, Vec4::ZERO);
+    out.screen.resize(n, ScreenVertex::default());
+    out.outcode.resize(n, 0);
+    out.terms_front.clear();
+    out.terms_back.clear();
+    out.groups = 0;
     let planes = ClipPlanes::for_viewport(width, height);
     out.p_world
         .par_chunks_mut(VERTEX_CHUNK)
@@ -97,9 +124,7 @@ pub fn transform_vertices(draw: &Draw, clip_from_world: Mat4, width: u32, height
                 let clip = clip_from_world * p.extend(1.0);
                 clip_out[i] = clip;
                 code_out[i] = outcode(clip, &planes);
-                if code_out[i] & NEEDS_CLIP == 0 {
-                    screen_out[i] = project(clip, width, height);
-                }
+                screen_out[i] = if code_out[i] & NEEDS_CLIP == 0 { project(clip, width, height) } else { ScreenVertex::default() };
             }
         });
     out
@@ -113,8 +138,8 @@ fn light_vertices(frame: &Frame, draw: &Draw, out: &mut DrawVertices) {
     let n = out.p_world.len();
     let g = groups_of(frame, draw);
     out.groups = g;
-    out.terms_front = vec![Terms::default(); n * g];
-    out.terms_back = vec![Terms::default(); n * g];
+    out.terms_front.resize(n * g, Terms::default());
+    out.terms_back.resize(n * g, Terms::default());
     let (p_world, n_world) = (&out.p_world, &out.n_world);
     out.terms_front.par_chunks_mut(VERTEX_CHUNK * g).zip(out.terms_back.par_chunks_mut(VERTEX_CHUNK * g)).enumerate().for_each(
         |(c, (front, back))| {
