@@ -250,6 +250,11 @@ test("dragging a point light's handle moves the light", async () => {
   const moved = await page.evaluate(() => window.chiaro.state.lights[1].position);
   assert.ok(moved[0] < 0, `the light moved left: ${moved}`);
   assert.ok(Math.abs(moved[2] - 1.5) < 0.3 && Math.abs(moved[1] - 0.9) < 0.05, `in the plane facing the camera: ${moved}`);
+  // The panel's sliders follow the handle (the sphere is at the origin;
+  // the scene's light showed atan2(2, 4) = 27°).
+  const azimuth = await page.evaluate(() => +document.querySelector('[data-knob="light-1-azimuth"] input').value);
+  const expected = (Math.atan2(moved[0], moved[2]) * 180) / Math.PI;
+  assert.ok(Math.abs(azimuth - expected) <= 1, `the azimuth slider shows ${azimuth}°, the light is at ${expected.toFixed(1)}°`);
   const camera = await page.evaluate(() => window.chiaro.camera);
   assert.deepEqual(camera.eye, [0, 0, 4], 'the camera did not orbit');
   assert.ok(difference(lit, await stillPixels(page)).mean > 2, 'the lighting changed');

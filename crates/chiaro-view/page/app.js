@@ -137,6 +137,7 @@ attach(overlay, {
     light.position = unproject(app.cam, x, y, depth, canvas.width, canvas.height);
     app.send({ type: 'lights', lights: app.state.lights });
     app.redrawHandles();
+    panels.refreshLights();
   },
 });
 

@@ -84,6 +84,15 @@ export class Panels {
     );
   }
 
+  // The lights panel built again from the page's state (a handle was dragged).
+  refreshLights() {
+    const old = this.root.querySelector('#panel-lights');
+    if (!old) return;
+    const fresh = this.section('Lights', this.lightsPanel());
+    fresh.open = old.open;
+    old.replaceWith(fresh);
+  }
+
   section(title, ...content) {
     return el('details', { open: true, className: 'panel', id: 'panel-' + title.toLowerCase().replace(/ /g, '-') }, el('summary', { textContent: title }), ...content);
   }

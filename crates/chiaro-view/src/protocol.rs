@@ -160,6 +160,15 @@ pub fn parse(text: &str) -> Result<(ClientMessage, u64), String> {
     Ok((message, seq))
 }
 
+/// The `seq` of a message `parse` refused, where the text has a readable one
+/// (a well-formed change with a bad field): 0 otherwise.
+pub fn seq_of(text: &str) -> u64 {
+    if text.len() > MAX_MESSAGE_BYTES {
+        return 0;
+    }
+    serde_json::from_str::<Value>(text).ok().and_then(|v| v.get("seq").and_then(Value::as_u64)).unwrap_or(0)
+}
+
 /// Whether `message` changes what the view shows (and so is applied by `apply`).
 pub fn is_change(message: &ClientMessage) -> bool {
     !matches!(

@@ -181,11 +181,14 @@ impl<'a> Session<'a> {
     fn handle(&mut self, text: &str, renderer: &Renderer) -> Result<(), Closed> {
         let (message, seq) = match protocol::parse(text) {
             Ok(m) => m,
-            Err(e) => return self.error(&e),
+            Err(e) => match protocol::seq_of(text) {
+                0 => return self.error(&e),
+                seq => return self.rejected(seq, &e),
+            },
         };
         if protocol::is_change(&message) {
             if let Err(e) = protocol::apply(&mut self.state, &message) {
-                return self.error(&e);
+                return self.rejected(seq, &e);
             }
             self.changed(seq);
             return Ok(());
@@ -218,7 +221,7 @@ impl<'a> Session<'a> {
         let mut camera = match view {
             Some(name) => match protocol::standard_view(&self.state.scene.camera, name) {
                 Ok(c) => c,
-                Err(e) => return self.error(&e),
+                Err(e) => return self.rejected(seq, &e),
             },
             None => self.state.scene.camera.clone(),
         };
@@ -245,7 +248,7 @@ impl<'a> Session<'a> {
             });
             match parsed {
                 Ok(m) => changes.push(m),
-                Err(e) => return self.error(&format!("compare: {e}")),
+                Err(e) => return self.rejected(seq, &format!("compare: {e}")),
             }
         }
         self.compare = Some(changes);
@@ -298,15 +301,33 @@ impl<'a> Session<'a> {
             return Ok(None);
         };
         let samples = left.frame_scene(self.moving(still)).image.samples;
-        let Some(changes) = self.compare.as_ref() else {
+        let Some(right) = self.right_state() else {
             return Ok(Some((image, samples)));
         };
-        let mut right = left;
-        for change in changes {
+        Ok(self.render_state(renderer, &right, still)?.map(|other| (split_view(&image, &other), samples)))
+    }
+
+    /// Compare: the right half's state, the left's with the compare changes.
+    fn right_state(&self) -> Option<ViewState> {
+        let mut right = self.state.clone();
+        for change in self.compare.as_ref()? {
             // Checked when compare was set; a later change may make one fail: it is then left out.
             let _ = protocol::apply(&mut right, change);
         }
-        Ok(self.render_state(renderer, &right, still)?.map(|other| (split_view(&image, &other), samples)))
+        Some(right)
+    }
+
+    /// The still image as the view shows it: both halves in compare.
+    fn still_image(&self, renderer: &mut Renderer) -> Result<RgbImage, String> {
+        let render = |renderer: &mut Renderer, state: &ViewState| {
+            sync(renderer, &state.frame_scene(None), &state.visible)?;
+            renderer.render().map(|(image, _)| image).map_err(|e| e.to_string())
+        };
+        let left = render(renderer, &self.state)?;
+        match self.right_state() {
+            Some(right) => Ok(split_view(&left, &render(renderer, &right)?)),
+            None => Ok(left),
+        }
     }
 
     /// `state` rendered as a still or a moving frame, reading messages
@@ -389,7 +410,6 @@ impl<'a> Session<'a> {
     /// The still as PNG (a line view also as SVG), or the state as a scene TOML, in the save folder.
     fn save(&mut self, renderer: &mut Renderer, what: &str, name: &str) -> Result<Value, String> {
         let dir = &self.shared.options.save_dir;
-        let scene = self.state.frame_scene(None);
         let path = match what {
             "scene" => {
                 let path = save::target(dir, name, &["toml"])?;
@@ -398,13 +418,13 @@ impl<'a> Session<'a> {
             }
             "image" => {
                 let path = save::target(dir, name, &["png", "svg"])?;
-                sync(renderer, &scene, &self.state.visible)?;
                 if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("svg")) {
+                    // The line drawing of the left half's state (in compare too).
+                    sync(renderer, &self.state.frame_scene(None), &self.state.visible)?;
                     let (drawing, _) = renderer.render_drawing().map_err(|e| e.to_string())?;
                     chiaro::output::write_svg(&drawing, &path).map_err(|e| e.to_string())?;
                 } else {
-                    let (image, _) = renderer.render().map_err(|e| e.to_string())?;
-                    chiaro::output::write_png(&image, &path).map_err(|e| e.to_string())?;
+                    chiaro::output::write_png(&self.still_image(renderer)?, &path).map_err(|e| e.to_string())?;
                 }
                 path
             }
@@ -467,6 +487,14 @@ impl<'a> Session<'a> {
 
     fn error(&mut self, message: &str) -> Result<(), Closed> {
         self.send_json(json!({"type": "error", "message": message}))
+    }
+
+    /// Change `seq` was refused: the error names it, and the next frame
+    /// carries its number all the same (showing the state as it was), so
+    /// every numbered change is answered by a frame.
+    fn rejected(&mut self, seq: u64, message: &str) -> Result<(), Closed> {
+        self.changed(seq);
+        self.send_json(json!({"type": "error", "message": message, "seq": seq}))
     }
 
     fn send_json(&mut self, value: Value) -> Result<(), Closed> {

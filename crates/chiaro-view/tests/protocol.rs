@@ -322,6 +322,25 @@ fn bad_messages_get_errors_and_the_connection_stays_usable() {
 }
 
 #[test]
+fn a_refused_change_is_answered_by_its_error_and_a_frame() {
+    let running = start();
+    let mut ws = open(&running);
+    let (_, before) = until_still(&mut ws, 0);
+    for (seq, change) in [
+        (1, json!({"type": "material", "name": "red", "ka": -1.0, "seq": 1})),
+        (2, json!({"type": "camera", "fov": "wide", "seq": 2})),
+        (3, json!({"type": "fit", "view": "sideways", "seq": 3})),
+    ] {
+        send(&mut ws, change);
+        let error = until_json(&mut ws, "error");
+        assert_eq!(error["seq"], seq, "{error}");
+        let (header, png) = until_still(&mut ws, seq);
+        assert_eq!(header["seq"], seq);
+        assert!(decode(&png) == decode(&before), "a refused change leaves the picture as it was");
+    }
+}
+
+#[test]
 fn fit_and_standard_views_send_the_camera_back() {
     let running = start();
     let mut ws = open(&running);
@@ -376,6 +395,11 @@ fn compare_shows_two_settings_side_by_side() {
         sum
     };
     assert!(redness(62, 78) > 0 && redness(82, 98) < 0, "left red, right green: {} {}", redness(62, 78), redness(82, 98));
+    // Saving the image saves what the view shows: both halves.
+    send(&mut ws, json!({"type": "save", "what": "image", "name": "compare.png"}));
+    until_json(&mut ws, "saved");
+    let saved = image::open(running.dir.join("compare.png")).unwrap().to_rgb8();
+    assert!(saved == img, "the saved PNG is the split still the viewer sent");
     send(&mut ws, json!({"type": "compare", "on": false, "seq": 2}));
     let (header, png) = until_still(&mut ws, 2);
     assert_eq!(header["compare"], false);
