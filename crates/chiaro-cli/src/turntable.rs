@@ -129,14 +129,14 @@ fn orbit_camera(renderer: &Renderer, settings: &CameraSettings, turn: &Turn) -> 
 fn orbit_lights(lights: &[Light], centre: Vec3, q: Quat) -> Vec<Light> {
     lights
         .iter()
-        .map(|light| match light.clone() {
-            Light::Point { position, intensity, shadows, radius } => {
-                Light::Point { position: centre + q * (position - centre), intensity, shadows, radius }
+        .map(|light| {
+            let mut light = light.clone();
+            match &mut light {
+                Light::Point { position, .. } => *position = centre + q * (*position - centre),
+                Light::Directional { direction, .. } => *direction = q * *direction,
+                Light::Ambient { .. } => {}
             }
-            Light::Directional { direction, intensity, shadows, angle_deg } => {
-                Light::Directional { direction: q * direction, intensity, shadows, angle_deg }
-            }
-            ambient @ Light::Ambient { .. } => ambient,
+            light
         })
         .collect()
 }

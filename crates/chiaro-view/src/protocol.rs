@@ -117,6 +117,11 @@ pub enum ClientMessage {
 pub struct LightMessage {
     pub kind: String,
     pub intensity: [f32; 3],
+    /// The light's own diffuse and specular intensities (scene keys `diffuse`, `specular`), kept as the scene gave them.
+    #[serde(default)]
+    pub diffuse: Option<[f32; 3]>,
+    #[serde(default)]
+    pub specular: Option<[f32; 3]>,
     pub position: Option<[f32; 3]>,
     pub direction: Option<[f32; 3]>,
     #[serde(default)]
@@ -327,11 +332,16 @@ fn light_of(l: &LightMessage) -> Result<Light, String> {
     let vector = |v: Option<[f32; 3]>, what: &str| {
         v.map(Vec3::from_array).filter(|v| v.is_finite()).ok_or_else(|| format!("a {} light needs a finite {what}", l.kind))
     };
+    let (diffuse, specular) = (l.diffuse.map(Vec3::from_array), l.specular.map(Vec3::from_array));
     match l.kind.as_str() {
         "ambient" => Ok(Light::Ambient { intensity }),
-        "point" => Ok(Light::Point { position: vector(l.position, "position")?, intensity, shadows: l.shadows, radius: l.radius }),
+        "point" => {
+            let position = vector(l.position, "position")?;
+            Ok(Light::Point { position, intensity, diffuse, specular, shadows: l.shadows, radius: l.radius })
+        }
         "directional" => {
-            Ok(Light::Directional { direction: vector(l.direction, "direction")?, intensity, shadows: l.shadows, angle_deg: l.angle })
+            let direction = vector(l.direction, "direction")?;
+            Ok(Light::Directional { direction, intensity, diffuse, specular, shadows: l.shadows, angle_deg: l.angle })
         }
         other => Err(format!("light kind \"{other}\": expected ambient, point or directional")),
     }
@@ -401,15 +411,23 @@ pub fn camera_json(c: &CameraSettings) -> Value {
 }
 
 fn light_json(l: &Light) -> Value {
-    match l {
+    let mut json = match l {
         Light::Ambient { intensity } => json!({"kind": "ambient", "intensity": v3(*intensity)}),
-        Light::Point { position, intensity, shadows, radius } => {
+        Light::Point { position, intensity, shadows, radius, .. } => {
             json!({"kind": "point", "intensity": v3(*intensity), "position": v3(*position), "shadows": shadows, "radius": radius})
         }
-        Light::Directional { direction, intensity, shadows, angle_deg } => {
+        Light::Directional { direction, intensity, shadows, angle_deg, .. } => {
             json!({"kind": "directional", "intensity": v3(*intensity), "direction": v3(*direction), "shadows": shadows, "angle": angle_deg})
         }
+    };
+    if let Light::Point { diffuse, specular, .. } | Light::Directional { diffuse, specular, .. } = l {
+        for (name, value) in [("diffuse", diffuse), ("specular", specular)] {
+            if let Some(v) = value {
+                json[name] = v3(*v);
+            }
+        }
     }
+    json
 }
 
 fn render_json(s: &Scene) -> Value {

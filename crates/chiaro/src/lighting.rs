@@ -7,25 +7,30 @@ use crate::lanes::{F32x8, Lane, V3};
 use crate::scene::{Light, Material, SpecularModel, SpecularWeight};
 use glam::Vec3;
 
-/// A light that has a direction: a point light, or a directional one.
+/// A light that has a direction: a point light, or a directional one, with
+/// the intensities of its diffuse and specular terms (both IL unless the
+/// scene gives them apart).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum SourceLight {
     Point {
         position: Vec3,
-        intensity: Vec3,
+        diffuse: Vec3,
+        specular: Vec3,
     },
     /// `to_light` is the unit vector towards the light (−direction).
     Directional {
         to_light: Vec3,
-        intensity: Vec3,
+        diffuse: Vec3,
+        specular: Vec3,
     },
 }
 
 impl SourceLight {
+    /// The intensities of its diffuse and its specular term.
     #[inline]
-    pub fn intensity(&self) -> Vec3 {
+    pub fn intensities(&self) -> (Vec3, Vec3) {
         match *self {
-            SourceLight::Point { intensity, .. } | SourceLight::Directional { intensity, .. } => intensity,
+            SourceLight::Point { diffuse, specular, .. } | SourceLight::Directional { diffuse, specular, .. } => (diffuse, specular),
         }
     }
 
@@ -59,15 +64,16 @@ impl LightSet {
     pub fn new(lights: &[Light]) -> LightSet {
         let mut set = LightSet::default();
         for light in lights {
+            let (diffuse, specular) = light.source_intensities().unwrap_or_default();
             let (source, shadows, extent) = match *light {
                 Light::Ambient { intensity } => {
                     set.ambient += intensity;
                     continue;
                 }
-                Light::Point { position, intensity, shadows, radius } => (SourceLight::Point { position, intensity }, shadows, radius),
-                Light::Directional { direction, intensity, shadows, angle_deg } => {
+                Light::Point { position, shadows, radius, .. } => (SourceLight::Point { position, diffuse, specular }, shadows, radius),
+                Light::Directional { direction, shadows, angle_deg, .. } => {
                     let to_light = -direction.normalize_or_zero();
-                    (SourceLight::Directional { to_light, intensity }, shadows, angle_deg.to_radians())
+                    (SourceLight::Directional { to_light, diffuse, specular }, shadows, angle_deg.to_radians())
                 }
             };
             set.sources.push(source);
@@ -224,7 +230,8 @@ pub fn illuminate<L: Lane>(p: V3<L>, n: V3<L>, v: V3<L>, m: &ShadeMaterial, ligh
     }
 }
 
-/// One source's IL·Kd·C·max(0, n·l) and IL·W·S·max(0, r·v)^n, with
+/// One source's IL_d·Kd·C·max(0, n·l) and IL_s·W·S·max(0, r·v)^n (IL_d and
+/// IL_s its diffuse and specular intensities, both IL by default), with
 /// r = 2(n·l)n − l (Phong) or, for Blinn, n·h in place of r·v with
 /// h = (l + v)/|l + v|; the highlight is 0 where n·l ≤ 0.
 #[inline(always)]
@@ -240,10 +247,10 @@ fn source_terms<L: Lane>(light: &SourceLight, p: V3<L>, n: V3<L>, v: V3<L>, m: &
     };
     let zero = L::splat(0.0);
     let specular = n_dot_l.where_positive(highlight.pow_positive(m.shininess), zero);
-    let il = V3::splat(light.intensity());
+    let (il_d, il_s) = light.intensities();
     Terms {
-        diffuse: il * V3::splat(m.diffuse).scale(n_dot_l.max(zero)),
-        specular: il * V3::splat(m.specular_color).scale(m.specular_weight(n_dot_l) * specular),
+        diffuse: V3::splat(il_d) * V3::splat(m.diffuse).scale(n_dot_l.max(zero)),
+        specular: V3::splat(il_s) * V3::splat(m.specular_color).scale(m.specular_weight(n_dot_l) * specular),
     }
 }
 
@@ -256,14 +263,15 @@ mod tests {
     fn closed_form(p: Vec3, n: Vec3, v: Vec3, m: &Material, lights: &[Light]) -> Vec3 {
         let mut i = Vec3::ZERO;
         for light in lights {
-            let (l, il) = match *light {
+            let l = match *light {
                 Light::Ambient { intensity } => {
                     i += intensity * m.ka * m.color;
                     continue;
                 }
-                Light::Point { position, intensity, .. } => ((position - p).normalize(), intensity),
-                Light::Directional { direction, intensity, .. } => (-direction.normalize(), intensity),
+                Light::Point { position, .. } => (position - p).normalize(),
+                Light::Directional { direction, .. } => -direction.normalize(),
             };
+            let (il_d, il_s) = light.source_intensities().unwrap();
             let cos = n.dot(l);
             if cos <= 0.0 {
                 continue;
@@ -276,22 +284,22 @@ mod tests {
                 SpecularWeight::Constant => m.ks,
                 SpecularWeight::Fresnel => m.ks + (1.0 - m.ks) * (1.0 - cos).powi(5),
             };
-            i += il * (m.kd * m.color * cos + w * m.specular_color * highlight.max(0.0).powf(m.shininess));
+            i += il_d * m.kd * m.color * cos + il_s * w * m.specular_color * highlight.max(0.0).powf(m.shininess);
         }
         i
     }
 
+    /// Four lights; the directional one and the second point light have
+    /// diffuse and specular intensities of their own.
     fn lights() -> Vec<Light> {
         vec![
             Light::Ambient { intensity: Vec3::new(0.2, 0.25, 0.3) },
-            Light::Point { position: Vec3::new(2.0, 3.0, 4.0), intensity: Vec3::new(0.9, 0.8, 0.7), shadows: true, radius: 0.0 },
-            Light::Directional {
-                direction: Vec3::new(-1.0, -0.5, -2.0),
-                intensity: Vec3::new(0.4, 0.5, 0.6),
-                shadows: false,
-                angle_deg: 0.0,
-            },
-            Light::Point { position: Vec3::new(-3.0, 0.5, 1.0), intensity: Vec3::new(0.3, 0.3, 0.5), shadows: true, radius: 0.0 },
+            Light::point(Vec3::new(2.0, 3.0, 4.0), Vec3::new(0.9, 0.8, 0.7)).with_shadows(),
+            Light::directional(Vec3::new(-1.0, -0.5, -2.0), Vec3::new(0.4, 0.5, 0.6))
+                .with_split(Vec3::new(0.1, 0.6, 0.2), Vec3::new(0.8, 0.1, 0.4)),
+            Light::point(Vec3::new(-3.0, 0.5, 1.0), Vec3::new(0.3, 0.3, 0.5))
+                .with_shadows()
+                .with_split(Vec3::new(0.7, 0.2, 0.1), Vec3::ZERO),
         ]
     }
 

@@ -38,7 +38,14 @@ fn meshes(r: &Renderer) -> Vec<usize> {
 
 #[test]
 fn camera_moves_keep_every_shadow_map_and_the_bvh() {
-    let sun = Light::Directional { direction: Vec3::new(-1.0, -0.6, -0.6), intensity: Vec3::splat(0.3), shadows: true, angle_deg: 0.0 };
+    let sun = Light::Directional {
+        direction: Vec3::new(-1.0, -0.6, -0.6),
+        intensity: Vec3::splat(0.3),
+        diffuse: None,
+        specular: None,
+        shadows: true,
+        angle_deg: 0.0,
+    };
     for method in ["map", "ray"] {
         let mut scene = demo(&[&format!("shadows.method=\"{method}\"")]);
         scene.lights.push(sun.clone());
@@ -99,7 +106,16 @@ fn moving_a_light_renders_only_its_map() {
         ),
         (
             "add a shadowing light",
-            |l| l.push(Light::Point { position: Vec3::new(0.0, 5.0, 5.0), intensity: Vec3::splat(0.3), shadows: true, radius: 0.0 }),
+            |l| {
+                l.push(Light::Point {
+                    position: Vec3::new(0.0, 5.0, 5.0),
+                    intensity: Vec3::splat(0.3),
+                    diffuse: None,
+                    specular: None,
+                    shadows: true,
+                    radius: 0.0,
+                })
+            },
             1,
         ),
     ];

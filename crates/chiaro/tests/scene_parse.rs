@@ -90,8 +90,22 @@ fn expected_full_scene(base: &Path) -> Scene {
         shadows: ShadowSettings { method: ShadowMethod::Ray, resolution: 1024, softness: 2.0, samples: 8 },
         lights: vec![
             Light::Ambient { intensity: Vec3::splat(0.1) },
-            Light::Point { position: Vec3::new(5.0, 8.0, 5.0), intensity: Vec3::new(0.9, 0.8, 0.7), shadows: true, radius: 0.25 },
-            Light::Directional { direction: Vec3::new(-1.0, -2.0, -1.0), intensity: Vec3::splat(0.5), shadows: true, angle_deg: 1.5 },
+            Light::Point {
+                position: Vec3::new(5.0, 8.0, 5.0),
+                intensity: Vec3::new(0.9, 0.8, 0.7),
+                diffuse: None,
+                specular: None,
+                shadows: true,
+                radius: 0.25,
+            },
+            Light::Directional {
+                direction: Vec3::new(-1.0, -2.0, -1.0),
+                intensity: Vec3::splat(0.5),
+                diffuse: None,
+                specular: None,
+                shadows: true,
+                angle_deg: 1.5,
+            },
         ],
         materials: expected_full_materials(base),
         objects: expected_full_objects(base),
@@ -259,9 +273,22 @@ fn an_empty_scene_has_every_default() {
 fn light_and_material_defaults() {
     assert_eq!(light("type = \"ambient\""), Light::Ambient { intensity: Vec3::splat(0.2) });
     let point = light("type = \"point\"\nposition = [1, 2, 3]");
-    assert_eq!(point, Light::Point { position: Vec3::new(1.0, 2.0, 3.0), intensity: Vec3::ONE, shadows: false, radius: 0.0 });
+    assert_eq!(
+        point,
+        Light::Point {
+            position: Vec3::new(1.0, 2.0, 3.0),
+            intensity: Vec3::ONE,
+            diffuse: None,
+            specular: None,
+            shadows: false,
+            radius: 0.0
+        }
+    );
     let sun = light("type = \"directional\"\ndirection = [0, -1, 0]");
-    assert_eq!(sun, Light::Directional { direction: -Vec3::Y, intensity: Vec3::ONE, shadows: false, angle_deg: 0.0 });
+    assert_eq!(
+        sun,
+        Light::Directional { direction: -Vec3::Y, intensity: Vec3::ONE, diffuse: None, specular: None, shadows: false, angle_deg: 0.0 }
+    );
     let material = &parse("[materials.plain]").materials["plain"];
     assert_eq!(*material, Material::DEFAULT);
     assert_eq!((material.color, material.ka, material.kd, material.ks), (Vec3::splat(0.7), 0.2, 0.7, 0.3));
@@ -336,6 +363,39 @@ fn a_key_of_another_shape_does_not_apply() {
     error(text, &["line 4", "`tube`", "does not apply to shape `sphere`", "objects.0", "radius, segments"]);
     error("[[objects]]\nshape = \"mesh\"\nfile = \"a.obj\"\nsegments = 8", &["line 4", "`segments`", "shape `mesh`"]);
     error("[[objects]]\nshape = \"cylinder\"\ncap = false", &["line 3", "`cap`", "shape `cylinder`"]);
+}
+
+/// Issue 14: point and directional lights may carry their own diffuse and
+/// specular intensities, in TOML, JSON and overrides; without them both
+/// follow `intensity`; they are colours, and an ambient light has neither.
+#[test]
+fn a_light_s_own_diffuse_and_specular_intensities() {
+    let toml = "[[lights]]\ntype = \"point\"\nposition = [0, 5, 0]\nintensity = [0.5, 0.5, 0.5]\ndiffuse = [1, 0.5, 0]\n\n\
+                [[lights]]\ntype = \"directional\"\ndirection = [0, -1, 0]\nspecular = [0, 0, 2]\n";
+    let scene = parse(toml);
+    let Light::Point { diffuse, specular, .. } = scene.lights[0] else { panic!("a point light") };
+    assert_eq!((diffuse, specular), (Some(Vec3::new(1.0, 0.5, 0.0)), None));
+    assert_eq!(scene.lights[0].source_intensities(), Some((Vec3::new(1.0, 0.5, 0.0), Vec3::splat(0.5))));
+    assert_eq!(scene.lights[1].source_intensities(), Some((Vec3::ONE, Vec3::new(0.0, 0.0, 2.0))));
+    let json = r#"{"lights": [{"type": "point", "position": [0, 5, 0], "intensity": [0.5, 0.5, 0.5], "diffuse": [1, 0.5, 0]},
+                             {"type": "directional", "direction": [0, -1, 0], "specular": [0, 0, 2]}]}"#;
+    assert_eq!(parse_json(json).unwrap().lights, scene.lights);
+    // An override gives them, and an intensity changed later moves only the terms without their own.
+    let changed = parse_with(toml, &["lights.0.specular=[0.1, 0.2, 0.3]", "lights.0.intensity=[2, 2, 2]"]).unwrap();
+    assert_eq!(changed.lights[0].source_intensities(), Some((Vec3::new(1.0, 0.5, 0.0), Vec3::new(0.1, 0.2, 0.3))));
+    assert_eq!(
+        parse(&toml.replace("diffuse = [1, 0.5, 0]\n", "")).lights[0].source_intensities(),
+        Some((Vec3::splat(0.5), Vec3::splat(0.5)))
+    );
+    // Written and read back.
+    let again = parse(&scene.to_toml());
+    assert_eq!(again.lights, scene.lights);
+    assert!(!scene.to_toml().contains("specular = [0.5"), "an absent key is not written: {}", scene.to_toml());
+    // Bad values: one line naming the key; an ambient light takes neither.
+    error(&toml.replace("diffuse = [1, 0.5, 0]", "diffuse = [1, -0.5, 0]"), &["line 5", "`lights.0.diffuse.1` must be >= 0"]);
+    error(&toml.replace("specular = [0, 0, 2]", "specular = \"white\""), &["line 10", "`lights.1.specular`"]);
+    error_with(toml, &["lights.1.diffuse=[1, 1]"], &["--set lights.1.diffuse=[1, 1]", "`lights.1.diffuse`"]);
+    error("[[lights]]\ntype = \"ambient\"\ndiffuse = [1, 1, 1]", &["line 3", "`diffuse`", "does not apply to an ambient light"]);
 }
 
 #[test]

@@ -134,12 +134,30 @@ const CASES: &[(&[&str], Mutation, &str)] = &[
     (&["lights.1.direction=[0, 0, 0]"], |s| s.lights[1] = Light::directional(Vec3::ZERO, Vec3::ONE), "lights.1.direction"),
     (
         &["lights.1.angle=50"],
-        |s| s.lights[1] = Light::Directional { direction: Vec3::NEG_Y, intensity: Vec3::ONE, shadows: false, angle_deg: 50.0 },
+        |s| {
+            s.lights[1] = Light::Directional {
+                direction: Vec3::NEG_Y,
+                intensity: Vec3::ONE,
+                diffuse: None,
+                specular: None,
+                shadows: false,
+                angle_deg: 50.0,
+            }
+        },
         "lights.1.angle",
     ),
     (
         &["lights.2.radius=-0.5"],
-        |s| s.lights[2] = Light::Point { position: Vec3::new(2.0, 5.0, 2.0), intensity: Vec3::ONE, shadows: false, radius: -0.5 },
+        |s| {
+            s.lights[2] = Light::Point {
+                position: Vec3::new(2.0, 5.0, 2.0),
+                intensity: Vec3::ONE,
+                diffuse: None,
+                specular: None,
+                shadows: false,
+                radius: -0.5,
+            }
+        },
         "lights.2.radius",
     ),
     (&["shadows.resolution=8"], |s| s.shadows.resolution = 8, "shadows.resolution"),

@@ -109,8 +109,23 @@ fn every_key_set() -> Scene {
     let shadows = ShadowSettings { method: ShadowMethod::Ray, resolution: 512, softness: 2.5, samples: 4 };
     let lights = vec![
         Light::ambient(Vec3::new(0.1, 0.11, 0.12)),
-        Light::Point { position: Vec3::new(1.0, 5.0, 2.0), intensity: Vec3::splat(0.7), shadows: true, radius: 0.2 },
-        Light::Directional { direction: Vec3::new(-1.0, -2.0, 0.5), intensity: Vec3::ONE, shadows: true, angle_deg: 0.27 },
+        Light::point(Vec3::new(1.0, 5.0, 2.0), Vec3::splat(0.7)).with_split(Vec3::new(0.9, 0.4, 0.1), Vec3::new(0.2, 0.3, 1.5)),
+        Light::Point {
+            position: Vec3::new(1.0, 5.0, 2.0),
+            intensity: Vec3::splat(0.7),
+            diffuse: None,
+            specular: None,
+            shadows: true,
+            radius: 0.2,
+        },
+        Light::Directional {
+            direction: Vec3::new(-1.0, -2.0, 0.5),
+            intensity: Vec3::ONE,
+            diffuse: None,
+            specular: Some(Vec3::ZERO),
+            shadows: true,
+            angle_deg: 0.27,
+        },
     ];
     let pattern =
         Pattern { kind: PatternKind::Grid, scale: 3.0, colors: [Vec3::new(0.9, 0.8, 0.7), Vec3::new(0.01, 0.02, 0.03)], line_width: 0.125 };

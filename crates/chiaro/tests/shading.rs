@@ -5,7 +5,7 @@
 mod common;
 
 use chiaro::RgbImage;
-use common::snippets::{black_image, eq7, ortho_from_z, LIT, NEAR_FAR};
+use common::snippets::{black_image, eq7, eq7_split, ortho_from_z, LIT, NEAR_FAR};
 use common::{pixel, render};
 use glam::Vec3;
 
@@ -26,14 +26,22 @@ normals = "exact"
     )
 }
 
+/// The sphere's colour C.
+const SPHERE_C: Vec3 = Vec3::new(0.8, 0.5, 0.3);
+
 /// Eq. 7 in closed form for the sphere scene at the unit normal n.
 fn sphere_expected(n: Vec3) -> Vec3 {
-    eq7(Vec3::new(0.8, 0.5, 0.3), n, Vec3::Z, true)
+    eq7(SPHERE_C, n, Vec3::Z, true)
 }
 
 /// Mean and max absolute error (per channel, in [0, 1]) over the pixels
 /// whose centre sees the sphere at least 2 pixels inside its outline.
 fn sphere_error(img: &RgbImage) -> (f32, f32) {
+    sphere_error_against(img, sphere_expected)
+}
+
+/// `sphere_error` against the closed form `expected` of the unit normal.
+fn sphere_error_against(img: &RgbImage, expected: impl Fn(Vec3) -> Vec3) -> (f32, f32) {
     let (mut sum, mut max, mut count) = (0.0f32, 0.0f32, 0);
     let scale = 2.5 / img.height as f32;
     for y in 0..img.height {
@@ -45,7 +53,7 @@ fn sphere_error(img: &RgbImage) -> (f32, f32) {
                 continue;
             }
             let n = Vec3::new(px, py, (1.0 - rho * rho).sqrt());
-            let err = (pixel(img, x, y) - sphere_expected(n)).abs();
+            let err = (pixel(img, x, y) - expected(n)).abs();
             sum += err.x + err.y + err.z;
             max = max.max(err.max_element());
             count += 3;
@@ -60,6 +68,37 @@ fn phong_sphere_matches_eq7_from_the_true_normal() {
     eprintln!("phong sphere vs eq. 7: mean error {:.3}/255, max {:.2}/255", mean * 255.0, max * 255.0);
     assert!(mean < 1.0 / 255.0, "mean error {:.3}/255 (max {:.1}/255)", mean * 255.0, max * 255.0);
     assert!(max < 6.0 / 255.0, "max error {:.1}/255", max * 255.0);
+}
+
+/// Issue 14: a light's own `diffuse` and `specular` intensities enter eq. 7's
+/// diffuse and specular terms, each its own (red-orange diffuse, blue
+/// highlights), under Phong and Gouraud shading; the same image with the two
+/// swapped, or with IL in both, is far off; and keys equal to IL change no bit.
+#[test]
+fn a_light_s_diffuse_and_specular_intensities_enter_their_own_terms() {
+    let (il_d, il_s) = (Vec3::new(0.9, 0.3, 0.0), Vec3::new(0.0, 0.2, 1.0));
+    let split = ["lights.1.diffuse=[0.9, 0.3, 0.0]", "lights.1.specular=[0.0, 0.2, 1.0]"];
+    for shading in ["phong", "gouraud"] {
+        let mut o = split.to_vec();
+        let s = format!("render.shading={shading}");
+        o.push(&s);
+        let img = render(&sphere(), &o);
+        let (mean, max) = sphere_error_against(&img, |n| eq7_split(SPHERE_C, n, Vec3::Z, true, il_d, il_s));
+        let (swapped, _) = sphere_error_against(&img, |n| eq7_split(SPHERE_C, n, Vec3::Z, true, il_s, il_d));
+        let (plain, _) = sphere_error(&img);
+        eprintln!(
+            "{shading}, split intensities vs eq. 7: mean {:.3}/255, max {:.2}/255; swapped {:.1}/255, IL {:.1}/255",
+            mean * 255.0,
+            max * 255.0,
+            swapped * 255.0,
+            plain * 255.0
+        );
+        assert!(mean < 1.0 / 255.0, "{shading}: mean error {:.3}/255", mean * 255.0);
+        assert!(max < 6.0 / 255.0, "{shading}: max error {:.1}/255", max * 255.0);
+        assert!(swapped > 8.0 / 255.0 && plain > 8.0 / 255.0, "{shading}: swapped {swapped}, IL {plain}");
+    }
+    let same = render(&sphere(), &["lights.1.diffuse=[0.9, 0.8, 0.7]", "lights.1.specular=[0.9, 0.8, 0.7]"]);
+    assert!(same.pixels == render(&sphere(), &[]).pixels, "diffuse = specular = IL must be the image without them");
 }
 
 #[test]

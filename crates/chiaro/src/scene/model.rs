@@ -295,11 +295,13 @@ pub enum Shading {
 pub enum Light {
     /// Ia.
     Ambient { intensity: Vec3 },
-    /// IL at a position; `radius` > 0 makes ray-traced shadows soft.
-    Point { position: Vec3, intensity: Vec3, shadows: bool, radius: f32 },
+    /// IL at a position; `radius` > 0 makes ray-traced shadows soft;
+    /// `diffuse` and `specular`, when given, replace IL in those terms of eq. 7.
+    Point { position: Vec3, intensity: Vec3, diffuse: Option<Vec3>, specular: Option<Vec3>, shadows: bool, radius: f32 },
     /// IL from infinitely far: `direction` is the way the light travels;
-    /// `angle` (degrees, the light's angular radius) > 0 makes ray-traced shadows soft.
-    Directional { direction: Vec3, intensity: Vec3, shadows: bool, angle_deg: f32 },
+    /// `angle` (degrees, the light's angular radius) > 0 makes ray-traced shadows soft;
+    /// `diffuse` and `specular` as for a point light.
+    Directional { direction: Vec3, intensity: Vec3, diffuse: Option<Vec3>, specular: Option<Vec3>, shadows: bool, angle_deg: f32 },
 }
 
 /// Ia when an ambient light gives no intensity.
@@ -315,12 +317,32 @@ impl Light {
 
     /// A point light IL at `position`, casting no shadows, of radius 0.
     pub fn point(position: Vec3, intensity: Vec3) -> Light {
-        Light::Point { position, intensity, shadows: false, radius: 0.0 }
+        Light::Point { position, intensity, diffuse: None, specular: None, shadows: false, radius: 0.0 }
     }
 
     /// A directional light IL travelling along `direction`, casting no shadows.
     pub fn directional(direction: Vec3, intensity: Vec3) -> Light {
-        Light::Directional { direction, intensity, shadows: false, angle_deg: 0.0 }
+        Light::Directional { direction, intensity, diffuse: None, specular: None, shadows: false, angle_deg: 0.0 }
+    }
+
+    /// The same light with its own intensities for the diffuse and the
+    /// specular term of eq. 7 (in place of IL); an ambient light is unchanged.
+    pub fn with_split(mut self, diffuse_il: Vec3, specular_il: Vec3) -> Light {
+        if let Light::Point { diffuse, specular, .. } | Light::Directional { diffuse, specular, .. } = &mut self {
+            (*diffuse, *specular) = (Some(diffuse_il), Some(specular_il));
+        }
+        self
+    }
+
+    /// The intensities of its diffuse and specular terms: `diffuse` and
+    /// `specular` where given, else IL; None for an ambient light.
+    pub fn source_intensities(&self) -> Option<(Vec3, Vec3)> {
+        match *self {
+            Light::Ambient { .. } => None,
+            Light::Point { intensity, diffuse, specular, .. } | Light::Directional { intensity, diffuse, specular, .. } => {
+                Some((diffuse.unwrap_or(intensity), specular.unwrap_or(intensity)))
+            }
+        }
     }
 
     /// The same light casting shadows (`shadows = true`); an ambient light is unchanged.

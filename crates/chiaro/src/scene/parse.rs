@@ -245,14 +245,15 @@ enum LightType {
 const LIGHT_TYPES: [(&str, LightType); 3] =
     [("ambient", LightType::Ambient), ("point", LightType::Point), ("directional", LightType::Directional)];
 const AMBIENT_KEYS: [&str; 2] = ["type", "intensity"];
-const POINT_KEYS: [&str; 5] = ["type", "intensity", "position", "shadows", "radius"];
-const DIRECTIONAL_KEYS: [&str; 5] = ["type", "intensity", "direction", "shadows", "angle"];
-const LIGHT_KEYS: [&str; 7] = ["type", "intensity", "position", "direction", "shadows", "radius", "angle"];
+const POINT_KEYS: [&str; 7] = ["type", "intensity", "diffuse", "specular", "position", "shadows", "radius"];
+const DIRECTIONAL_KEYS: [&str; 7] = ["type", "intensity", "diffuse", "specular", "direction", "shadows", "angle"];
+const LIGHT_KEYS: [&str; 9] = ["type", "intensity", "diffuse", "specular", "position", "direction", "shadows", "radius", "angle"];
 
 fn read_light(s: &Section) -> Result<Light> {
     let type_node = s.required("type", "every light needs a type: ambient, point or directional")?;
     let light_type = choice_of(s.ctx, type_node, &s.key_path("type"), &LIGHT_TYPES)?;
     let vec3_at = |key: &str, why: &str| -> Result<Vec3> { vector::<3>(s.ctx, s.required(key, why)?, &s.key_path(key)).map(Vec3::from) };
+    let opt_vec3 = |key: &str| -> Result<Option<Vec3>> { s.node(key).map(|_| s.vec3(key, Vec3::ZERO)).transpose() };
     let light = match light_type {
         LightType::Ambient => {
             s.check_keys_for(&AMBIENT_KEYS, &LIGHT_KEYS, "an ambient light")?;
@@ -262,7 +263,8 @@ fn read_light(s: &Section) -> Result<Light> {
             s.check_keys_for(&POINT_KEYS, &LIGHT_KEYS, "a point light")?;
             let position = vec3_at("position", "a point light needs a position [x, y, z]")?;
             let mut light = Light::point(position, s.vec3("intensity", DEFAULT_LIGHT_INTENSITY)?);
-            if let Light::Point { shadows, radius, .. } = &mut light {
+            if let Light::Point { diffuse, specular, shadows, radius, .. } = &mut light {
+                (*diffuse, *specular) = (opt_vec3("diffuse")?, opt_vec3("specular")?);
                 *shadows = s.boolean("shadows", *shadows)?;
                 *radius = s.number("radius", *radius)?;
             }
@@ -273,7 +275,8 @@ fn read_light(s: &Section) -> Result<Light> {
             let direction = vec3_at("direction", "a directional light needs the direction it travels")?;
             let intensity = s.vec3("intensity", DEFAULT_LIGHT_INTENSITY)?;
             let mut light = Light::directional(direction, intensity);
-            if let Light::Directional { shadows, angle_deg, .. } = &mut light {
+            if let Light::Directional { diffuse, specular, shadows, angle_deg, .. } = &mut light {
+                (*diffuse, *specular) = (opt_vec3("diffuse")?, opt_vec3("specular")?);
                 *shadows = s.boolean("shadows", *shadows)?;
                 *angle_deg = s.number("angle", *angle_deg)?;
             }

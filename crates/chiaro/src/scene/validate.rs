@@ -140,17 +140,29 @@ pub(crate) fn check_light(light: &Light, path: &str) -> Checked {
     let key = |k: &str| format!("{path}.{k}");
     match light {
         Light::Ambient { intensity } => vec3(&key("intensity"), *intensity, Bounds::COLOR),
-        Light::Point { position, intensity, radius, .. } => {
+        Light::Point { position, intensity, diffuse, specular, radius, .. } => {
             vec3(&key("position"), *position, Bounds::Any)?;
             vec3(&key("intensity"), *intensity, Bounds::COLOR)?;
+            split_intensities(path, *diffuse, *specular)?;
             number(&key("radius"), *radius, Bounds::NonNegative)
         }
-        Light::Directional { direction: d, intensity, angle_deg, .. } => {
+        Light::Directional { direction: d, intensity, diffuse, specular, angle_deg, .. } => {
             direction(&key("direction"), *d)?;
             vec3(&key("intensity"), *intensity, Bounds::COLOR)?;
+            split_intensities(path, *diffuse, *specular)?;
             number(&key("angle"), *angle_deg, Bounds::Closed(0.0, MAX_LIGHT_ANGLE_DEG))
         }
     }
+}
+
+/// A light's own `diffuse` and `specular` intensities, where given: colours.
+fn split_intensities(path: &str, diffuse: Option<Vec3>, specular: Option<Vec3>) -> Checked {
+    for (name, value) in [("diffuse", diffuse), ("specular", specular)] {
+        if let Some(v) = value {
+            vec3(&format!("{path}.{name}"), v, Bounds::COLOR)?;
+        }
+    }
+    Ok(())
 }
 
 /// One material, at `path` (`materials.gold`).

@@ -254,22 +254,34 @@ fn light(light: &Light) -> Table {
             t.insert("type", Item::Value("ambient".into()));
             t.insert("intensity", vec3(*intensity));
         }
-        Light::Point { position, intensity, shadows, radius } => {
+        Light::Point { position, intensity, diffuse, specular, shadows, radius } => {
             t.insert("type", Item::Value("point".into()));
             t.insert("position", vec3(*position));
             t.insert("intensity", vec3(*intensity));
+            split_intensities(&mut t, *diffuse, *specular);
             t.insert("shadows", Item::Value((*shadows).into()));
             t.insert("radius", number(*radius));
         }
-        Light::Directional { direction, intensity, shadows, angle_deg } => {
+        Light::Directional { direction, intensity, diffuse, specular, shadows, angle_deg } => {
             t.insert("type", Item::Value("directional".into()));
             t.insert("direction", vec3(*direction));
             t.insert("intensity", vec3(*intensity));
+            split_intensities(&mut t, *diffuse, *specular);
             t.insert("shadows", Item::Value((*shadows).into()));
             t.insert("angle", number(*angle_deg));
         }
     }
     t
+}
+
+/// A light's `diffuse` and `specular` keys, only where the scene gave them
+/// (so a light without them keeps following its `intensity`).
+fn split_intensities(t: &mut Table, diffuse: Option<Vec3>, specular: Option<Vec3>) {
+    for (name, value) in [("diffuse", diffuse), ("specular", specular)] {
+        if let Some(v) = value {
+            t.insert(name, vec3(v));
+        }
+    }
 }
 
 fn section(p: &SectionPlane) -> Table {

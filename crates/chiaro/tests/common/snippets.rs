@@ -53,14 +53,21 @@ shininess = 20
 /// normal n seen from v, clamped to 1; `lit` false leaves the ambient term
 /// alone (in shadow).
 pub fn eq7(c: Vec3, n: Vec3, v: Vec3, lit: bool) -> Vec3 {
+    let il = Vec3::new(0.9, 0.8, 0.7);
+    eq7_split(c, n, v, lit, il, il)
+}
+
+/// `eq7` with the directional light's diffuse intensity `il_d` in the
+/// diffuse term and its specular intensity `il_s` in the specular one.
+pub fn eq7_split(c: Vec3, n: Vec3, v: Vec3, lit: bool, il_d: Vec3, il_s: Vec3) -> Vec3 {
     let (ka, kd, ks, shininess) = (0.3, 0.6, 0.5, 20.0f32);
-    let (ia, il) = (Vec3::splat(0.2), Vec3::new(0.9, 0.8, 0.7));
+    let ia = Vec3::splat(0.2);
     let l = -Vec3::new(-1.0, -1.0, -2.0).normalize();
     let mut i = ia * ka * c;
     let n_dot_l = n.dot(l);
     if lit && n_dot_l > 0.0 {
         let r = 2.0 * n_dot_l * n - l;
-        i += il * (kd * c * n_dot_l + Vec3::splat(ks * r.dot(v).max(0.0).powf(shininess)));
+        i += il_d * kd * c * n_dot_l + il_s * ks * r.dot(v).max(0.0).powf(shininess);
     }
     i.min(Vec3::ONE)
 }
