@@ -2,8 +2,10 @@
 # Renders every picture of the course guide (docs/course/*.md) from the
 # scenes in examples/course/, one command per picture, with the release
 # binary; images/README.md lists the same commands. The depth map of
-# chapter 5 is drawn by depth_map.py through the Python package (PYTHON,
-# default .venv/bin/python, with chiaro installed: python/tests/run.sh).
+# chapter 5 and the STEP part of chapter 1 are drawn by depth_map.py and
+# step_part.py through the Python package (PYTHON,
+# default .venv/bin/python, with chiaro and its [step] extra installed:
+# python/tests/run.sh); the STEP file is read from ../shared/data/models.
 #
 #   docs/course/render.sh        (from anywhere in the repository)
 #
@@ -22,6 +24,7 @@ out=docs/course/images
 "$chiaro" render $ex/01-curved-surfaces.toml -o $out/01-curved-edges.png --set 'render.edges=["feature","silhouette"]'
 "$chiaro" render $ex/01-curved-surfaces.toml -o $out/01-curved-xray.png --set render.xray=true
 "$chiaro" render $ex/01-cad-part.toml -o $out/01-part.png --set 'render.edges=["feature","silhouette"]'
+"$python" docs/course/step_part.py ../shared/data/models/cad/trimesh_parts/featuretype.STEP $out/01-part-step.png
 "$chiaro" sweep $ex/01-cad-part.toml -o $out/01-part-transparency.png --width 320 --height 180 --set materials.cad.opacity=0.4 --vary render.transparency=sorted,screen-door
 "$chiaro" render $ex/01-cad-part.toml -o $out/01-part-xray.png --set render.xray=true
 "$chiaro" render $ex/01-cad-part.toml -o $out/01-part-section.png --set 'sections=[{ normal = [0, 0, 1], hatch = true, hatch_spacing = 0.05 }]'
@@ -39,7 +42,7 @@ out=docs/course/images
 # 3. The material
 "$chiaro" sweep $ex/03-materials.toml -o $out/03-ka-kd.png --vary materials.m.ka=0,0.4,0.8 --vary materials.m.kd=0.2,0.5,0.8
 "$chiaro" sweep $ex/03-materials.toml -o $out/03-ks-n.png --vary materials.m.ks=0.2,0.5,0.9 --vary materials.m.shininess=1,10,100,1000
-"$chiaro" sweep $ex/03-materials.toml -o $out/03-weight.png --vary materials.m.specular_weight=constant,fresnel --vary materials.m.ks=0.1,0.5
+"$chiaro" sweep $ex/03-materials.toml -o $out/03-weight.png --set 'lights.2.direction=[0.2,-0.3,1]' --set 'lights.2.intensity=[0.8,0.8,0.8]' --vary materials.m.specular_weight=constant,fresnel --vary materials.m.ks=0.1,0.5
 "$chiaro" sweep $ex/03-materials.toml -o $out/03-colour.png --vary 'materials.m.color=[0.8,0.1,0.1],[0.1,0.6,0.2],[0.2,0.4,0.8],[0.9,0.8,0.2]'
 "$chiaro" sweep $ex/03-materials.toml -o $out/03-atlas.png --vary objects.0.material=chalk,paper,plastic,metal,mirror
 
