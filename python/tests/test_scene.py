@@ -8,7 +8,7 @@ import subprocess
 import pytest
 
 import chiaro
-from conftest import REPO, cli
+from conftest import REPO, cli, lit_scene
 
 EXAMPLES = sorted(glob.glob(os.path.join(REPO, "examples", "*.toml")))
 
@@ -123,3 +123,29 @@ def test_tables_handed_out_stay_tables_of_the_scene():
     camera.fov = 50
     light.intensity = [0.3, 0.3, 0.3]
     assert s.camera.fov == 50 and s.lights[1].intensity == (0.3, 0.3, 0.3)
+
+
+def test_a_light_s_own_diffuse_and_specular_intensities():
+    """Issue 14: `diffuse` and `specular` on a light, set from Python, render
+    as the scene format's keys do: no highlight with specular 0, only the
+    highlight with diffuse 0; absent, they follow `intensity`."""
+    s = lit_scene()
+    s.image.background = [0, 0, 0]
+    s.lights[1].intensity = [0.6, 0.6, 0.6]
+    s.add_shape("sphere", radius=1, segments=32)
+    assert "diffuse" not in s.lights[1]
+    both = s.render().array.astype(int)
+    s.render.terms = ["ambient"]
+    ambient = s.render().array.astype(int)
+    s.render.terms = ["ambient", "diffuse", "specular"]
+    s.lights[1].specular = [0, 0, 0]
+    matte = s.render().array.astype(int)
+    s.lights[1].diffuse = [0, 0, 0]
+    s.lights[1].specular = [0.6, 0.6, 0.6]
+    shine = s.render().array.astype(int)
+    assert matte.max() < both.max() and shine.max() > ambient.max()
+    assert abs((matte - ambient) + (shine - ambient) + ambient - both).max() <= 2   # the parts add up
+    assert s.lights[1].diffuse == (0, 0, 0)
+    with pytest.raises(chiaro.ChiaroError, match="lights.1.diffuse"):
+        s.lights[1].diffuse = [-1, 0, 0]
+    assert chiaro.Scene.from_toml(s.to_toml()).lights[1].specular == pytest.approx((0.6, 0.6, 0.6))
