@@ -346,7 +346,7 @@ pub fn weld_vertices(positions: &[Vec3], sheets: Option<&[u32]>) -> (Vec<u32>, u
 }
 
 /// A 64-bit hash of a weld key: two multiply-xorshift rounds (splitmix64's finaliser).
-fn hash_key(key: [u32; 4]) -> u64 {
+pub(crate) fn hash_key(key: [u32; 4]) -> u64 {
     let mix = |mut h: u64| {
         h = (h ^ (h >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
         h = (h ^ (h >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);

@@ -16,7 +16,9 @@
 
 use crate::geometry::TriMesh;
 use glam::{DVec3, Vec3};
-use rayon::slice::ParallelSliceMut;
+use crate::geometry::normals::hash_key;
+use rayon::prelude::*;
+use rustc_hash::FxHashMap;
 use std::fmt;
 
 /// Counts, bounds and topology of one mesh; `Display` prints the report.
@@ -116,22 +118,50 @@ pub const WELD_TOLERANCE: f64 = 1e-6;
 /// exporter noise such as −2.7e-16 against 0 does not split a vertex. Returns
 /// the distinct positions, in order of first appearance (each keeps the exact
 /// value it first had), and for every input position its distinct index.
+///
+/// Like `geometry::normals::weld_vertices`: one pass partitions the
+/// positions by a hash of their cell into buckets of about
+/// `WELD_BUCKET_SIZE`, and each bucket (small, cache-resident, in
+/// parallel) finds the first position of each cell with a hash map.
 pub fn weld_positions(positions: &[Vec3]) -> (Vec<Vec3>, Vec<u32>) {
-    let key = grid_key(positions);
-    let mut order: Vec<(u64, u32)> = positions.iter().enumerate().map(|(i, &p)| (key(p), i as u32)).collect();
-    order.par_sort_unstable();
-    // Within a run of equal keys the first entry has the smallest index: the
-    // first appearance, which every later copy points at.
-    let mut first = vec![0u32; positions.len()];
-    for run in order.chunk_by(|a, b| a.0 == b.0) {
-        let representative = run[0].1;
-        for &(_, i) in run {
-            first[i as usize] = representative;
-        }
+    let n = positions.len();
+    let key = &grid_key(positions);
+    let bits = (n / WELD_BUCKET_SIZE).max(1).next_power_of_two().trailing_zeros().min(MAX_WELD_BUCKET_BITS);
+    let bucket_of = |k: u64| hash_key([k as u32, (k >> 32) as u32, 0, 0]).checked_shr(64 - bits).unwrap_or(0) as usize;
+    let keys: Vec<u64> = positions.par_iter().map(|&p| key(p)).collect();
+    let mut offsets = vec![0usize; (1 << bits) + 1];
+    for &k in &keys {
+        offsets[bucket_of(k) + 1] += 1;
     }
+    for b in 1..offsets.len() {
+        offsets[b] += offsets[b - 1];
+    }
+    let mut cursor = offsets.clone();
+    let mut entries = vec![(0u64, 0u32); n];
+    for (i, &k) in keys.iter().enumerate() {
+        let slot = &mut cursor[bucket_of(k)];
+        entries[*slot] = (k, i as u32);
+        *slot += 1;
+    }
+    drop(keys);
+    // Within a bucket entries keep input order: the first of a cell is its
+    // first appearance, which every later copy points at.
+    let firsts: Vec<u32> = offsets
+        .par_windows(2)
+        .flat_map_iter(|w| {
+            let bucket = &entries[w[0]..w[1]];
+            let mut cells: FxHashMap<u64, u32> = FxHashMap::with_capacity_and_hasher(bucket.len() / 4, Default::default());
+            bucket.iter().map(move |&(k, i)| *cells.entry(k).or_insert(i)).collect::<Vec<_>>()
+        })
+        .collect();
+    let mut first = vec![0u32; n];
+    for (&(_, i), &rep) in entries.iter().zip(&firsts) {
+        first[i as usize] = rep;
+    }
+    drop(entries);
     let mut welded = Vec::new();
-    let mut remap = vec![0u32; positions.len()];
-    for i in 0..positions.len() {
+    let mut remap = vec![0u32; n];
+    for i in 0..n {
         let rep = first[i] as usize;
         remap[i] = if rep == i {
             welded.push(positions[i]);
@@ -142,6 +172,11 @@ pub fn weld_positions(positions: &[Vec3]) -> (Vec<Vec3>, Vec<u32>) {
     }
     (welded, remap)
 }
+
+/// Positions per weld bucket, and at most 2^10 buckets (so the partition
+/// writes to few enough places at once to stay in cache).
+const WELD_BUCKET_SIZE: usize = 4096;
+const MAX_WELD_BUCKET_BITS: u32 = 10;
 
 /// Bits per axis of a grid cell number: the grid has 1 / `WELD_TOLERANCE`
 /// (< 2^21) cells along the diagonal, so a cell packs into one u64.
@@ -156,11 +191,12 @@ fn grid_key(positions: &[Vec3]) -> impl Fn(Vec3) -> u64 {
     let step = (hi - lo).length() * WELD_TOLERANCE;
     // One distinct point (or none): every position is in cell 0.
     let scale = if step.is_finite() && step > 0.0 { 1.0 / step } else { 0.0 };
-    let max_cell = ((1u64 << CELL_BITS) - 1) as f64;
+    let max_cell = (1u64 << CELL_BITS) - 1;
     move |p: Vec3| {
-        let q = ((p.as_dvec3() - lo) * scale).round();
-        // `as` saturates and maps NaN to 0: no panic on any input.
-        let cell = |c: f64| c.clamp(0.0, max_cell) as u64;
+        let q = (p.as_dvec3() - lo) * scale;
+        // Rounds q ≥ 0 to nearest by truncating q + ½; `as` saturates and
+        // maps NaN to 0: no panic on any input.
+        let cell = |c: f64| ((c + 0.5) as u64).min(max_cell);
         cell(q.x) << (2 * CELL_BITS) | cell(q.y) << CELL_BITS | cell(q.z)
     }
 }

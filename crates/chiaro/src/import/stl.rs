@@ -12,10 +12,13 @@
 //! binary files often have a header that begins with "solid"). Otherwise it
 //! must be ASCII text starting with "solid".
 
-use super::{read_bytes, too_many_triangles, weld_positions, MAX_TRIANGLES};
+use super::{read_bytes, too_many_triangles, weld_positions, MAX_TRIANGLES, MODEL_FILE_LIMIT};
+use crate::files::open_regular;
 use crate::geometry::TriMesh;
 use crate::{Error, Result};
 use glam::Vec3;
+use std::fs::File;
+use std::io::Read;
 use std::path::Path;
 
 /// Bytes of the binary header: an 80-byte comment and the u32 facet count.
@@ -23,26 +26,37 @@ const BINARY_HEADER_BYTES: usize = 84;
 /// Bytes of one binary facet: normal and 3 corners (12 f32) and a u16 attribute.
 const BINARY_FACET_BYTES: usize = 50;
 
-/// Reads the STL file at `path`.
+/// Binary facets read from the file at a time (3.2 MB).
+const CHUNK_FACETS: usize = 65536;
+
+/// Reads the STL file at `path`: a binary one streamed in chunks, an ASCII
+/// one (or a file that is neither) read whole.
 pub(super) fn read_stl(path: &Path) -> Result<TriMesh> {
-    let bytes = read_bytes(path)?;
-    let corners = if binary_facet_count(&bytes).is_some() {
-        read_binary(path, &bytes)?
-    } else if starts_with_solid(&bytes) && !bytes.contains(&0) {
-        read_ascii(path, &bytes)?
-    } else {
-        return Err(Error::file(path, not_stl_reason(&bytes)));
+    let (mut file, len) = open_regular(path, MODEL_FILE_LIMIT).map_err(|r| r.at(path))?;
+    let mut header = [0u8; BINARY_HEADER_BYTES];
+    let binary = file.read_exact(&mut header).ok().and_then(|()| binary_facet_count(&header, len));
+    let corners = match binary {
+        Some(n) => read_binary(path, file, n)?,
+        None => {
+            let bytes = read_bytes(path)?;
+            if starts_with_solid(&bytes) && !bytes.contains(&0) {
+                read_ascii(path, &bytes)?
+            } else {
+                return Err(Error::file(path, not_stl_reason(&bytes)));
+            }
+        }
     };
     let (positions, remap) = weld_positions(&corners);
     let triangles = remap.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
     Ok(TriMesh { positions, triangles, ..TriMesh::default() })
 }
 
-/// The facet count n when the file is exactly a binary STL of n facets.
-fn binary_facet_count(bytes: &[u8]) -> Option<usize> {
-    let n = header_facet_count(bytes)? as usize;
+/// The facet count n when a file of `len` bytes beginning with `header` is
+/// exactly a binary STL of n facets.
+fn binary_facet_count(header: &[u8], len: u64) -> Option<usize> {
+    let n = header_facet_count(header)? as usize;
     let expected = BINARY_HEADER_BYTES as u64 + BINARY_FACET_BYTES as u64 * n as u64;
-    (bytes.len() as u64 == expected).then_some(n)
+    (len == expected).then_some(n)
 }
 
 /// The u32 at byte 80, when the file is long enough to have one.
@@ -81,24 +95,28 @@ fn not_stl_reason(bytes: &[u8]) -> String {
     }
 }
 
-/// The corners of a binary STL, 3 per facet.
-fn read_binary(path: &Path, bytes: &[u8]) -> Result<Vec<Vec3>> {
-    let n = binary_facet_count(bytes).unwrap_or(0);
+/// The corners of the `n` facets of a binary STL, 3 per facet, read from
+/// `file` (past its header) in chunks of `CHUNK_FACETS`.
+fn read_binary(path: &Path, mut file: File, n: usize) -> Result<Vec<Vec3>> {
     if n > MAX_TRIANGLES {
         return Err(too_many_triangles(path, n));
     }
     let mut corners = Vec::with_capacity(3 * n);
-    let facets = bytes[BINARY_HEADER_BYTES..].chunks_exact(BINARY_FACET_BYTES);
-    for (index, facet) in facets.enumerate() {
-        // Bytes 0..12 are the facet normal, 48..50 the attribute word: unused.
-        let f32_at = |at: usize| f32::from_le_bytes([facet[at], facet[at + 1], facet[at + 2], facet[at + 3]]);
-        for corner in 0..3 {
-            let at = 12 + 12 * corner;
-            let p = Vec3::new(f32_at(at), f32_at(at + 4), f32_at(at + 8));
-            if !p.is_finite() {
-                return Err(Error::file(path, format!("facet {} has a non-finite vertex coordinate {p}", index + 1)));
+    let mut chunk = vec![0u8; CHUNK_FACETS.min(n) * BINARY_FACET_BYTES];
+    for start in (0..n).step_by(CHUNK_FACETS) {
+        let bytes = &mut chunk[..(n - start).min(CHUNK_FACETS) * BINARY_FACET_BYTES];
+        file.read_exact(bytes).map_err(|e| Error::file(path, format!("cannot read facet {}: {e} (did the file change?)", start + 1)))?;
+        for (index, facet) in bytes.chunks_exact(BINARY_FACET_BYTES).enumerate() {
+            // Bytes 0..12 are the facet normal, 48..50 the attribute word: unused.
+            let f32_at = |at: usize| f32::from_le_bytes([facet[at], facet[at + 1], facet[at + 2], facet[at + 3]]);
+            for corner in 0..3 {
+                let at = 12 + 12 * corner;
+                let p = Vec3::new(f32_at(at), f32_at(at + 4), f32_at(at + 8));
+                if !p.is_finite() {
+                    return Err(Error::file(path, format!("facet {} has a non-finite vertex coordinate {p}", start + index + 1)));
+                }
+                corners.push(p);
             }
-            corners.push(p);
         }
     }
     Ok(corners)
