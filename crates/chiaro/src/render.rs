@@ -27,7 +27,7 @@ use crate::scene::{CameraSettings, HiddenEdges, Light, LineStyle, Scene};
 use crate::shadow::Shadows;
 use crate::{Error, Result};
 use glam::{Vec2, Vec3};
-use place::{build_object, place, Built, Placed};
+use place::{build_objects, instance_count, place, Built, Placed, Unit};
 use rayon::prelude::*;
 use std::sync::{Arc, Mutex};
 use std::time::Instant;
@@ -65,11 +65,14 @@ impl<'a> DrawnObject<'a> {
 pub struct Renderer {
     /// The scene as the renderer shows it, every change applied.
     scene: Scene,
-    /// By object: what is kept of it besides its draw.
+    /// By unit (one copy of an object: each of its placements, or the object
+    /// itself; in object order): what is kept of it besides its draw.
     objects: Vec<Placed>,
-    /// By object: the draw of a hidden object (visible ones are in `frame.draws`).
+    /// By object: its first unit; then the number of units.
+    first_unit: Vec<usize>,
+    /// By unit: the draw of a hidden object's copy (visible ones are in `frame.draws`).
     hidden: Vec<Option<Draw>>,
-    /// The visible objects' draws, in object order, with camera and lights.
+    /// The visible units' draws, in unit order, with camera and lights.
     frame: Frame,
     bounds: Option<Bounds>,
     warnings: Vec<String>,
@@ -89,17 +92,18 @@ impl Renderer {
     pub fn new(scene: &Scene) -> Result<Renderer> {
         scene.validate()?;
         target_of(scene)?;
-        let built = scene.objects.par_iter().enumerate().map(|(i, _)| build_object(scene, i)).collect::<Result<Vec<_>>>()?;
+        let built = build_objects(scene, &(0..scene.objects.len()).collect::<Vec<_>>())?;
         Renderer::with_meshes(scene, built, TextureCache::default())
     }
 
     /// A renderer of `scene` whose objects' meshes are already `built`.
     fn with_meshes(scene: &Scene, built: Vec<Built>, textures: TextureCache) -> Result<Renderer> {
         let target = target_of(scene)?;
-        let (objects, draws): (Vec<Placed>, Vec<Draw>) = built
+        let first_unit = first_units(scene);
+        let units: Vec<Unit> = (0..scene.objects.len()).flat_map(|i| (0..instance_count(&scene.objects[i])).map(move |k| (i, k))).collect();
+        let (objects, draws): (Vec<Placed>, Vec<Draw>) = units
             .into_par_iter()
-            .enumerate()
-            .map(|(i, mesh)| place(scene, i, mesh, &textures))
+            .map(|(i, k)| place(scene, (i, k), built[i].clone(), &textures))
             .collect::<Result<Vec<_>>>()?
             .into_iter()
             .unzip();
@@ -112,6 +116,7 @@ impl Renderer {
             scene: scene.clone(),
             hidden: objects.iter().map(|_| None).collect(),
             objects,
+            first_unit,
             frame,
             bounds,
             warnings: Vec::new(),
@@ -220,14 +225,28 @@ impl Renderer {
     }
 
     /// The memory count of a frame with passes `set`: the meshes it draws
-    /// and its own buffers, before the shadows are counted.
+    /// (a mesh that several draws share, once) and its own buffers, before
+    /// the shadows are counted.
     fn budget(&self, set: PassSet) -> Result<Budget> {
         let mut budget = Budget::new(self.memory_limit);
-        let draws = self.frame.draws.iter().chain(self.hidden.iter().flatten());
-        let (bytes, triangles) = draws.fold((0, 0), |(b, t), d| (b + d.mesh.bytes(), t + d.mesh.triangles.len()));
+        let (bytes, triangles) = self.meshes();
         budget.take(Use::Geometry, bytes, || format!("the meshes of {triangles} triangles"))?;
         take_frame_memory(&self.frame, set, &mut budget)?;
         Ok(budget)
+    }
+
+    /// The bytes of the meshes its objects are drawn with, hidden ones
+    /// included; a mesh that several draws share (the placements of an
+    /// object, objects of one file) counts once.
+    pub fn mesh_bytes(&self) -> u64 {
+        self.meshes().0
+    }
+
+    fn meshes(&self) -> (u64, usize) {
+        let draws = self.frame.draws.iter().chain(self.hidden.iter().flatten());
+        let mut seen = rustc_hash::FxHashSet::default();
+        let meshes = draws.map(|d| &d.mesh).filter(|m| seen.insert(Arc::as_ptr(m)));
+        meshes.fold((0, 0), |(b, t), m| (b + m.bytes(), t + m.triangles.len()))
     }
 
     /// Renders one frame; fails with `Error::Cancelled` when cancelled.
@@ -257,12 +276,25 @@ impl Renderer {
         })
     }
 
-    /// The id pass names draws (the visible objects in order); users know objects.
+    /// The id pass names draws (the visible units in order); users know
+    /// objects and their placements.
     fn draw_ids_to_object_ids(&self, passes: &mut Passes) {
-        let objects: Vec<u32> = (0..self.hidden.len()).filter(|&i| self.hidden[i].is_none()).map(|i| i as u32).collect();
+        let units: Vec<(u32, u32)> =
+            (0..self.hidden.len()).filter(|&u| self.hidden[u].is_none()).map(|u| self.unit(u)).map(|(i, k)| (i as u32, k as u32)).collect();
         for id in passes.ids.iter_mut().flatten().filter(|id| id.object != u32::MAX) {
-            id.object = objects[id.object as usize];
+            (id.object, id.instance) = units[id.object as usize];
         }
+    }
+
+    /// The units (copies) of object `i`.
+    fn units_of(&self, i: usize) -> std::ops::Range<usize> {
+        self.first_unit[i]..self.first_unit[i + 1]
+    }
+
+    /// The object and placement of unit `u`.
+    fn unit(&self, u: usize) -> Unit {
+        let i = self.first_unit.partition_point(|&first| first <= u) - 1;
+        (i, u - self.first_unit[i])
     }
 
     /// Renders a line view (wireframe or hidden-line) as vector polylines.
@@ -323,17 +355,18 @@ impl Renderer {
         (c.w > 0.0).then(|| Vec2::new((c.x / c.w + 1.0) * 0.5 * t.width as f32, (1.0 - c.y / c.w) * 0.5 * t.height as f32))
     }
 
-    /// Object `i` as it is drawn now; None when it is hidden or there is no such object.
+    /// Object `i` as it is drawn now (its first placement); None when it is
+    /// hidden or there is no such object.
     pub fn drawn(&self, i: usize) -> Option<DrawnObject<'_>> {
-        let slot = self.draw_slot(i)?;
+        let slot = self.draw_slot(*self.first_unit.get(i).filter(|_| i < self.scene.objects.len())?)?;
         let draw = &self.frame.draws[slot];
         Some(DrawnObject { mesh: &draw.mesh, closed: draw.closed, materials: draw.materials.len(), edges: draw.edges.as_deref(), draw })
     }
 
-    /// Where object `i`'s draw is in `frame.draws` (the visible objects in order).
-    fn draw_slot(&self, i: usize) -> Option<usize> {
+    /// Where unit `u`'s draw is in `frame.draws` (the visible units in order).
+    fn draw_slot(&self, u: usize) -> Option<usize> {
         let visible = |j: usize| self.hidden[j].is_none();
-        (i < self.hidden.len() && visible(i)).then(|| (0..i).filter(|&j| visible(j)).count())
+        (u < self.hidden.len() && visible(u)).then(|| (0..u).filter(|&j| visible(j)).count())
     }
 
     /// The scene as the renderer shows it, with every change applied.
@@ -355,8 +388,12 @@ impl Renderer {
         self.frame.draws.iter().map(|d| d.mesh.triangles.len()).sum()
     }
 
+    /// The warnings of every unit, each line once (copies and objects
+    /// sharing a file share its importer's lines).
     fn collect_warnings(&mut self) {
-        self.warnings = self.objects.iter().flat_map(|p| p.loaded.iter().chain(&p.warnings).cloned()).collect();
+        let mut seen = std::collections::HashSet::new();
+        let lines = self.objects.iter().flat_map(|p| p.loaded.iter().chain(&p.warnings));
+        self.warnings = lines.filter(|w| seen.insert(w.as_str())).cloned().collect();
     }
 }
 
@@ -382,6 +419,15 @@ fn thread_pool(threads: usize) -> Result<rayon::ThreadPool> {
         .thread_name(|i| format!("chiaro-render-{i}"))
         .build()
         .map_err(|e| Error::invalid(format!("cannot start {threads} render threads: {e}")))
+}
+
+/// By object: its first unit (one per placement, or one); then the number of units.
+fn first_units(scene: &Scene) -> Vec<usize> {
+    let mut first = vec![0];
+    for o in &scene.objects {
+        first.push(first[first.len() - 1] + instance_count(o));
+    }
+    first
 }
 
 /// Refuses scenes of more than `MAX_SCENE_TRIANGLES` triangles.

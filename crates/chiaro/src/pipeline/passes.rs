@@ -62,17 +62,19 @@ impl PassSet {
     }
 }
 
-/// Which object (index into `Scene::objects`) and which triangle of its
-/// mesh a pixel shows; `PixelId::NONE` where it shows no surface.
+/// Which object (index into `Scene::objects`), which of its placements
+/// (`Object::placements`, 0 for an object without any) and which triangle
+/// of its mesh a pixel shows; `PixelId::NONE` where it shows no surface.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct PixelId {
     pub object: u32,
+    pub instance: u32,
     pub triangle: u32,
 }
 
 impl PixelId {
     /// A pixel without a surface.
-    pub const NONE: PixelId = PixelId { object: u32::MAX, triangle: u32::MAX };
+    pub const NONE: PixelId = PixelId { object: u32::MAX, instance: u32::MAX, triangle: u32::MAX };
 }
 
 impl Default for PixelId {
@@ -149,7 +151,7 @@ impl TilePasses {
                 out.depth.push(hit.map_or(f32::INFINITY, |(_, s)| s.depth));
             }
             if set.ids {
-                out.ids.push(hit.map_or(PixelId::NONE, |(t, _)| PixelId { object: t.draw, triangle: t.tri }));
+                out.ids.push(hit.map_or(PixelId::NONE, |(t, _)| PixelId { object: t.draw, instance: 0, triangle: t.tri }));
             }
             if set.normal {
                 out.normal.push(hit.map_or([0.0; 3], |(_, s)| s.normal.to_array()));

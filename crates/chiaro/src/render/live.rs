@@ -18,7 +18,8 @@
 //! placement, visibility, opacity), or to the light or settings they came from.
 
 use super::place::{
-    build_object, check_precision, draw_bounds, object_materials, place, set_edges, set_materials, transform_of, world_bounds, Placed,
+    build_objects, check_precision, draw_bounds, instance_transform, object_materials, place, set_edges, set_materials, world_bounds,
+    Placed,
 };
 use super::{check_triangles, target_of, union_of_bounds, Renderer};
 use crate::camera::Camera;
@@ -49,8 +50,10 @@ impl Renderer {
     /// files did not change.
     pub fn set_material(&mut self, name: &str, material: &Material) -> Result<()> {
         let previous = self.scene.materials.insert(name.to_string(), material.clone());
-        let users: Vec<usize> = (0..self.objects.len()).filter(|&i| self.scene.objects[i].material.as_deref() == Some(name)).collect();
-        let result = self.scene.validate().and_then(|()| self.refresh_materials(&users));
+        let users: Vec<usize> =
+            (0..self.scene.objects.len()).filter(|&i| self.scene.objects[i].material.as_deref() == Some(name)).collect();
+        let units = self.units_of_objects(&users);
+        let result = self.scene.validate().and_then(|()| self.refresh_materials(&units));
         if result.is_err() {
             match previous {
                 Some(m) => self.scene.materials.insert(name.to_string(), m),
@@ -64,7 +67,7 @@ impl Renderer {
     pub fn set_object_shading(&mut self, i: usize, shading: Shading) -> Result<()> {
         self.check_object(i)?;
         self.scene.objects[i].shading = Some(shading);
-        self.reshade(i);
+        self.units_of(i).for_each(|u| self.reshade(u));
         Ok(())
     }
 
@@ -75,12 +78,14 @@ impl Renderer {
         if self.is_visible(i) == visible {
             return Ok(());
         }
-        let slot = self.slot(i);
+        let units = self.units_of(i);
+        let slot = self.slot(units.start);
         if visible {
-            let draw = self.hidden[i].take().expect("a hidden object keeps its draw");
-            self.frame.draws.insert(slot, draw);
+            let draws = units.map(|u| self.hidden[u].take().expect("a hidden object keeps its draws"));
+            self.frame.draws.splice(slot..slot, draws.collect::<Vec<_>>());
         } else {
-            self.hidden[i] = Some(self.frame.draws.remove(slot));
+            let draws = self.frame.draws.drain(slot..slot + units.len()).collect::<Vec<_>>();
+            units.zip(draws).for_each(|(u, d)| self.hidden[u] = Some(d));
         }
         self.casters_changed();
         self.refresh_bounds()
@@ -88,7 +93,12 @@ impl Renderer {
 
     /// True when object `i` is drawn.
     pub fn is_visible(&self, i: usize) -> bool {
-        self.hidden.get(i).is_some_and(Option::is_none)
+        i < self.scene.objects.len() && self.unit_visible(self.first_unit[i])
+    }
+
+    /// True when unit `u` is drawn (all the units of an object are, or none).
+    fn unit_visible(&self, u: usize) -> bool {
+        self.hidden.get(u).is_some_and(Option::is_none)
     }
 
     /// Places object `i` at `position`, turned by `rotation_deg` (about x,
@@ -101,28 +111,35 @@ impl Renderer {
         let previous = (object.position, object.rotation_deg, object.scale);
         (object.position, object.rotation_deg, object.scale) = (position, rotation_deg, scale);
         if self.scene.sections.iter().any(|s| s.cuts(i)) {
-            let result = self.place_again(&[i]);
+            let result = self.place_again(&self.units_of(i).collect::<Vec<_>>());
             if result.is_err() {
                 let object = &mut self.scene.objects[i];
                 (object.position, object.rotation_deg, object.scale) = previous;
             }
             return result;
         }
-        let (placed, draw, scene) = self.object_mut(i);
-        let world_from_object = transform_of(&scene.objects[i]);
-        if let Err(e) = check_precision(i, world_bounds(&draw.mesh, &world_from_object).as_ref()) {
-            let object = &mut self.scene.objects[i];
-            (object.position, object.rotation_deg, object.scale) = previous;
-            return Err(e);
+        let units = self.units_of(i);
+        for u in units.clone() {
+            let (_, draw, scene) = self.object_mut(u);
+            let world_from_object = instance_transform(&scene.objects[i], u - units.start);
+            if let Err(e) = check_precision(i, world_bounds(&draw.mesh, &world_from_object).as_ref()) {
+                let object = &mut self.scene.objects[i];
+                (object.position, object.rotation_deg, object.scale) = previous;
+                return Err(e);
+            }
         }
-        draw.world_from_object = world_from_object;
-        draw.normal_from_object = normal_matrix(&world_from_object);
-        draw.flips_winding = flips_winding(&world_from_object);
-        draw.bounds = draw_bounds(draw);
-        if placed.edges.is_some() {
-            placed.edges = None;
-            let modes = draw.edge_modes;
-            set_edges(placed, draw, modes, None);
+        for u in units.clone() {
+            let (placed, draw, scene) = self.object_mut(u);
+            let world_from_object = instance_transform(&scene.objects[i], u - units.start);
+            draw.world_from_object = world_from_object;
+            draw.normal_from_object = normal_matrix(&world_from_object);
+            draw.flips_winding = flips_winding(&world_from_object);
+            draw.bounds = draw_bounds(draw);
+            if placed.edges.is_some() {
+                placed.edges = None;
+                let modes = draw.edge_modes;
+                set_edges(placed, draw, modes, None);
+            }
         }
         self.casters_changed();
         self.refresh_bounds()
@@ -133,9 +150,12 @@ impl Renderer {
         self.check_object(i)?;
         let object = &mut self.scene.objects[i];
         (object.casts_shadows, object.receives_shadows) = (casts, receives);
-        let (_, draw, _) = self.object_mut(i);
-        let changed = draw.casts_shadows != casts;
-        (draw.casts_shadows, draw.receives_shadows) = (casts, receives);
+        let mut changed = false;
+        for u in self.units_of(i) {
+            let (_, draw, _) = self.object_mut(u);
+            changed |= draw.casts_shadows != casts;
+            (draw.casts_shadows, draw.receives_shadows) = (casts, receives);
+        }
         if changed {
             self.casters_changed();
         }
@@ -146,8 +166,10 @@ impl Renderer {
     pub fn set_object_edges(&mut self, i: usize, edges: Option<EdgeModes>) -> Result<()> {
         self.check_object(i)?;
         self.scene.objects[i].edges = edges;
-        let (placed, draw, scene) = self.object_mut(i);
-        set_edges(placed, draw, edges.unwrap_or(scene.render.lines.edges), None);
+        for u in self.units_of(i) {
+            let (placed, draw, scene) = self.object_mut(u);
+            set_edges(placed, draw, edges.unwrap_or(scene.render.lines.edges), None);
+        }
         Ok(())
     }
 
@@ -156,8 +178,9 @@ impl Renderer {
         self.check_change(|s| s.render.lines = lines)?;
         self.scene.render.lines = lines;
         self.frame.lines = lines;
-        for i in 0..self.objects.len() {
-            let (placed, draw, scene) = self.object_mut(i);
+        for u in 0..self.objects.len() {
+            let i = self.unit(u).0;
+            let (placed, draw, scene) = self.object_mut(u);
             set_edges(placed, draw, scene.objects[i].edges.unwrap_or(lines.edges), None);
         }
         Ok(())
@@ -168,7 +191,9 @@ impl Renderer {
     pub fn set_sections(&mut self, sections: &[SectionPlane]) -> Result<()> {
         self.check_change(|s| s.sections = sections.to_vec())?;
         let cutting = |list: &[SectionPlane], i: usize| -> Vec<SectionPlane> { list.iter().filter(|s| s.cuts(i)).cloned().collect() };
-        let changed: Vec<usize> = (0..self.objects.len()).filter(|&i| cutting(&self.scene.sections, i) != cutting(sections, i)).collect();
+        let changed: Vec<usize> =
+            (0..self.scene.objects.len()).filter(|&i| cutting(&self.scene.sections, i) != cutting(sections, i)).collect();
+        let changed = self.units_of_objects(&changed);
         let previous = std::mem::replace(&mut self.scene.sections, sections.to_vec());
         let result = self.place_again(&changed);
         if result.is_err() {
@@ -233,7 +258,8 @@ impl Renderer {
     /// renderer may hold part of the change.
     pub fn update(&mut self, scene: &Scene) -> Result<()> {
         scene.validate()?;
-        if scene.objects.len() != self.scene.objects.len() {
+        let placed_alike = scene.objects.iter().zip(&self.scene.objects).all(|(a, b)| a.placements == b.placements);
+        if scene.objects.len() != self.scene.objects.len() || !placed_alike {
             return self.rebuild(scene);
         }
         self.scene.origin.clone_from(&scene.origin);
@@ -279,7 +305,7 @@ impl Renderer {
             }
             if new.shading != old.shading {
                 self.scene.objects[i].shading = new.shading;
-                self.reshade(i);
+                self.units_of(i).for_each(|u| self.reshade(u));
             }
             if (new.position, new.rotation_deg, new.scale) != (old.position, old.rotation_deg, old.scale) {
                 self.set_object_transform(i, new.position, new.rotation_deg, new.scale)?;
@@ -294,12 +320,14 @@ impl Renderer {
         for &i in reshaped.iter().chain(&rematerialed) {
             self.scene.objects[i] = objects[i].clone();
         }
-        let built = self.in_pool(|| reshaped.par_iter().map(|&i| build_object(&self.scene, i)).collect::<Result<Vec<_>>>())?;
+        let built = self.in_pool(|| build_objects(&self.scene, &reshaped))?;
         for (&i, (mesh, loaded)) in reshaped.iter().zip(built) {
-            (self.objects[i].built, self.objects[i].loaded) = (mesh, loaded);
+            for u in self.units_of(i) {
+                (self.objects[u].built, self.objects[u].loaded) = (mesh.clone(), loaded.clone());
+            }
         }
         let again: Vec<usize> = reshaped.into_iter().chain(rematerialed).collect();
-        self.place_again(&again)
+        self.place_again(&self.units_of_objects(&again))
     }
 
     /// A new renderer of `scene` that keeps the meshes of the objects whose
@@ -308,13 +336,18 @@ impl Renderer {
         let shaped = |a: &Object, b: &Object| (&a.shape, a.normals, a.crease_angle_deg) == (&b.shape, b.normals, b.crease_angle_deg);
         let textures = std::mem::take(&mut self.textures);
         let mut fresh = self.in_pool(|| {
+            let kept = |i: usize| self.scene.objects.get(i).is_some_and(|old| shaped(old, &scene.objects[i]));
+            let fresh: Vec<usize> = (0..scene.objects.len()).filter(|&i| !kept(i)).collect();
+            let mut fresh_built = build_objects(scene, &fresh)?.into_iter();
             let built = (0..scene.objects.len())
-                .into_par_iter()
-                .map(|i| match self.scene.objects.get(i) {
-                    Some(old) if shaped(old, &scene.objects[i]) => Ok((self.objects[i].built.clone(), self.objects[i].loaded.clone())),
-                    _ => build_object(scene, i),
+                .map(|i| match kept(i) {
+                    true => {
+                        let placed = &self.objects[self.first_unit[i]];
+                        (placed.built.clone(), placed.loaded.clone())
+                    }
+                    false => fresh_built.next().expect("one mesh built per fresh object"),
                 })
-                .collect::<Result<Vec<_>>>()?;
+                .collect();
             Renderer::with_meshes(scene, built, textures)
         })?;
         fresh.pool = self.pool.take();
@@ -324,13 +357,13 @@ impl Renderer {
         Ok(())
     }
 
-    /// Materials made again for `list`'s objects (all or none of them).
+    /// Materials made again for the units `list` (all or none of them).
     fn refresh_materials(&mut self, list: &[usize]) -> Result<()> {
         let refreshed = self.in_pool(|| list.par_iter().map(|&i| self.materials_of(i).map(|r| (i, r))).collect::<Result<Vec<_>>>())?;
         for (i, refresh) in refreshed {
             match refresh {
                 Refresh::Materials(prepared) => {
-                    let visible = self.is_visible(i);
+                    let visible = self.unit_visible(i);
                     let (_, draw, _) = self.object_mut(i);
                     let opacity = |d: &Draw| d.materials.iter().map(|m| m.opacity).collect::<Vec<_>>();
                     let before = opacity(draw);
@@ -346,12 +379,13 @@ impl Renderer {
         self.after_placing()
     }
 
-    /// Object `i`'s materials as the scene now gives them, caps included.
-    fn materials_of(&self, i: usize) -> Result<Refresh> {
-        let placed = &self.objects[i];
+    /// Unit `u`'s materials as the scene now gives them, caps included.
+    fn materials_of(&self, u: usize) -> Result<Refresh> {
+        let placed = &self.objects[u];
+        let i = self.unit(u).0;
         let (mut prepared, projection) = object_materials(&self.scene, i, &placed.built, &self.textures, &mut Vec::new())?;
         if projection != placed.projection {
-            return place(&self.scene, i, (placed.built.clone(), placed.loaded.clone()), &self.textures)
+            return place(&self.scene, self.unit(u), (placed.built.clone(), placed.loaded.clone()), &self.textures)
                 .map(|p| Refresh::Placed(Box::new(p)));
         }
         for &s in &placed.capped {
@@ -360,11 +394,11 @@ impl Renderer {
         Ok(Refresh::Materials(prepared))
     }
 
-    /// Places `list`'s objects again from their built meshes (all or none of them).
+    /// Places the units `list` again from their built meshes (all or none of them).
     fn place_again(&mut self, list: &[usize]) -> Result<()> {
         let placed = self.in_pool(|| {
             list.par_iter()
-                .map(|&i| place(&self.scene, i, (self.objects[i].built.clone(), self.objects[i].loaded.clone()), &self.textures))
+                .map(|&u| place(&self.scene, self.unit(u), (self.objects[u].built.clone(), self.objects[u].loaded.clone()), &self.textures))
                 .collect::<Result<Vec<_>>>()
         })?;
         for (&i, p) in list.iter().zip(placed) {
@@ -374,9 +408,9 @@ impl Renderer {
         self.after_placing()
     }
 
-    /// Object `i` as `placed` again, kept visible or hidden as it was.
-    fn put(&mut self, i: usize, (placed, draw): (Placed, Draw)) {
-        let (old, old_draw, _) = self.object_mut(i);
+    /// Unit `u` as `placed` again, kept visible or hidden as it was.
+    fn put(&mut self, u: usize, (placed, draw): (Placed, Draw)) {
+        let (old, old_draw, _) = self.object_mut(u);
         *old = placed;
         *old_draw = draw;
         self.casters_changed();
@@ -389,10 +423,11 @@ impl Renderer {
         self.refresh_bounds()
     }
 
-    /// Object `i`'s draw made again for the shading its object now has,
+    /// Unit `u`'s draw made again for the shading its object now has,
     /// from its cut mesh (Gouraud splits vertices shared by materials).
-    fn reshade(&mut self, i: usize) {
-        let (placed, draw, scene) = self.object_mut(i);
+    fn reshade(&mut self, u: usize) {
+        let i = self.unit(u).0;
+        let (placed, draw, scene) = self.object_mut(u);
         let shading = scene.objects[i].shading.unwrap_or(scene.render.shading);
         if draw.shading == shading {
             return;
@@ -431,24 +466,30 @@ impl Renderer {
     }
 
     fn check_object(&self, i: usize) -> Result<()> {
-        if i >= self.objects.len() {
-            return Err(Error::invalid(format!("objects.{i} does not exist: the scene has {} objects", self.objects.len())));
+        let count = self.scene.objects.len();
+        if i >= count {
+            return Err(Error::invalid(format!("objects.{i} does not exist: the scene has {count} objects")));
         }
         Ok(())
     }
 
-    /// Where object `i`'s draw is (or would be) in `frame.draws`.
-    fn slot(&self, i: usize) -> usize {
-        (0..i).filter(|&j| self.is_visible(j)).count()
+    /// The units of objects `list`, in order.
+    fn units_of_objects(&self, list: &[usize]) -> Vec<usize> {
+        list.iter().flat_map(|&i| self.units_of(i)).collect()
     }
 
-    /// Object `i`'s placement and draw (visible or hidden), and the scene.
-    fn object_mut(&mut self, i: usize) -> (&mut Placed, &mut Draw, &Scene) {
-        let slot = self.slot(i);
-        let draw = match &mut self.hidden[i] {
+    /// Where unit `u`'s draw is (or would be) in `frame.draws`.
+    fn slot(&self, u: usize) -> usize {
+        (0..u).filter(|&j| self.unit_visible(j)).count()
+    }
+
+    /// Unit `u`'s placement and draw (visible or hidden), and the scene.
+    fn object_mut(&mut self, u: usize) -> (&mut Placed, &mut Draw, &Scene) {
+        let slot = self.slot(u);
+        let draw = match &mut self.hidden[u] {
             Some(draw) => draw,
             None => &mut self.frame.draws[slot],
         };
-        (&mut self.objects[i], draw, &self.scene)
+        (&mut self.objects[u], draw, &self.scene)
     }
 }

@@ -11,15 +11,17 @@ use crate::geometry::solid::is_closed_solid;
 use crate::geometry::topology::Topology;
 use crate::geometry::{object_transform, TriMesh};
 use crate::materials::{prepare_file_material, prepare_scene_material, Prepared, TextureCache};
-use crate::scene::{EdgeModes, Material, Object, Scene, UvProjection};
+use crate::scene::{EdgeModes, Material, Object, Scene, Shape, UvProjection};
 use crate::section;
 use crate::shapes::build_shape_reporting;
 use crate::texture::{project_uvs, tangent_frames};
 use crate::{Error, Result};
 use glam::{Affine3A, Vec3};
+use rayon::prelude::*;
+use rustc_hash::FxHashMap;
 use std::sync::Arc;
 
-/// What the renderer keeps of one object besides its draw.
+/// What the renderer keeps of one copy of an object besides its draw.
 pub(super) struct Placed {
     /// The mesh built from the object's shape, before materials and sections change it.
     pub built: Arc<TriMesh>,
@@ -37,14 +39,38 @@ pub(super) struct Placed {
     pub warnings: Vec<String>,
 }
 
+/// The meshes of objects `list` (indices into `scene.objects`), in order:
+/// objects of the same shape with the same normal settings (the same file
+/// with the same import options, say) share one mesh, built (and the file
+/// read) once.
+pub(super) fn build_objects(scene: &Scene, list: &[usize]) -> Result<Vec<Built>> {
+    let mut first_of: FxHashMap<String, usize> = FxHashMap::default();
+    let sources: Vec<usize> = list.iter().map(|&i| *first_of.entry(shape_key(&scene.objects[i])).or_insert(i)).collect();
+    let distinct: Vec<usize> = list.iter().zip(&sources).filter(|(i, s)| i == s).map(|(&i, _)| i).collect();
+    let built: FxHashMap<usize, Built> = distinct.par_iter().map(|&i| build_object(scene, i).map(|b| (i, b))).collect::<Result<_>>()?;
+    Ok(sources.iter().map(|s| built[s].clone()).collect())
+}
+
+/// What an object's built mesh depends on: its shape and normal settings
+/// (inline arrays by identity, not by value, so large ones are not compared).
+fn shape_key(o: &Object) -> String {
+    match &o.shape {
+        Shape::Arrays(arrays) => format!("arrays {:p} {:?} {:?}", Arc::as_ptr(arrays), o.normals, o.crease_angle_deg.map(f32::to_bits)),
+        shape => format!("{shape:?} {:?} {:?}", o.normals, o.crease_angle_deg.map(f32::to_bits)),
+    }
+}
+
 /// Builds object `index`'s mesh from its shape (reading its file, if any).
-pub(super) fn build_object(scene: &Scene, index: usize) -> Result<Built> {
+fn build_object(scene: &Scene, index: usize) -> Result<Built> {
     let object = &scene.objects[index];
     let mut warnings = Vec::new();
     let mesh = build_shape_reporting(&object.shape, object.normals, object.crease_angle_deg, &mut warnings)
         .map_err(|e| Error::scene(format!("{} objects.{index}", scene.origin), e.to_string()))?;
     Ok((Arc::new(mesh), warnings.into()))
 }
+
+/// One copy of an object as the renderer draws it: (object index, placement index).
+pub(super) type Unit = (usize, usize);
 
 /// An object's mesh as built from its shape, and what its file's importer
 /// tolerated (kept with it: the file is read once).
@@ -53,6 +79,20 @@ pub(super) type Built = (Arc<TriMesh>, Arc<[String]>);
 /// The object's placement in the world.
 pub(super) fn transform_of(object: &Object) -> Affine3A {
     object_transform(object.position, object.rotation_deg, object.scale)
+}
+
+/// How many times the object is drawn: once per placement, or once.
+pub(super) fn instance_count(object: &Object) -> usize {
+    object.placements.len().max(1)
+}
+
+/// The placement in the world of the object's copy `instance`: its own
+/// transform after that of the placement (`Object::placements`).
+pub(super) fn instance_transform(object: &Object, instance: usize) -> Affine3A {
+    match object.placements.get(instance) {
+        Some(p) => transform_of(object) * object_transform(p.position, p.rotation_deg, p.scale),
+        None => transform_of(object),
+    }
 }
 
 /// Object `index`'s materials ready to draw (its scene material, its file's
@@ -92,13 +132,14 @@ pub(super) fn object_materials(
     Ok((prepared, projection))
 }
 
-/// Object `index`, whose mesh is `built`, placed with its materials and cut
-/// by the sections; what was tolerated goes to `Placed::warnings`.
-pub(super) fn place(scene: &Scene, index: usize, (built, loaded): Built, textures: &TextureCache) -> Result<(Placed, Draw)> {
+/// Copy `instance` of object `index`, whose mesh is `built`, placed with its
+/// materials and cut by the sections; what was tolerated goes to
+/// `Placed::warnings`. Uncut copies share `built`.
+pub(super) fn place(scene: &Scene, (index, instance): Unit, (built, loaded): Built, textures: &TextureCache) -> Result<(Placed, Draw)> {
     let object = &scene.objects[index];
     let mut warnings = Vec::new();
     let (mut prepared, projection) = object_materials(scene, index, &built, textures, &mut warnings)?;
-    let world_from_object = transform_of(object);
+    let world_from_object = instance_transform(object, instance);
     let recolours = object.material.is_some() && !built.triangle_materials.is_empty();
     let cuts = scene.sections.iter().any(|s| s.cuts(index));
     let (cut, capped) = if recolours || cuts || projection != UvProjection::Mesh {

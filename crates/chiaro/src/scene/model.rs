@@ -450,6 +450,25 @@ pub struct Object {
     pub receives_shadows: bool,
     /// None uses `RenderSettings::lines.edges`.
     pub edges: Option<EdgeModes>,
+    /// Where the object is drawn, each a copy of it placed by
+    /// `position`, `rotation_deg`, `scale` after the placement's own
+    /// transform; empty: once. The mesh is built and stored once for all.
+    pub placements: Vec<Placement>,
+}
+
+/// One place of an object drawn several times (`Object::placements`): its
+/// transform within the object, before the object's own.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Placement {
+    pub position: Vec3,
+    /// Degrees about x, then y, then z.
+    pub rotation_deg: Vec3,
+    pub scale: Vec3,
+}
+
+impl Placement {
+    /// At the object's origin, unrotated, scale 1.
+    pub const IDENTITY: Placement = Placement { position: Vec3::ZERO, rotation_deg: Vec3::ZERO, scale: Vec3::ONE };
 }
 
 impl Object {
@@ -469,6 +488,7 @@ impl Object {
             casts_shadows: true,
             receives_shadows: true,
             edges: None,
+            placements: Vec::new(),
         }
     }
 }

@@ -17,7 +17,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 /// Keys every object takes, whatever its shape.
-const COMMON_KEYS: [&str; 11] = [
+const COMMON_KEYS: [&str; 12] = [
     "shape",
     "material",
     "shading",
@@ -29,7 +29,11 @@ const COMMON_KEYS: [&str; 11] = [
     "casts_shadows",
     "receives_shadows",
     "edges",
+    "placements",
 ];
+
+/// The keys of one placement (`placements = [{ position = ..., ... }]`).
+const PLACEMENT_KEYS: [&str; 3] = ["position", "rotation", "scale"];
 
 /// Every shape with the keys that apply to it (besides the common ones).
 const SHAPE_KEYS: [(&str, &[&str]); 10] = [
@@ -66,6 +70,7 @@ fn read_object(s: &Section, materials: &BTreeMap<String, Material>, base_dir: &P
         casts_shadows: s.boolean("casts_shadows", d.casts_shadows)?,
         receives_shadows: s.boolean("receives_shadows", d.receives_shadows)?,
         edges: read_edge_modes(s, "edges")?,
+        placements: read_placements(s)?,
         ..d
     };
     s.check(check_object(&object, &s.path, materials))?;
@@ -212,6 +217,17 @@ fn located(item: &Node, parent: &Node) -> Node {
         At::Unknown => Node::new(item.value.clone(), parent.at),
         _ => item.clone(),
     }
+}
+
+/// `placements = [{ position, rotation, scale }, ...]`, each key as the
+/// object's own and with its default; none when absent.
+fn read_placements(s: &Section) -> Result<Vec<Placement>> {
+    let d = Placement::IDENTITY;
+    let read = |p: Section| -> Result<Placement> {
+        p.check_keys(&PLACEMENT_KEYS)?;
+        Ok(Placement { position: p.vec3("position", d.position)?, rotation_deg: p.vec3("rotation", d.rotation_deg)?, scale: read_scale(&p, d.scale)? })
+    };
+    s.list("placements")?.into_iter().map(read).collect()
 }
 
 /// `scale`: one number for all axes (checked as one) or [sx, sy, sz].

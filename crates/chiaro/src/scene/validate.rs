@@ -197,6 +197,12 @@ pub(crate) fn check_object(o: &Object, path: &str, materials: &BTreeMap<String, 
     vec3(&key("position"), o.position, Bounds::Any)?;
     vec3(&key("rotation"), o.rotation_deg, Bounds::Any)?;
     vec3(&key("scale"), o.scale, Bounds::SCALE)?;
+    for (k, p) in o.placements.iter().enumerate() {
+        let key = |name: &str| key(&format!("placements.{k}.{name}"));
+        vec3(&key("position"), p.position, Bounds::Any)?;
+        vec3(&key("rotation"), p.rotation_deg, Bounds::Any)?;
+        vec3(&key("scale"), p.scale, Bounds::SCALE)?;
+    }
     optional(&key("crease_angle"), o.crease_angle_deg, Bounds::Closed(0.0, MAX_CREASE_ANGLE_DEG))
 }
 

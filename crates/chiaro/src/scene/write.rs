@@ -116,6 +116,9 @@ impl Writer {
         if let Some(edges) = o.edges {
             t.insert("edges", edge_modes(edges));
         }
+        if !o.placements.is_empty() {
+            t.insert("placements", lines(o.placements.iter().map(placement)));
+        }
         t
     }
 
@@ -306,6 +309,15 @@ fn edge_modes(modes: EdgeModes) -> Item {
     }
     let names = EDGE_MODES.iter().filter(|(_, m)| !m.is_empty() && modes.contains(*m));
     Item::Value(Value::Array(names.map(|(name, _)| *name).collect()))
+}
+
+/// `{ position = [...], rotation = [...], scale = [...] }`.
+fn placement(p: &Placement) -> Value {
+    let mut t = InlineTable::new();
+    t.insert("position", floats(&p.position.to_array()));
+    t.insert("rotation", floats(&p.rotation_deg.to_array()));
+    t.insert("scale", floats(&p.scale.to_array()));
+    Value::InlineTable(t)
 }
 
 /// A list of tables (`[[objects]]`).
