@@ -134,3 +134,30 @@ fn ten_thousand_copies_render_from_one_mesh() {
     let differing = alone.pixels.chunks(3).zip(image.pixels.chunks(3)).filter(|(a, b)| a != b).count();
     assert!(differing > 64 * 48 / 4, "the copies cover the floor: {differing} pixels differ from one sphere's");
 }
+
+/// `placements` as the scene format has it: read from TOML and JSON, each
+/// key with the object's defaults, written back by `to_toml` and read again
+/// equal, changed by `--set`, and checked like the object's own keys.
+#[test]
+fn placements_read_write_and_check() {
+    let toml = "[[objects]]\nshape = \"box\"\nplacements = [{}, { position = [1, 2, 3], rotation = [0, 90, 0], scale = 2 }]\n";
+    let read = scene(toml, &[]);
+    let expected = [
+        Placement::IDENTITY,
+        Placement { position: Vec3::new(1.0, 2.0, 3.0), rotation_deg: Vec3::new(0.0, 90.0, 0.0), scale: Vec3::splat(2.0) },
+    ];
+    assert_eq!(read.objects[0].placements, expected);
+    let again = common::parse(&read.to_toml(), &[]).expect("written placements read back");
+    assert_eq!(again.objects[0].placements, expected);
+    let json = r#"{"objects": [{"shape": "box", "placements": [{}, {"position": [1, 2, 3], "rotation": [0, 90, 0], "scale": 2}]}]}"#;
+    let from_json = chiaro::scene::parse_scene(json, chiaro::scene::SceneFormat::Json, &common::data(), "test scene", &[]).expect("JSON");
+    assert_eq!(from_json.objects[0].placements, expected);
+    let set = scene(toml, &["objects.0.placements.1.position=[4, 5, 6]"]);
+    assert_eq!(set.objects[0].placements[1].position, Vec3::new(4.0, 5.0, 6.0));
+    common::one_line_error(common::parse(toml, &["objects.0.placements.1.scale=0"]), &["objects.0.placements.1.scale"]);
+    common::one_line_error(common::parse(toml, &["objects.0.placements.0={ size = 1 }"]), &["unknown key `size`", "objects.0.placements.0"]);
+    common::one_line_error(common::parse(toml, &["objects.0.placements=3"]), &["objects.0.placements"]);
+    let mut built = read.clone();
+    built.objects[0].placements[1].scale = Vec3::new(1.0, 0.0, 1.0);
+    common::one_line_error(built.validate(), &["objects.0.placements.1.scale"]);
+}

@@ -341,13 +341,13 @@ fn an_object_index_beyond_16_bits_is_an_error_and_leaves_no_file() {
         width: 2,
         height: 1,
         rgba: Some(vec![[0.0; 4]; 2]),
-        ids: Some(vec![PixelId { object: 70_000, triangle: 3 }, PixelId::NONE]),
+        ids: Some(vec![PixelId { object: 70_000, instance: 0, triangle: 3 }, PixelId::NONE]),
         ..Passes::default()
     };
     let e = chiaro::output::write_passes(&p, &dir.path().join("out.png")).expect_err("70000 does not fit").to_string();
     assert!(e.contains("70000") && e.contains("out.id.png") && !e.contains('\n'), "{e}");
     assert_eq!(std::fs::read_dir(dir.path()).expect("dir").count(), 0);
-    let ok = Passes { ids: Some(vec![PixelId { object: 65_534, triangle: 3 }, PixelId::NONE]), ..p };
+    let ok = Passes { ids: Some(vec![PixelId { object: 65_534, instance: 0, triangle: 3 }, PixelId::NONE]), ..p };
     let written = chiaro::output::write_passes(&ok, &dir.path().join("out.png")).expect("65534 fits");
     assert_eq!(written.len(), 3);
 }

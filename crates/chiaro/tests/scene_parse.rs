@@ -173,6 +173,7 @@ fn expected_full_objects(base: &Path) -> Vec<Object> {
         casts_shadows: true,
         receives_shadows: true,
         edges: None,
+        placements: Vec::new(),
     };
     let profile = vec![Vec2::new(0.0, 0.0), Vec2::new(1.0, 0.0), Vec2::new(1.0, 1.0), Vec2::new(0.0, 2.0)];
     vec![
