@@ -27,7 +27,7 @@ use crate::scene::{CameraSettings, HiddenEdges, Light, LineStyle, Scene};
 use crate::shadow::Shadows;
 use crate::{Error, Result};
 use glam::{Vec2, Vec3};
-use place::{build_objects, instance_count, place, Built, Placed, Unit};
+use place::{build_objects, instance_count, place, Built, Placed, Solids, Unit};
 use rayon::prelude::*;
 use std::sync::{Arc, Mutex};
 use std::time::Instant;
@@ -101,9 +101,10 @@ impl Renderer {
         let target = target_of(scene)?;
         let first_unit = first_units(scene);
         let units: Vec<Unit> = (0..scene.objects.len()).flat_map(|i| (0..instance_count(&scene.objects[i])).map(move |k| (i, k))).collect();
+        let solids = Solids::default();
         let (objects, draws): (Vec<Placed>, Vec<Draw>) = units
             .into_par_iter()
-            .map(|(i, k)| place(scene, (i, k), built[i].clone(), &textures))
+            .map(|(i, k)| place(scene, (i, k), built[i].clone(), &textures, &solids))
             .collect::<Result<Vec<_>>>()?
             .into_iter()
             .unzip();

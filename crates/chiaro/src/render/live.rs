@@ -19,7 +19,7 @@
 
 use super::place::{
     build_objects, check_precision, draw_bounds, instance_transform, object_materials, place, set_edges, set_materials, world_bounds,
-    Placed,
+    Placed, Solids,
 };
 use super::{check_triangles, target_of, union_of_bounds, Renderer};
 use crate::camera::Camera;
@@ -385,7 +385,7 @@ impl Renderer {
         let i = self.unit(u).0;
         let (mut prepared, projection) = object_materials(&self.scene, i, &placed.built, &self.textures, &mut Vec::new())?;
         if projection != placed.projection {
-            return place(&self.scene, self.unit(u), (placed.built.clone(), placed.loaded.clone()), &self.textures)
+            return place(&self.scene, self.unit(u), (placed.built.clone(), placed.loaded.clone()), &self.textures, &Solids::default())
                 .map(|p| Refresh::Placed(Box::new(p)));
         }
         for &s in &placed.capped {
@@ -396,9 +396,10 @@ impl Renderer {
 
     /// Places the units `list` again from their built meshes (all or none of them).
     fn place_again(&mut self, list: &[usize]) -> Result<()> {
+        let solids = Solids::default();
         let placed = self.in_pool(|| {
             list.par_iter()
-                .map(|&u| place(&self.scene, self.unit(u), (self.objects[u].built.clone(), self.objects[u].loaded.clone()), &self.textures))
+                .map(|&u| place(&self.scene, self.unit(u), (self.objects[u].built.clone(), self.objects[u].loaded.clone()), &self.textures, &solids))
                 .collect::<Result<Vec<_>>>()
         })?;
         for (&i, p) in list.iter().zip(placed) {

@@ -19,7 +19,7 @@ use crate::{Error, Result};
 use glam::{Affine3A, Vec3};
 use rayon::prelude::*;
 use rustc_hash::FxHashMap;
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 
 /// What the renderer keeps of one copy of an object besides its draw.
 pub(super) struct Placed {
@@ -135,7 +135,13 @@ pub(super) fn object_materials(
 /// Copy `instance` of object `index`, whose mesh is `built`, placed with its
 /// materials and cut by the sections; what was tolerated goes to
 /// `Placed::warnings`. Uncut copies share `built`.
-pub(super) fn place(scene: &Scene, (index, instance): Unit, (built, loaded): Built, textures: &TextureCache) -> Result<(Placed, Draw)> {
+pub(super) fn place(
+    scene: &Scene,
+    (index, instance): Unit,
+    (built, loaded): Built,
+    textures: &TextureCache,
+    solids: &Solids,
+) -> Result<(Placed, Draw)> {
     let object = &scene.objects[index];
     let mut warnings = Vec::new();
     let (mut prepared, projection) = object_materials(scene, index, &built, textures, &mut warnings)?;
@@ -158,15 +164,32 @@ pub(super) fn place(scene: &Scene, (index, instance): Unit, (built, loaded): Bui
     let mut placed = Placed { built, loaded, cut, projection, capped, edges: None, warnings };
     let shading = object.shading.unwrap_or(scene.render.shading);
     let mut draw = Draw::new(placed.cut.clone(), world_from_object, shading, Vec::new());
-    let topology = Topology::new(&draw.mesh);
-    draw.closed = is_closed_solid(&draw.mesh, &topology);
+    draw.closed = solids.closed(&draw.mesh);
     set_materials(&mut draw, prepared);
     draw.casts_shadows = object.casts_shadows;
     draw.receives_shadows = object.receives_shadows;
     draw.bounds = draw_bounds(&draw);
     check_precision(index, draw.bounds.as_ref())?;
-    set_edges(&mut placed, &mut draw, object.edges.unwrap_or(scene.render.lines.edges), Some(&topology));
+    set_edges(&mut placed, &mut draw, object.edges.unwrap_or(scene.render.lines.edges), None);
     Ok((placed, draw))
+}
+
+/// Which meshes are closed solids (`geometry::solid`), found once per mesh
+/// for the copies placed together that share it; keyed by the mesh's
+/// address, so it lives no longer than one batch of placing.
+#[derive(Default)]
+pub(super) struct Solids(Mutex<FxHashMap<usize, bool>>);
+
+impl Solids {
+    fn closed(&self, mesh: &Arc<TriMesh>) -> bool {
+        let key = Arc::as_ptr(mesh) as usize;
+        if let Some(&closed) = self.0.lock().unwrap_or_else(|e| e.into_inner()).get(&key) {
+            return closed;
+        }
+        let closed = is_closed_solid(mesh, &Topology::new(mesh));
+        self.0.lock().unwrap_or_else(|e| e.into_inner()).insert(key, closed);
+        closed
+    }
 }
 
 /// Gives `draw` the materials `prepared` (by material id): coefficients,
