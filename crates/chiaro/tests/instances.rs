@@ -41,10 +41,8 @@ fn vec(v: [f32; 3]) -> String {
 /// The part as three objects, or as one with three placements; `material` on each.
 fn copies(placed: bool, material: &str) -> String {
     if placed {
-        let list: Vec<String> = COPIES
-            .iter()
-            .map(|(p, r, s)| format!("{{ position = {}, rotation = {}, scale = {} }}", vec(*p), vec(*r), vec(*s)))
-            .collect();
+        let list: Vec<String> =
+            COPIES.iter().map(|(p, r, s)| format!("{{ position = {}, rotation = {}, scale = {} }}", vec(*p), vec(*r), vec(*s))).collect();
         format!("[[objects]]\nshape = \"mesh\"\nfile = \"{}\"\n{material}placements = [{}]\n", part(), list.join(", "))
     } else {
         COPIES
@@ -119,12 +117,16 @@ fn copies_store_one_mesh() {
 /// times (a smaller part and image than the README's 1080p figure).
 #[test]
 fn ten_thousand_copies_render_from_one_mesh() {
-    let mut scene = scene(&stage("[[objects]]\nshape = \"sphere\"\nradius = 0.02\nsegments = 16\n"), &["image.width=64", "image.height=48"]);
+    let mut scene =
+        scene(&stage("[[objects]]\nshape = \"sphere\"\nradius = 0.02\nsegments = 16\n"), &["image.width=64", "image.height=48"]);
     let one = Renderer::new(&scene).expect("loads");
     let sphere_triangles = one.triangle_count() - 2;
     let sphere = &mut scene.objects[1];
     sphere.placements = (0..10_000)
-        .map(|k| Placement { position: Vec3::new((k % 100) as f32 * 0.05 - 2.5, 0.02, (k / 100) as f32 * 0.05 - 2.5), ..Placement::IDENTITY })
+        .map(|k| Placement {
+            position: Vec3::new((k % 100) as f32 * 0.05 - 2.5, 0.02, (k / 100) as f32 * 0.05 - 2.5),
+            ..Placement::IDENTITY
+        })
         .collect();
     let renderer = Renderer::new(&scene).expect("loads");
     assert_eq!(renderer.mesh_bytes(), one.mesh_bytes(), "10,000 copies count one sphere's mesh");
@@ -155,7 +157,10 @@ fn placements_read_write_and_check() {
     let set = scene(toml, &["objects.0.placements.1.position=[4, 5, 6]"]);
     assert_eq!(set.objects[0].placements[1].position, Vec3::new(4.0, 5.0, 6.0));
     common::one_line_error(common::parse(toml, &["objects.0.placements.1.scale=0"]), &["objects.0.placements.1.scale"]);
-    common::one_line_error(common::parse(toml, &["objects.0.placements.0={ size = 1 }"]), &["unknown key `size`", "objects.0.placements.0"]);
+    common::one_line_error(
+        common::parse(toml, &["objects.0.placements.0={ size = 1 }"]),
+        &["unknown key `size`", "objects.0.placements.0"],
+    );
     common::one_line_error(common::parse(toml, &["objects.0.placements=3"]), &["objects.0.placements"]);
     let mut built = read.clone();
     built.objects[0].placements[1].scale = Vec3::new(1.0, 0.0, 1.0);

@@ -14,9 +14,9 @@
 //! the triangles' vertex sets, components use a union-find. A million
 //! triangles take a few hundred milliseconds.
 
+use crate::geometry::normals::hash_key;
 use crate::geometry::TriMesh;
 use glam::{DVec3, Vec3};
-use crate::geometry::normals::hash_key;
 use rayon::prelude::*;
 use rustc_hash::FxHashMap;
 use std::fmt;

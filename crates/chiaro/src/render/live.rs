@@ -399,7 +399,15 @@ impl Renderer {
         let solids = Solids::default();
         let placed = self.in_pool(|| {
             list.par_iter()
-                .map(|&u| place(&self.scene, self.unit(u), (self.objects[u].built.clone(), self.objects[u].loaded.clone()), &self.textures, &solids))
+                .map(|&u| {
+                    place(
+                        &self.scene,
+                        self.unit(u),
+                        (self.objects[u].built.clone(), self.objects[u].loaded.clone()),
+                        &self.textures,
+                        &solids,
+                    )
+                })
                 .collect::<Result<Vec<_>>>()
         })?;
         for (&i, p) in list.iter().zip(placed) {

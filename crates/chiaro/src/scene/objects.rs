@@ -225,7 +225,11 @@ fn read_placements(s: &Section) -> Result<Vec<Placement>> {
     let d = Placement::IDENTITY;
     let read = |p: Section| -> Result<Placement> {
         p.check_keys(&PLACEMENT_KEYS)?;
-        Ok(Placement { position: p.vec3("position", d.position)?, rotation_deg: p.vec3("rotation", d.rotation_deg)?, scale: read_scale(&p, d.scale)? })
+        Ok(Placement {
+            position: p.vec3("position", d.position)?,
+            rotation_deg: p.vec3("rotation", d.rotation_deg)?,
+            scale: read_scale(&p, d.scale)?,
+        })
     };
     s.list("placements")?.into_iter().map(read).collect()
 }
