@@ -151,27 +151,20 @@ fn yes() -> bool {
 }
 
 /// A message read from `text`, and the page's sequence number of it (its
-/// `seq`, 0 when absent); a one-line reason when it is not one.
-pub fn parse(text: &str) -> Result<(ClientMessage, u64), String> {
+/// `seq`, 0 when absent); when it is not one, a one-line reason and the
+/// `seq` it had if that much could be read (a well-formed change with a
+/// bad field), else 0.
+pub fn parse(text: &str) -> Result<(ClientMessage, u64), (String, u64)> {
     if text.len() > MAX_MESSAGE_BYTES {
-        return Err(format!("message of {} bytes is larger than the limit of {MAX_MESSAGE_BYTES}", text.len()));
+        return Err((format!("message of {} bytes is larger than the limit of {MAX_MESSAGE_BYTES}", text.len()), 0));
     }
-    let mut value: Value = serde_json::from_str(text).map_err(|e| format!("malformed JSON: {e}"))?;
+    let mut value: Value = serde_json::from_str(text).map_err(|e| (format!("malformed JSON: {e}"), 0))?;
     let seq = match value.as_object_mut().and_then(|o| o.remove("seq")) {
         None => 0,
-        Some(v) => v.as_u64().ok_or("seq must be a whole number")?,
+        Some(v) => v.as_u64().ok_or(("seq must be a whole number".to_string(), 0))?,
     };
-    let message = serde_json::from_value(value).map_err(|e| format!("bad message: {e}"))?;
+    let message = serde_json::from_value(value).map_err(|e| (format!("bad message: {e}"), seq))?;
     Ok((message, seq))
-}
-
-/// The `seq` of a message `parse` refused, where the text has a readable one
-/// (a well-formed change with a bad field): 0 otherwise.
-pub fn seq_of(text: &str) -> u64 {
-    if text.len() > MAX_MESSAGE_BYTES {
-        return 0;
-    }
-    serde_json::from_str::<Value>(text).ok().and_then(|v| v.get("seq").and_then(Value::as_u64)).unwrap_or(0)
 }
 
 /// Whether `message` changes what the view shows (and so is applied by `apply`).

@@ -181,10 +181,8 @@ impl<'a> Session<'a> {
     fn handle(&mut self, text: &str, renderer: &Renderer) -> Result<(), Closed> {
         let (message, seq) = match protocol::parse(text) {
             Ok(m) => m,
-            Err(e) => match protocol::seq_of(text) {
-                0 => return self.error(&e),
-                seq => return self.rejected(seq, &e),
-            },
+            Err((e, 0)) => return self.error(&e),
+            Err((e, seq)) => return self.rejected(seq, &e),
         };
         if protocol::is_change(&message) {
             if let Err(e) = protocol::apply(&mut self.state, &message) {
@@ -240,7 +238,7 @@ impl<'a> Session<'a> {
         let mut changes = Vec::new();
         let mut check = self.state.clone();
         for value in right {
-            let parsed = protocol::parse(&value.to_string()).and_then(|(m, _)| {
+            let parsed = protocol::parse(&value.to_string()).map_err(|(e, _)| e).and_then(|(m, _)| {
                 if !protocol::is_change(&m) {
                     return Err("compare: the right half takes change messages only".to_string());
                 }
