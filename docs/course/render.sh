@@ -2,8 +2,9 @@
 # Renders every picture of the course guide (docs/course/*.md) from the
 # scenes in examples/course/, one command per picture, with the release
 # binary; images/README.md lists the same commands. The depth map of
-# chapter 5 and the STEP part of chapter 1 are drawn by depth_map.py and
-# step_part.py through the Python package (PYTHON,
+# chapter 5, the STEP part of chapter 1 and the profile plot of chapter 4
+# are drawn by depth_map.py, step_part.py and measure.py (with matplotlib)
+# through the Python package (PYTHON,
 # default .venv/bin/python, with chiaro and its [step] extra installed:
 # python/tests/run.sh); the STEP file is read from ../shared/data/models.
 #
@@ -50,6 +51,7 @@ out=docs/course/images
 "$chiaro" sweep $ex/04-shading.toml -o $out/04-sheet.png --vary objects.0.segments=8,16,64 --vary render.shading=flat,gouraud,phong
 "$chiaro" sweep $ex/04-shading.toml -o $out/04-closeup.png --set camera.view_height=0.9 --set 'camera.eye=[-0.4,0.38,6]' --set 'camera.target=[-0.4,0.38,0]' --vary render.shading=gouraud,phong
 "$chiaro" render $ex/04-shading.toml -o $out/04-mach.png --set render.shading=flat --set objects.0.segments=16 --width 480 --height 400
+"$python" docs/course/measure.py $out/04-mach-profile.png
 "$chiaro" turntable $ex/04-shading.toml -o $out/04-circling-gouraud.gif --move light --axis z --frames 36 --set render.shading=gouraud --set objects.0.segments=10
 "$chiaro" turntable $ex/04-shading.toml -o $out/04-circling-phong.gif --move light --axis z --frames 36 --set render.shading=phong --set objects.0.segments=10
 
@@ -64,6 +66,11 @@ out=docs/course/images
 
 # 6. Texture mapping
 "$chiaro" sweep $ex/06-floor.toml -o $out/06-filters.png --vary materials.floor.filter=nearest,bilinear,trilinear --vary materials.floor.anisotropy=1,16
+"$chiaro" sweep $ex/06-wallpaper.toml -o $out/06-wallpaper.png --vary materials.globe.uv=spherical,cylindrical,planar,box
 "$chiaro" sweep $ex/06-globe.toml -o $out/06-projections.png --vary materials.globe.uv=spherical,cylindrical,box
+"$chiaro" sweep $ex/06-seam.toml -o $out/06-seam.png --vary materials.bark.wrap=repeat,mirror
 "$chiaro" render $ex/06-relief.toml -o $out/06-relief.png
 "$chiaro" turntable $ex/06-relief.toml -o $out/06-relief-light.gif --move light --frames 24 --width 320 --height 160
+"$chiaro" render $ex/06-paint-studs.toml -o $out/06-painted-studs.png
+"$chiaro" render $ex/06-painted.toml -o $out/06-painted.png
+"$chiaro" turntable $ex/06-painted.toml -o $out/06-painted-light.gif --move light --frames 24 --width 400 --height 188

@@ -23,4 +23,4 @@ def test_the_course_notebook_runs():
     outputs = [o for c in notebook.cells if c.cell_type == "code" for o in c.get("outputs", [])]
     assert not [o for o in outputs if o.get("output_type") == "error"]
     printed = "".join(o.get("text", "") for o in outputs if o.get("output_type") == "stream")
-    assert "segments: flat" in printed and "far-floor contrast" in printed
+    assert "segments: flat" in printed and "far-floor contrast" in printed and "stud pattern" in printed
