@@ -23,7 +23,10 @@ out=docs/course/images
 # 1. Curved surfaces and the viewing aids
 "$chiaro" render $ex/01-curved-surfaces.toml -o $out/01-curved.png
 "$chiaro" render $ex/01-curved-surfaces.toml -o $out/01-curved-edges.png --set 'render.edges=["feature","silhouette"]'
+"$chiaro" render $ex/01-curved-surfaces.toml -o $out/01-curved-wire.png --set 'render.edges="all"' --set render.edge_width=1
+"$chiaro" sweep $ex/01-curved-surfaces.toml -o $out/01-curved-transparency.png --width 320 --height 180 --set materials.glaze.opacity=0.45 --set materials.porcelain.opacity=0.45 --set materials.brass.opacity=0.45 --vary render.transparency=sorted,screen-door
 "$chiaro" render $ex/01-curved-surfaces.toml -o $out/01-curved-xray.png --set render.xray=true
+"$chiaro" render $ex/01-curved-surfaces.toml -o $out/01-curved-section.png --set 'sections=[{ normal = [0, 0, 1], point = [-0.2, 0, 0], objects = [0] }, { normal = [0, 0, 1], point = [-2.4, 0, -0.4], objects = [1] }, { normal = [0, 0, 1], point = [2.4, 0.55, 0.2], objects = [2], hatch = true, hatch_spacing = 0.04 }]'
 "$chiaro" render $ex/01-cad-part.toml -o $out/01-part.png --set 'render.edges=["feature","silhouette"]'
 "$python" docs/course/step_part.py ../shared/data/models/cad/trimesh_parts/featuretype.STEP $out/01-part-step.png
 "$chiaro" sweep $ex/01-cad-part.toml -o $out/01-part-transparency.png --width 320 --height 180 --set materials.cad.opacity=0.4 --vary render.transparency=sorted,screen-door
