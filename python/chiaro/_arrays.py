@@ -18,13 +18,14 @@ class Mesh:
     Pickles as its arrays, so a scene holding it can be sent to other
     processes and machines (`chiaro.render_many`)."""
 
-    def __init__(self, vertices, faces, normals=None, uvs=None, colors=None):
+    def __init__(self, vertices, faces, normals=None, uvs=None, colors=None, face_ids=None):
         self.vertices = _points(vertices, "vertices", 3)
         self.faces = _indices(faces, len(self.vertices))
         self.normals = None if normals is None else _points(normals, "normals", 3)
         self.uvs = None if uvs is None else _points(uvs, "uvs", 2)
         self.colors = None if colors is None else _colors(colors)
-        self._handle = _chiaro.Mesh(self.vertices, self.faces, self.normals, self.uvs, self.colors)
+        self.face_ids = None if face_ids is None else _face_ids(face_ids, len(self.faces))
+        self._handle = _chiaro.Mesh(self.vertices, self.faces, self.normals, self.uvs, self.colors, self.face_ids)
 
     @property
     def vertex_count(self) -> int:
@@ -37,7 +38,7 @@ class Mesh:
         return len(self.faces)
 
     def __reduce__(self):
-        return (Mesh, (self.vertices, self.faces, self.normals, self.uvs, self.colors))
+        return (Mesh, (self.vertices, self.faces, self.normals, self.uvs, self.colors, self.face_ids))
 
     def __deepcopy__(self, memo):
         return self  # immutable: scenes share it
@@ -81,6 +82,19 @@ def _indices(a, vertex_count: int) -> np.ndarray:
     return np.ascontiguousarray(array, dtype=np.uint32)
 
 
+def _face_ids(a, triangle_count: int) -> np.ndarray:
+    """A uint32 array of one model face id per triangle."""
+    array = _numeric(a, "face_ids")
+    if array.shape != (triangle_count,):
+        raise ValueError(f"face_ids must have shape ({triangle_count},) (one per triangle), not {array.shape}")
+    if array.dtype.kind == "f" and not (np.all(np.isfinite(array)) and np.all(array == np.round(array))):
+        raise ValueError("face_ids: face ids must be whole numbers")
+    if array.size and (array.min() < 0 or array.max() > np.iinfo(np.uint32).max):
+        bad = array.min() if array.min() < 0 else array.max()
+        raise ValueError(f"face_ids: {bad} is not a face id (whole numbers from 0 to {np.iinfo(np.uint32).max})")
+    return np.ascontiguousarray(array, dtype=np.uint32)
+
+
 def _colors(a) -> np.ndarray:
     """Linear RGB float32: floats as given, 8-bit integers decoded from sRGB
     (what trimesh and PyVista hold); an alpha channel is dropped."""
@@ -94,23 +108,24 @@ def _colors(a) -> np.ndarray:
     return np.ascontiguousarray(rgb, dtype=np.float32)
 
 
-def as_mesh(source, faces=None, normals=None, uvs=None, colors=None) -> tuple[Mesh, bool]:
+def as_mesh(source, faces=None, normals=None, uvs=None, colors=None, face_ids=None) -> tuple[Mesh, bool]:
     """A `Mesh` from arrays, a `Mesh`, a trimesh.Trimesh, a pyvista.PolyData or
     a `chiaro.step.StepMesh`; also whether it brings its own normals."""
     if isinstance(source, Mesh):
         return source, source.normals is not None
     if faces is None and hasattr(source, "vertices") and hasattr(source, "faces"):
-        return _from_trimesh_like(source, normals, uvs, colors)
+        return _from_trimesh_like(source, normals, uvs, colors, face_ids)
     if faces is None and hasattr(source, "points") and hasattr(source, "faces"):
-        return _from_pyvista(source, normals, uvs, colors)
+        return _from_pyvista(source, normals, uvs, colors, face_ids)
     if faces is None:
         raise ValueError("add_mesh: give faces with the vertices, or a trimesh / PyVista / chiaro mesh")
-    mesh = Mesh(source, faces, normals, uvs, colors)
+    mesh = Mesh(source, faces, normals, uvs, colors, face_ids)
     return mesh, normals is not None
 
 
-def _from_trimesh_like(m, normals, uvs, colors):
-    """trimesh.Trimesh (and StepMesh, which has the same attributes)."""
+def _from_trimesh_like(m, normals, uvs, colors, face_ids):
+    """trimesh.Trimesh (and StepMesh, which has the same attributes, and its
+    B-rep `face_ids`)."""
     own = getattr(m, "normals", None) if normals is None else normals
     visual = getattr(m, "visual", None)
     if colors is None and visual is not None and getattr(visual, "kind", None) == "vertex":
@@ -119,11 +134,13 @@ def _from_trimesh_like(m, normals, uvs, colors):
         colors = getattr(m, "colors", None)
     if uvs is None and visual is not None and getattr(visual, "uv", None) is not None:
         uvs = visual.uv
-    mesh = Mesh(m.vertices, m.faces, own, uvs, colors)
+    if face_ids is None:
+        face_ids = getattr(m, "face_ids", None)
+    mesh = Mesh(m.vertices, m.faces, own, uvs, colors, face_ids)
     return mesh, own is not None
 
 
-def _from_pyvista(p, normals, uvs, colors):
+def _from_pyvista(p, normals, uvs, colors, face_ids):
     """pyvista.PolyData: triangulated first where it has other polygons."""
     if hasattr(p, "is_all_triangles") and not p.is_all_triangles:
         p = p.triangulate()
@@ -133,5 +150,5 @@ def _from_pyvista(p, normals, uvs, colors):
         normals = data["Normals"]
     if uvs is None and getattr(data, "active_texture_coordinates", None) is not None:
         uvs = data.active_texture_coordinates
-    mesh = Mesh(p.points, faces, normals, uvs, colors)
+    mesh = Mesh(p.points, faces, normals, uvs, colors, face_ids)
     return mesh, normals is not None

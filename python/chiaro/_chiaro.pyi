@@ -22,6 +22,7 @@ class Mesh:
         normals: Optional[npt.NDArray[np.float32]] = None,
         uvs: Optional[npt.NDArray[np.float32]] = None,
         colors: Optional[npt.NDArray[np.float32]] = None,
+        face_ids: Optional[npt.NDArray[np.uint32]] = None,
     ) -> None: ...
     @property
     def vertex_count(self) -> int: ...

@@ -158,18 +158,21 @@ class Scene:
 
     # Objects ------------------------------------------------------------
     def add_mesh(self, vertices, faces=None, normals=None, uvs=None, colors=None,
-                 material=None, shading=None, name=None, **keys) -> Table:
+                 material=None, shading=None, name=None, face_ids=None, **keys) -> Table:
         """Adds a mesh: `vertices` (n×3) and `faces` (m×3 vertex indices,
         counter-clockwise seen from outside) as numpy arrays of any numeric
         dtype and order, or a trimesh.Trimesh, pyvista.PolyData,
         `chiaro.Mesh` or `chiaro.load_step` result in place of both.
         `normals` (n×3) are used as given (`normals = "file"`); `uvs` (n×2);
         `colors` (n×3 or n×4: floats linear RGB, 8-bit integers sRGB) replace
-        the material colour. `material` names a material or is a dict of one
+        the material colour. `face_ids` (m, whole numbers) names the model face
+        of each triangle (a `load_step` result brings its B-rep faces'): the
+        feature edges are then exactly the edges between two faces, not
+        chosen by `render.edge_angle`. `material` names a material or is a dict of one
         (added as `name`); `shading` is "flat", "gouraud" or "phong"; other
         object keys (`position`, `rotation`, `scale`, `edges`, ...) as in the
         scene format. Returns the object's table."""
-        mesh, own_normals = as_mesh(vertices, faces, normals, uvs, colors)
+        mesh, own_normals = as_mesh(vertices, faces, normals, uvs, colors, face_ids)
         table = {"shape": "mesh", **_PLACEHOLDER}
         if own_normals and "normals" not in keys:
             table["normals"] = "file"

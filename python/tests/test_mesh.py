@@ -128,3 +128,34 @@ def test_a_mesh_scene_round_trips_through_toml_and_pickle():
     assert np.array_equal(again.render().array, s.render().array)
     unpickled = pickle.loads(pickle.dumps(s))
     assert np.array_equal(unpickled.render().array, s.render().array)
+
+
+def test_face_ids_choose_the_feature_edges_and_are_checked():
+    import pickle
+
+    # The cube's 6 sides as its faces: every side's diagonal lies inside one.
+    sides = np.repeat(np.arange(6), 2)
+    def drawing(face_ids):
+        s = lit_scene(160, 160)
+        s.image.background = [1, 1, 1]
+        s.camera.eye = [2, 1.5, 3]
+        s.render.style = "wireframe"
+        s.render.edges = "feature"
+        s.add_mesh(CORNERS, CUBE, face_ids=face_ids)
+        return s, (s.render().array.min(axis=2) < 128).sum()
+    _, by_angle = drawing(None)
+    s, by_sides = drawing(sides)
+    assert by_sides == by_angle  # the crease angle finds the same 12 edges
+    _, one_face = drawing(np.zeros(12))  # one face: no edge between two
+    assert one_face < by_angle / 10
+    _, per_triangle = drawing(np.arange(12))  # every triangle its own face: the diagonals too
+    assert per_triangle > by_angle * 1.2
+    again = pickle.loads(pickle.dumps(s))
+    assert np.array_equal(again.render().array, s.render().array)
+    assert "face_ids = [0, 0, 1, 1, 2, 2, 3, 3, 4, 4, 5, 5]" in s.to_toml()
+    with pytest.raises(ValueError, match=r"face_ids must have shape \(12,\)"):
+        chiaro.Mesh(CORNERS, CUBE, face_ids=[0, 1])
+    with pytest.raises(ValueError, match="face_ids: -1 is not a face id"):
+        chiaro.Mesh(CORNERS, CUBE, face_ids=[-1] * 12)
+    with pytest.raises(ValueError, match="face_ids: face ids must be whole numbers"):
+        chiaro.Mesh(CORNERS, CUBE, face_ids=[0.5] * 12)

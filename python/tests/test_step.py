@@ -108,11 +108,11 @@ def top_view(mesh, width=400, height=220, style="hidden-line"):
     return s, pixel
 
 
-def test_hidden_line_drawing_shows_the_brep_edges():
-    mesh = part(FEATURETYPE, angular_deflection=0.3)
-    scene, pixel = top_view(mesh)
+def brep_edges_drawn(mesh, scene, pixel):
+    """(the fraction of points along the projected B-rep edges that have a
+    line within a pixel, the fraction of line pixels more than 2 px from
+    any B-rep edge)."""
     drawn = scene.render().array.min(axis=2) < 200
-    # Where the B-rep edges project, sampled densely.
     near = np.zeros_like(drawn)
     hits = total = 0
     for polyline in mesh.edges:
@@ -127,14 +127,37 @@ def test_hidden_line_drawing_shows_the_brep_edges():
                 hits += bool(window.any())
                 total += 1
                 near[max(r - 2, 0):r + 3, max(c - 2, 0):c + 3] = True
-    assert total > 1000
-    # Feature edges are still chosen by render.edge_angle (30°): B-rep edges
-    # between faces meeting at a smaller angle (tangent fillets, the spline
-    # pocket) are not drawn; about 4 % of this part's edge length.
-    assert hits / total > 0.95, f"{hits} of {total} B-rep edge points drawn"
-    # And the drawing is the B-rep edges: hardly a line away from them.
-    assert drawn.sum() > 1000
-    assert (drawn & ~near).sum() / drawn.sum() < 0.02
+    assert total > 1000 and drawn.sum() > 1000
+    return hits / total, (drawn & ~near).sum() / drawn.sum()
+
+
+def test_the_feature_edges_of_a_step_part_are_its_brep_edges():
+    # Every feature edge, hidden or not (a wireframe of the feature edges).
+    mesh = part(FEATURETYPE, angular_deflection=0.3)
+    scene, pixel = top_view(mesh, style="wireframe")
+    scene.render.edges = "feature"
+    on, off = brep_edges_drawn(mesh, scene, pixel)
+    # The mesh brings its B-rep face ids: every B-rep edge is drawn, and
+    # hardly a line that is not one.
+    assert on > 0.995, f"{on:.3f} of the B-rep edge points drawn"
+    assert off < 0.02, f"{off:.3f} of the line pixels off the B-rep edges"
+    # Without them render.edge_angle (30°) chooses, and the edges between
+    # tangent faces (the halves of the bore, the fillets) are missing.
+    scene._doc["objects"].pop()
+    scene.add_mesh(chiaro.Mesh(mesh.vertices, mesh.faces, mesh.normals), normals="file")
+    guessed, _ = brep_edges_drawn(mesh, scene, pixel)
+    assert guessed < on - 0.02, f"{guessed:.3f} drawn by the crease angle, {on:.3f} by the faces"
+
+
+def test_hidden_line_drawing_shows_the_brep_edges():
+    mesh = part(FEATURETYPE, angular_deflection=0.3)
+    scene, pixel = top_view(mesh)
+    on, off = brep_edges_drawn(mesh, scene, pixel)
+    # Hidden edges are drawn faint (lighter than the threshold), so the
+    # hidden B-rep edges inside the part (a bore's, about 4 % of the edge
+    # length) do not count as drawn here.
+    assert on > 0.95, f"{on:.3f} of the B-rep edge points drawn"
+    assert off < 0.02, f"{off:.3f} of the line pixels off the B-rep edges"
 
 
 def test_shaded_step_part_renders():

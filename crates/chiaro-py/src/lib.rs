@@ -9,7 +9,7 @@ use chiaro::output::{encode_png, svg_text};
 use chiaro::scene::{MeshArrays, Shape};
 use chiaro::{PassSet, Renderer, RgbImage, Scene, SceneFormat};
 use glam::{Vec2, Vec3};
-use numpy::{IntoPyArray, PyReadonlyArray2, PyUntypedArrayMethods};
+use numpy::{IntoPyArray, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::create_exception;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -68,13 +68,14 @@ fn vec3s(name: &str, a: Option<PyReadonlyArray2<f32>>) -> PyResult<Vec<Vec3>> {
 #[pymethods]
 impl Mesh {
     #[new]
-    #[pyo3(signature = (positions, triangles, normals=None, uvs=None, colors=None))]
+    #[pyo3(signature = (positions, triangles, normals=None, uvs=None, colors=None, face_ids=None))]
     fn new(
         positions: PyReadonlyArray2<f32>,
         triangles: PyReadonlyArray2<u32>,
         normals: Option<PyReadonlyArray2<f32>>,
         uvs: Option<PyReadonlyArray2<f32>>,
         colors: Option<PyReadonlyArray2<f32>>,
+        face_ids: Option<PyReadonlyArray1<u32>>,
     ) -> PyResult<Mesh> {
         let positions = vec3s("vertices", Some(positions))?;
         let triangles = rows::<u32, 3>("faces", &triangles)?;
@@ -82,7 +83,10 @@ impl Mesh {
         let uvs = uvs.map(|a| rows::<f32, 2>("uvs", &a)).transpose()?.unwrap_or_default();
         let uvs = uvs.into_iter().map(Vec2::from_array).collect();
         let colors = vec3s("colors", colors)?;
-        let arrays = MeshArrays::new(positions, triangles, normals, uvs, colors).map_err(error)?;
+        let mut arrays = MeshArrays::new(positions, triangles, normals, uvs, colors).map_err(error)?;
+        if let Some(ids) = face_ids {
+            arrays = arrays.with_face_ids(ids.as_array().to_vec()).map_err(error)?;
+        }
         Ok(Mesh { arrays: Arc::new(arrays) })
     }
 

@@ -96,6 +96,7 @@ fn tessellate_shape(shape: &Shape, warnings: &mut Vec<String>) -> Result<Surface
             uvs: arrays.uvs().to_vec(),
             colors: arrays.colors().to_vec(),
             triangles: arrays.triangles().to_vec(),
+            face_ids: arrays.face_ids().to_vec(),
             ..TriMesh::default()
         }),
     })

@@ -385,3 +385,84 @@ fn bad_edge_settings_are_one_line_errors() {
         assert!(e.contains(expect) && !e.contains('\n'), "{set}: {e}");
     }
 }
+
+/// Two unit squares side by side along x, each of two triangles, meeting at
+/// x = 0: the right one flat (`folded` false) or turned down by 90°; with
+/// `face_ids` when given. Seen from above and in front, as a hidden-line drawing.
+fn two_squares(folded: bool, face_ids: Option<&str>) -> String {
+    let right = if folded { "[0, -1, -0.5], [0, -1, 0.5]" } else { "[1, 0, -0.5], [1, 0, 0.5]" };
+    let ids = face_ids.map_or(String::new(), |ids| format!("face_ids = {ids}\n"));
+    format!(
+        r#"
+[image]
+width = 240
+height = 240
+samples = 4
+[camera]
+eye = [2.0, 2.5, 3.0]
+target = [0.0, -0.2, 0.0]
+projection = "orthographic"
+view_height = 3.0
+[render]
+style = "hidden-line"
+edges = "feature"
+[[objects]]
+shape = "mesh"
+positions = [[-1, 0, -0.5], [-1, 0, 0.5], [0, 0, 0.5], [0, 0, -0.5], {right}]
+triangles = [[0, 1, 2], [0, 2, 3], [3, 2, 5], [3, 5, 4]]
+{ids}"#
+    )
+}
+
+/// The fraction of the shared edge x = 0, y = 0 drawn.
+fn shared_edge_drawn(scene: &str) -> f32 {
+    let r = load(scene, &[]);
+    let img = r.render().expect("renders").0;
+    let (a, b) = (project(&r, Vec3::new(0.0, 0.0, -0.5)), project(&r, Vec3::new(0.0, 0.0, 0.5)));
+    fraction_on(&img, &points_along(a, b, 4.0), dark)
+}
+
+#[test]
+fn where_a_mesh_names_its_model_faces_the_feature_edges_are_exactly_the_edges_between_them() {
+    // Without face ids the crease angle decides: a 90° fold is a feature, a flat join is not.
+    assert!(shared_edge_drawn(&two_squares(true, None)) > 0.9);
+    assert!(shared_edge_drawn(&two_squares(false, None)) < 0.1);
+    // With them, two faces meeting flat (a B-rep edge between tangent faces) have their edge ...
+    assert!(shared_edge_drawn(&two_squares(false, Some("[0, 0, 1, 1]"))) > 0.9);
+    // ... and a fold inside one face (a coarse tessellation of a curved face) has none.
+    assert!(shared_edge_drawn(&two_squares(true, Some("[4, 4, 4, 4]"))) < 0.1);
+    // The diagonals, inside a face, are never drawn; the outline always is.
+    let r = load(&two_squares(false, Some("[0, 0, 1, 1]")), &[]);
+    let img = r.render().expect("renders").0;
+    let diagonal = points_along(project(&r, Vec3::new(-1.0, 0.0, -0.5)), project(&r, Vec3::new(0.0, 0.0, 0.5)), 6.0);
+    assert!(fraction_on(&img, &diagonal, dark) < 0.1);
+    let outline = points_along(project(&r, Vec3::new(-1.0, 0.0, 0.5)), project(&r, Vec3::new(1.0, 0.0, 0.5)), 4.0);
+    assert!(fraction_on(&img, &outline, dark) > 0.9);
+}
+
+#[test]
+fn face_ids_are_checked_and_written_back() {
+    let e = common::parse(&two_squares(false, Some("[0, 1]")), &[]).expect_err("refused").to_string();
+    assert!(e.contains("face_ids") && e.contains("2 items for 4 triangles"), "{e}");
+    let e = common::parse(&two_squares(false, Some("[0, -1, 0, 0]")), &[]).expect_err("refused").to_string();
+    assert!(e.contains("face_ids.1"), "{e}");
+    let text = common::scene(&two_squares(false, Some("[0, 0, 1, 1]")), &[]).to_toml();
+    assert!(text.contains("face_ids = [0, 0, 1, 1]"), "{text}");
+    let again = common::scene(&text, &[]);
+    assert_eq!(again.to_toml(), text);
+    // A section cut and a spherical projection's seam split make triangles; each keeps its face.
+    let cut = [
+        "sections=[{ normal = [1, 0, 0], point = [0.5, 0, 0] }]",
+        "objects.0.material=\"m\"",
+        "materials.m.texture={ pattern = \"checker\" }",
+        "materials.m.uv=\"spherical\"",
+    ];
+    let r = load(&two_squares(false, Some("[0, 0, 1, 1]")), &cut);
+    let mesh = r.drawn(0).expect("drawn").mesh;
+    assert!(mesh.triangles.len() > 4, "{} triangles", mesh.triangles.len());
+    assert_eq!(mesh.face_ids.len(), mesh.triangles.len());
+    for (t, &f) in mesh.face_ids.iter().enumerate() {
+        let x = mesh.triangles[t].iter().map(|&i| mesh.positions[i as usize].x).sum::<f32>() / 3.0;
+        assert_eq!(f, u32::from(x > 0.0), "triangle {t} at x = {x}");
+    }
+}

@@ -147,9 +147,7 @@ pub struct Frame {
 /// A copy of `mesh` in which every vertex belongs to triangles of one
 /// material only, and the material id of each vertex.
 fn split_vertices_by_material(mesh: &TriMesh) -> (TriMesh, Vec<u32>) {
-    let mut out = TriMesh { triangles: Vec::with_capacity(mesh.triangles.len()), ..TriMesh::default() };
-    out.triangle_materials = mesh.triangle_materials.clone();
-    out.materials = mesh.materials.clone();
+    let mut out = TriMesh { triangles: Vec::with_capacity(mesh.triangles.len()), ..TriMesh::with_tags_of(mesh) };
     let mut remap: rustc_hash::FxHashMap<(u32, u32), u32> = rustc_hash::FxHashMap::default();
     let mut vertex_materials = Vec::new();
     for (t, tri) in mesh.triangles.iter().enumerate() {

@@ -34,6 +34,9 @@ pub struct MeshEdge {
     pub kind: EdgeKind,
     /// cos θ of the angle θ between the two faces' world normals (1: coplanar).
     pub cos_angle: f32,
+    /// Whether its two triangles tessellate different model faces, where the
+    /// mesh says (`TriMesh::face_ids`); None: the crease angle decides.
+    pub between_faces: Option<bool>,
 }
 
 /// The edges of one mesh.
@@ -54,13 +57,14 @@ impl EdgeGraph {
                 (b - a).cross(c - a).normalize_or_zero()
             })
             .collect();
-        let edges = topology.edges().map(|run| edge_of(run, topology, &normals)).collect();
+        let edges = topology.edges().map(|run| edge_of(run, topology, &normals, &mesh.face_ids)).collect();
         EdgeGraph { edges }
     }
 }
 
-/// The edge shared by the triangle sides of `run` (all on one welded edge).
-fn edge_of(run: &[Side], topology: &Topology, normals: &[Vec3]) -> MeshEdge {
+/// The edge shared by the triangle sides of `run` (all on one welded edge);
+/// `face_ids` as `TriMesh::face_ids` (empty or one per triangle).
+fn edge_of(run: &[Side], topology: &Topology, normals: &[Vec3], face_ids: &[u32]) -> MeshEdge {
     let first = run[0];
     let kind = match run.len() {
         1 => EdgeKind::Boundary,
@@ -82,6 +86,17 @@ fn edge_of(run: &[Side], topology: &Topology, normals: &[Vec3]) -> MeshEdge {
             n0.dot(n1)
         }
     };
+    let between_faces = match (face_ids.get(first.face as usize), face_ids.get(f1 as usize)) {
+        (Some(a), Some(b)) => Some(a != b),
+        _ => None,
+    };
     let welded = |v: u32| topology.welded[v as usize];
-    MeshEdge { ends: [first.a, first.b], welded: [welded(first.a), welded(first.b)], faces: [first.face, f1], kind, cos_angle }
+    MeshEdge {
+        ends: [first.a, first.b],
+        welded: [welded(first.a), welded(first.b)],
+        faces: [first.face, f1],
+        kind,
+        cos_angle,
+        between_faces,
+    }
 }

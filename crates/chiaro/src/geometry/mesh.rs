@@ -87,6 +87,10 @@ pub struct TriMesh {
     pub triangles: Vec<[u32; 3]>,
     /// Per-triangle index into `materials`: empty (all 0), or one per triangle.
     pub triangle_materials: Vec<u32>,
+    /// Per-triangle id of the model face it tessellates (a CAD part's B-rep
+    /// face): empty, or one per triangle. Given, the feature edges are exactly
+    /// the edges between two faces, not judged by the crease angle.
+    pub face_ids: Vec<u32>,
     /// The materials the file brings; empty when it brings none.
     pub materials: Vec<FileMaterial>,
 }
@@ -98,7 +102,7 @@ impl TriMesh {
         bytes_of::<Vec3>(self.positions.capacity() + self.normals.capacity() + self.colors.capacity())
             + bytes_of::<Vec2>(self.uvs.capacity())
             + bytes_of::<[u32; 3]>(self.triangles.capacity())
-            + bytes_of::<u32>(self.triangle_materials.capacity())
+            + bytes_of::<u32>(self.triangle_materials.capacity() + self.face_ids.capacity())
     }
 
     /// The geometric (unnormalised, area-weighted ×2) normal of triangle `t`.
@@ -113,12 +117,20 @@ impl TriMesh {
         Some(self.positions.iter().fold((first, first), |(lo, hi), &p| (lo.min(p), hi.max(p))))
     }
 
-    /// Appends `other`, offsetting its indices and material ids.
+    /// Appends `other`, offsetting its indices, material ids and face ids
+    /// (face ids are kept only when both meshes have them).
     pub fn append(&mut self, other: &TriMesh) {
         let base = self.positions.len() as u32;
         let mat_base = self.materials.len() as u32;
         let had_normals = !self.normals.is_empty() || self.positions.is_empty();
         let had_uvs = !self.uvs.is_empty() || self.positions.is_empty();
+        let had_faces = !self.face_ids.is_empty() || self.triangles.is_empty();
+        if had_faces && !other.face_ids.is_empty() {
+            let face_base = self.face_ids.iter().max().map_or(0, |&f| f + 1);
+            self.face_ids.extend(other.face_ids.iter().map(|&f| face_base + f));
+        } else {
+            self.face_ids.clear();
+        }
         self.positions.extend_from_slice(&other.positions);
         if had_normals && !other.normals.is_empty() {
             self.normals.extend_from_slice(&other.normals);
@@ -137,5 +149,28 @@ impl TriMesh {
         }
         self.triangles.extend(other.triangles.iter().map(|t| t.map(|i| i + base)));
         self.materials.extend_from_slice(&other.materials);
+    }
+
+    /// Pushes `triangle`, made from triangle `t` of `src`, with `t`'s material
+    /// id and face id (where `src` has them).
+    pub fn push_triangle_of(&mut self, triangle: [u32; 3], src: &TriMesh, t: usize) {
+        self.triangles.push(triangle);
+        if let Some(&m) = src.triangle_materials.get(t) {
+            self.triangle_materials.push(m);
+        }
+        if let Some(&f) = src.face_ids.get(t) {
+            self.face_ids.push(f);
+        }
+    }
+
+    /// An empty mesh with the per-triangle tags of `src` (material and face
+    /// ids, for a copy that keeps its triangles in order) and its materials.
+    pub fn with_tags_of(src: &TriMesh) -> TriMesh {
+        TriMesh {
+            triangle_materials: src.triangle_materials.clone(),
+            face_ids: src.face_ids.clone(),
+            materials: src.materials.clone(),
+            ..TriMesh::default()
+        }
     }
 }

@@ -85,7 +85,7 @@ pub fn compute_normals_by_sheet(mesh: &TriMesh, mode: NormalMode, crease_angle_d
 fn flat_normals(mesh: &TriMesh) -> TriMesh {
     let has_uvs = mesh.uvs.len() == mesh.positions.len() && !mesh.uvs.is_empty();
     let has_colors = mesh.colors.len() == mesh.positions.len() && !mesh.colors.is_empty();
-    let mut out = TriMesh { triangle_materials: mesh.triangle_materials.clone(), materials: mesh.materials.clone(), ..TriMesh::default() };
+    let mut out = TriMesh::with_tags_of(mesh);
     for (t, tri) in mesh.triangles.iter().enumerate() {
         let n = mesh.face_normal_area2(t).normalize_or(FALLBACK_NORMAL);
         let base = out.positions.len() as u32;
@@ -244,7 +244,7 @@ fn crease_corner_normal(c: usize, faces: &FaceData, adjacency: &CornerAdjacency,
 fn split_vertices(mesh: &TriMesh, corner_normals: &[Vec3]) -> TriMesh {
     let has_uvs = mesh.uvs.len() == mesh.positions.len() && !mesh.uvs.is_empty();
     let has_colors = mesh.colors.len() == mesh.positions.len() && !mesh.colors.is_empty();
-    let mut out = TriMesh { triangle_materials: mesh.triangle_materials.clone(), materials: mesh.materials.clone(), ..TriMesh::default() };
+    let mut out = TriMesh::with_tags_of(mesh);
     // first_copy[v]: the first output vertex made from v; next_copy chains the others.
     let mut first_copy = vec![NO_VERTEX; mesh.positions.len()];
     let mut next_copy: Vec<u32> = Vec::with_capacity(mesh.positions.len());

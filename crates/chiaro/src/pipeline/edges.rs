@@ -109,11 +109,13 @@ pub fn prepare_edges(frame: &Frame, verts: &[DrawVertices], grid: &TileGrid, cha
 }
 
 /// Whether edge `e` is one of the kinds `modes` asks for (`facing`: each
-/// face's side, for silhouettes).
+/// face's side, for silhouettes). A feature edge is a boundary, a
+/// non-manifold edge, or one between two model faces where the mesh names
+/// them, else one whose faces meet at more than the crease angle.
 fn chosen(e: &MeshEdge, modes: EdgeModes, cos_limit: f32, facing: &[bool]) -> bool {
     (modes.contains(EdgeModes::ALL))
         || (modes.contains(EdgeModes::BOUNDARY) && e.kind == EdgeKind::Boundary)
-        || (modes.contains(EdgeModes::FEATURE) && (e.kind != EdgeKind::Interior || e.cos_angle < cos_limit))
+        || (modes.contains(EdgeModes::FEATURE) && (e.kind != EdgeKind::Interior || e.between_faces.unwrap_or(e.cos_angle < cos_limit)))
         || (modes.contains(EdgeModes::SILHOUETTE)
             && e.kind == EdgeKind::Interior
             && facing[e.faces[0] as usize] != facing[e.faces[1] as usize])

@@ -2,14 +2,15 @@
 //! (`MeshArrays::new`) or written inline in a scene (`positions`, `triangles`
 //! ...). Its arrays are checked once, when it is made, so a `MeshArrays` is
 //! always usable: indices in range, finite numbers, one normal, UV and colour
-//! per position when given.
+//! per position when given, one face id per triangle when given.
 
 use super::checks::{components, Bounds, Checked, Problem};
 use crate::{Error, Result};
 use glam::{Vec2, Vec3};
 
 /// Indexed triangles with optional per-vertex normals, texture coordinates
-/// and linear RGB colours (an empty array: none).
+/// and linear RGB colours, and optional per-triangle model face ids (an
+/// empty array: none).
 #[derive(Clone, Debug, PartialEq)]
 pub struct MeshArrays {
     positions: Vec<Vec3>,
@@ -17,6 +18,7 @@ pub struct MeshArrays {
     normals: Vec<Vec3>,
     uvs: Vec<Vec2>,
     colors: Vec<Vec3>,
+    face_ids: Vec<u32>,
 }
 
 impl MeshArrays {
@@ -32,9 +34,19 @@ impl MeshArrays {
         uvs: Vec<Vec2>,
         colors: Vec<Vec3>,
     ) -> Result<MeshArrays> {
-        let mesh = MeshArrays { positions, triangles, normals, uvs, colors };
-        mesh.check("").map_err(|p| Error::invalid(format!("mesh arrays: {}", p.why)))?;
-        Ok(mesh)
+        MeshArrays { positions, triangles, normals, uvs, colors, face_ids: Vec::new() }.checked()
+    }
+
+    /// The same mesh with `face_ids`: per triangle, the model face it
+    /// tessellates (a CAD part's B-rep face), one per triangle. Feature edges
+    /// are then exactly the edges between two faces (`TriMesh::face_ids`).
+    pub fn with_face_ids(self, face_ids: Vec<u32>) -> Result<MeshArrays> {
+        MeshArrays { face_ids, ..self }.checked()
+    }
+
+    fn checked(self) -> Result<MeshArrays> {
+        self.check("").map_err(|p| Error::invalid(format!("mesh arrays: {}", p.why)))?;
+        Ok(self)
     }
 
     /// `new` for the parser: the problem names its key under `path` (`objects.2`).
@@ -42,9 +54,10 @@ impl MeshArrays {
         path: &str,
         [positions, normals, colors]: [Vec<Vec3>; 3],
         triangles: Vec<[u32; 3]>,
+        face_ids: Vec<u32>,
         uvs: Vec<Vec2>,
     ) -> std::result::Result<MeshArrays, Problem> {
-        let mesh = MeshArrays { positions, triangles, normals, uvs, colors };
+        let mesh = MeshArrays { positions, triangles, normals, uvs, colors, face_ids };
         mesh.check(path)?;
         Ok(mesh)
     }
@@ -74,6 +87,11 @@ impl MeshArrays {
     /// Per-vertex linear RGB colours; they replace the material colour C.
     pub fn colors(&self) -> &[Vec3] {
         &self.colors
+    }
+
+    /// Per-triangle model face ids (empty: none; see `with_face_ids`).
+    pub fn face_ids(&self) -> &[u32] {
+        &self.face_ids
     }
 
     /// The checks of `new`, keys under `path` (`objects.2`, or "" alone).
@@ -106,7 +124,13 @@ impl MeshArrays {
             return Err(Problem::new(&k, format!("`{k}` is zero: a normal needs a direction")));
         }
         per_vertex(&key(KEY_UVS), n, self.uvs.iter().map(|v| v.to_array()), Bounds::Any)?;
-        per_vertex(&key(KEY_COLORS), n, self.colors.iter().map(|v| v.to_array()), Bounds::COLOR)
+        per_vertex(&key(KEY_COLORS), n, self.colors.iter().map(|v| v.to_array()), Bounds::COLOR)?;
+        let (ids, triangles) = (self.face_ids.len(), self.triangles.len());
+        if ids != 0 && ids != triangles {
+            let k = key(KEY_FACE_IDS);
+            return Err(Problem::new(&k, format!("`{k}` has {ids} items for {triangles} triangles: give one per triangle, or none")));
+        }
+        Ok(())
     }
 }
 
@@ -116,6 +140,7 @@ pub(crate) const KEY_TRIANGLES: &str = "triangles";
 pub(crate) const KEY_NORMALS: &str = "vertex_normals";
 pub(crate) const KEY_UVS: &str = "uvs";
 pub(crate) const KEY_COLORS: &str = "vertex_colors";
+pub(crate) const KEY_FACE_IDS: &str = "face_ids";
 
 /// An optional per-vertex array: empty or `n` items, each component within `bounds`.
 fn per_vertex<const N: usize>(key: &str, n: usize, items: impl ExactSizeIterator<Item = [f32; N]>, bounds: Bounds) -> Checked {

@@ -4,7 +4,7 @@
 //! settings; then the checks of `validate`. File paths are joined to the
 //! scene's folder; a mesh is a `file` or inline arrays (`positions` ...).
 
-use super::arrays::{self, MeshArrays, KEY_COLORS, KEY_NORMALS, KEY_POSITIONS, KEY_TRIANGLES, KEY_UVS};
+use super::arrays::{self, MeshArrays, KEY_COLORS, KEY_FACE_IDS, KEY_NORMALS, KEY_POSITIONS, KEY_TRIANGLES, KEY_UVS};
 use super::checks::{number, Bounds, PATCH_SEGMENTS, SEGMENTS};
 use super::model::*;
 use super::names::{NORMAL_MODES, SHADINGS};
@@ -46,7 +46,7 @@ const SHAPE_KEYS: [(&str, &[&str]); 10] = [
     ("teapot", &["segments"]),
     ("bezier", &["file", "segments"]),
     ("revolution", &["profile", "segments"]),
-    ("mesh", &["file", KEY_POSITIONS, KEY_TRIANGLES, KEY_NORMALS, KEY_UVS, KEY_COLORS]),
+    ("mesh", &["file", KEY_POSITIONS, KEY_TRIANGLES, KEY_NORMALS, KEY_UVS, KEY_COLORS, KEY_FACE_IDS]),
 ];
 
 /// Reads every object; `materials` are the defined ones, `base_dir` the
@@ -123,7 +123,7 @@ fn read_shape(s: &Section, shape: &str, base_dir: &Path) -> Result<Shape> {
 }
 
 /// The keys of a mesh given as arrays.
-const ARRAY_KEYS: [&str; 5] = [KEY_POSITIONS, KEY_TRIANGLES, KEY_NORMALS, KEY_UVS, KEY_COLORS];
+const ARRAY_KEYS: [&str; 6] = [KEY_POSITIONS, KEY_TRIANGLES, KEY_NORMALS, KEY_UVS, KEY_COLORS, KEY_FACE_IDS];
 
 /// A mesh: a `file`, or arrays (`positions`, `triangles` ...), not both.
 fn read_mesh(s: &Section, base_dir: &Path) -> Result<Shape> {
@@ -154,7 +154,7 @@ fn read_profile(s: &Section) -> Result<Vec<Vec2>> {
     points::<2>(s, "profile", node, "an array of points [[r, y], ...]").map(|points| points.into_iter().map(Vec2::from).collect())
 }
 
-/// An inline mesh: `positions` and `triangles`, optional `vertex_normals`, `uvs`, `vertex_colors`.
+/// An inline mesh: `positions` and `triangles`, optional `vertex_normals`, `uvs`, `vertex_colors`, `face_ids`.
 fn read_arrays(s: &Section) -> Result<Shape> {
     let vec3s = |key: &str| -> Result<Vec<Vec3>> {
         let Some(node) = s.node(key) else { return Ok(Vec::new()) };
@@ -168,7 +168,7 @@ fn read_arrays(s: &Section) -> Result<Shape> {
     };
     let triangles = read_triangles(s, positions.len())?;
     let parts = [positions, vec3s(KEY_NORMALS)?, vec3s(KEY_COLORS)?];
-    let mesh = MeshArrays::checked_at(&s.path, parts, triangles, uvs);
+    let mesh = MeshArrays::checked_at(&s.path, parts, triangles, read_face_ids(s)?, uvs);
     Ok(Shape::arrays(mesh.map_err(|p| s.error(s.at_key(&p.key), p.why))?))
 }
 
@@ -180,6 +180,21 @@ fn points<const N: usize>(s: &Section, key: &str, node: &Node, expected: &str) -
     };
     let point = |(i, item): (usize, &Node)| vector::<N>(s.ctx, &located(item, node), &format!("{path}.{i}"));
     items.iter().enumerate().map(point).collect()
+}
+
+/// `face_ids = [0, 0, 1, ...]`: per triangle, whole numbers from 0 (none: empty).
+fn read_face_ids(s: &Section) -> Result<Vec<u32>> {
+    let Some(node) = s.node(KEY_FACE_IDS) else { return Ok(Vec::new()) };
+    let path = s.key_path(KEY_FACE_IDS);
+    let Value::Array(items) = &node.value else {
+        return Err(type_error(s.ctx, node, &path, "an array of face ids [0, 0, 1, ...]"));
+    };
+    let id = |(i, item): (usize, &Node)| match item.value {
+        Value::Int(v) => u32::try_from(v)
+            .map_err(|_| s.error(node.at, format!("`{path}.{i}` = {v}: a face id is a whole number from 0 to {}", u32::MAX))),
+        _ => Err(type_error(s.ctx, &located(item, node), &format!("{path}.{i}"), "a face id (a whole number)")),
+    };
+    items.iter().enumerate().map(id).collect()
 }
 
 /// `triangles = [[0, 1, 2], ...]`: vertex indices, whole numbers from 0.

@@ -5,7 +5,7 @@
 //! meshes given as arrays inline (`positions`, `triangles` ...). The words
 //! come from the parser's own tables, so the two agree on every name.
 
-use super::arrays::{KEY_COLORS, KEY_NORMALS, KEY_POSITIONS, KEY_TRIANGLES, KEY_UVS};
+use super::arrays::{KEY_COLORS, KEY_FACE_IDS, KEY_NORMALS, KEY_POSITIONS, KEY_TRIANGLES, KEY_UVS};
 use super::model::*;
 use super::names::*;
 use super::parse::{absolute_dir, TERMS};
@@ -187,6 +187,9 @@ impl Writer {
                     put(KEY_UVS, lines(mesh.uvs().iter().map(|uv| floats(&uv.to_array()))));
                 }
                 points(KEY_COLORS, mesh.colors(), &mut put);
+                if !mesh.face_ids().is_empty() {
+                    put(KEY_FACE_IDS, Item::Value(Value::Array(mesh.face_ids().iter().map(|&f| i64::from(f)).collect())));
+                }
             }
         }
         t

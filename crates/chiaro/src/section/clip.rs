@@ -95,9 +95,8 @@ pub fn clip_mesh(mesh: &TriMesh, planes: &[Plane]) -> TriMesh {
     let mut v = Vertices { out, made: FxHashMap::default() };
     let (mut poly, mut next) = (Vec::with_capacity(8), Vec::with_capacity(8));
     for (t, tri) in mesh.triangles.iter().enumerate() {
-        let material = mesh.triangle_materials.get(t).copied();
         if tri.iter().all(|&i| inside[i as usize]) {
-            v.push_triangle(*tri, material);
+            v.out.push_triangle_of(*tri, mesh, t);
             continue;
         }
         poly.clear();
@@ -107,7 +106,7 @@ pub fn clip_mesh(mesh: &TriMesh, planes: &[Plane]) -> TriMesh {
             std::mem::swap(&mut poly, &mut next);
         }
         for i in 2..poly.len() {
-            v.push_triangle([poly[0], poly[i - 1], poly[i]], material);
+            v.out.push_triangle_of([poly[0], poly[i - 1], poly[i]], mesh, t);
         }
     }
     v.finish()
@@ -130,13 +129,6 @@ fn clip_polygon(v: &mut Vertices, k: usize, plane: &Plane, poly: &[u32], next: &
 }
 
 impl Vertices {
-    fn push_triangle(&mut self, tri: [u32; 3], material: Option<u32>) {
-        self.out.triangles.push(tri);
-        if let Some(m) = material {
-            self.out.triangle_materials.push(m);
-        }
-    }
-
     /// The mesh with only the vertices its triangles use, in their order.
     fn finish(self) -> TriMesh {
         let mut out = self.out;

@@ -113,9 +113,13 @@ fn cap_of(
 }
 
 /// Appends `cap`'s triangles to `mesh` with material id `material` (the
-/// surface gets UVs of 0 and material ids of 0 where it had none).
+/// surface gets UVs of 0 and material ids of 0 where it had none); where the
+/// mesh has face ids, the cap is a face of its own.
 fn append_cap(mesh: &mut TriMesh, cap: &TriMesh, material: u32) {
     let base = mesh.positions.len() as u32;
+    if let Some(&last) = mesh.face_ids.iter().max() {
+        mesh.face_ids.resize(mesh.triangles.len() + cap.triangles.len(), last + 1);
+    }
     mesh.uvs.resize(mesh.positions.len(), Vec2::ZERO);
     mesh.triangle_materials.resize(mesh.triangles.len(), 0);
     mesh.positions.extend_from_slice(&cap.positions);

@@ -250,10 +250,7 @@ impl Builder<'_> {
     fn polygon(&mut self, t: usize, corners: &[Corner]) {
         for k in 1..corners.len().saturating_sub(1) {
             let triangle = [corners[0], corners[k], corners[k + 1]].map(|c| self.vertex(c));
-            self.out.triangles.push(triangle);
-            if let Some(&m) = self.src.triangle_materials.get(t) {
-                self.out.triangle_materials.push(m);
-            }
+            self.out.push_triangle_of(triangle, self.src, t);
         }
     }
 
