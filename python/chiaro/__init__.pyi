@@ -158,6 +158,7 @@ class StepMesh:
     edges: list[npt.NDArray[np.float64]]
     colors: Optional[npt.NDArray[np.float64]]
     face_colors: list[Optional[tuple[float, float, float]]]
+    face_names: list[Optional[str]]
     name: Optional[str]
     bounds: Optional[tuple[tuple[float, float, float], tuple[float, float, float]]]
     @property

@@ -1,7 +1,7 @@
 """STEP and IGES parts through OpenCASCADE's Python wheel (`pip install
 chiaro[step]`, which installs `cadquery-ocp-novtk`): every B-rep face
 tessellated with its own surface normals, the B-rep edges as polylines, and
-the colours the file gives and its parts' names."""
+the colours and names the file gives its faces, and its parts' names."""
 
 from __future__ import annotations
 
@@ -25,8 +25,9 @@ class StepMesh:
     edges, as each face has its own vertices), `face_ids` (per triangle, the
     B-rep face it tessellates), `edges` (the B-rep edges, each a k×3
     polyline), `colors` (n×3 linear RGB from the file's face or solid
-    colours, or None), `face_colors` (per B-rep face, None where the file
-    gives none), `name` (the names of the file's top-level shapes), `bounds` (OpenCASCADE's
+    colours, or None), `face_colors` and `face_names` (per B-rep face, None
+    where the file gives none; `face_names[face_ids[t]]` names triangle t's
+    face), `name` (the names of the file's top-level shapes), `bounds` (OpenCASCADE's
     bounding box of the exact geometry, ((min), (max))). `scene.add_mesh`
     takes it as it is."""
 
@@ -37,6 +38,7 @@ class StepMesh:
     edges: list = field(default_factory=list)
     colors: np.ndarray | None = None
     face_colors: list = field(default_factory=list)
+    face_names: list = field(default_factory=list)
     name: str | None = None
     bounds: tuple | None = None
 
@@ -138,7 +140,7 @@ def _read(path: str):
         names.append(_label_name(label))
     if labels.Length() == 0:
         raise ChiaroError(f"{path}: the file holds no shapes")
-    return compound, _Styles(doc, shapes, colours), (", ".join(n for n in names if n) or None)
+    return compound, _Styles(doc, shapes, colours, reader), (", ".join(n for n in names if n) or None)
 
 
 def _label_name(label):
@@ -151,11 +153,27 @@ def _label_name(label):
 
 
 class _Styles:
-    """Colours of sub-shapes (faces, solids) where the file gives them."""
+    """Colours of sub-shapes (faces, solids), and the names of faces, where
+    the file gives them."""
 
-    def __init__(self, doc, shapes, colours):
-        # The document owns the labels the tools look up: keep it alive.
-        self.doc, self.shapes, self.colours = doc, shapes, colours
+    def __init__(self, doc, shapes, colours, reader):
+        # The document owns the labels the tools look up, the reader the
+        # map from shapes back to the file's entities: keep both alive.
+        self.doc, self.shapes, self.colours, self.reader = doc, shapes, colours, reader
+        self.entities = reader.ChangeReader().WS().TransferReader()
+
+    def name(self, face):
+        """The name of the file's entity that made `face` (STEP's
+        ADVANCED_FACE name, IGES's entity label); None for none, '' or
+        STEP's 'NONE'."""
+        entity = self.entities.EntityFromShapeResult(face, 1)
+        text = None
+        if entity is not None and hasattr(entity, "Name"):
+            name = entity.Name()
+            text = None if name is None else name.ToCString()
+        elif entity is not None and hasattr(entity, "HasName") and entity.HasName():
+            text = entity.NameValue().ToCString()
+        return text if text and text != "NONE" else None
 
     def colour(self, shape):
         from OCP.Quantity import Quantity_Color
@@ -199,12 +217,13 @@ def _tessellate(path, shape, styles) -> StepMesh:
             faces.Next()
         explorer.Next()
     vertices, normals, triangles, face_ids = [], [], [], []
-    face_colors, offset, start = [], 0, {}
+    face_colors, face_names, offset, start = [], [], 0, {}
     for f in range(1, face_map.Extent() + 1):
         face = _downcast("Face")(face_map.FindKey(f))
         loc = TopLoc_Location()
         tri = BRep_Tool.Triangulation_s(face, loc)
         face_colors.append(styles.colour(face) or solid_colour.get(f))
+        face_names.append(styles.name(face))
         if tri is None:
             continue
         if not tri.HasNormals():
@@ -251,6 +270,7 @@ def _tessellate(path, shape, styles) -> StepMesh:
         edges=edges,
         colors=colours,
         face_colors=face_colors,
+        face_names=face_names,
     )
 
 

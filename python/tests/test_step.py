@@ -37,6 +37,16 @@ def test_faces_and_edges_are_the_file_s(name):
     assert all(len(e) >= 2 for e in mesh.edges)
 
 
+def test_faces_carry_the_names_the_file_gives_them():
+    # NIST CTC-01 names every ADVANCED_FACE ('1705|2875743383', ...);
+    # featuretype calls every one 'NONE', STEP's word for no name.
+    nist = part(NIST)
+    assert len(nist.face_names) == nist.brep_face_count == 117
+    assert all(n and "|" in n for n in nist.face_names)
+    assert len(set(nist.face_names)) > 50
+    assert part(FEATURETYPE).face_names == [None] * 96
+
+
 def test_finer_deflection_gives_more_triangles():
     coarse = part(FEATURETYPE, linear_deflection=0.5, angular_deflection=0.8)
     fine = part(FEATURETYPE, linear_deflection=0.01, angular_deflection=0.2)
@@ -167,6 +177,11 @@ def test_shaded_step_part_renders():
     assert obj.normals == "file"
     image = s.render(passes=["id"])
     assert (image.ids == 0).sum() > 2000
+    # The id pass names the B-rep face under each pixel, and so its name.
+    shown = image.triangle_ids[image.ids == 0]
+    faces = set(mesh.face_ids[shown].tolist())
+    assert len(faces) > 10
+    assert all(mesh.face_names[f] for f in faces)
 
 
 def test_a_missing_file_and_a_wrong_extension(tmp_path):
