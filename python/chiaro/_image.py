@@ -18,7 +18,7 @@ class Image:
     `[image] output`), `.linear()` (H×W×4 float32 linear RGBA, alpha =
     coverage), `.depth` (H×W float32 view-space depth, inf where nothing is
     seen), `.ids` (H×W int64 object index, -1 for background),
-    `.triangle_ids`, `.normal` (H×W×3 float32); the passes need
+    `.instance_ids`, `.triangle_ids`, `.normal` (H×W×3 float32); the passes need
     `render(passes=...)`. `.svg` holds a line view's drawing. Shown by
     Jupyter as PNG (line views also as SVG)."""
 
@@ -55,6 +55,12 @@ class Image:
     def ids(self) -> np.ndarray:
         """The object each pixel shows (H×W int64 index into scene.objects, -1: none)."""
         return self._pass("object", "id", 1)
+
+    @property
+    def instance_ids(self) -> np.ndarray:
+        """Which of its object's `placements` each pixel shows (H×W int64; 0
+        for an object drawn once, -1: none)."""
+        return self._pass("instance", "id", 1)
 
     @property
     def triangle_ids(self) -> np.ndarray:

@@ -128,3 +128,23 @@ def test_render_errors_are_chiaro_errors():
     s.add_shape("mesh", file="no-such-file.stl")
     with pytest.raises(chiaro.ChiaroError, match="no-such-file.stl"):
         s.render()
+
+
+def test_placements_draw_copies_that_the_id_pass_tells_apart():
+    s = lit_scene(240, 120)
+    s.camera.eye = [0, 0, 8]
+    s.camera.target = [0, 0, 0]
+    s.add_shape("sphere", radius=0.5, placements=[{"position": [-1.5, 0, 0]}, {"position": [0, 0, 0]},
+                                                  {"position": [1.5, 0, 0], "scale": 0.5}])
+    s.add_shape("box", position=[0, -2, 0])
+    image = s.render(passes=["id"])
+    ids, copies = image.ids, image.instance_ids
+    seen = {int(c): int((copies[ids == 0] == c).sum()) for c in np.unique(copies[ids == 0])}
+    assert sorted(seen) == [0, 1, 2]
+    assert abs(seen[0] - seen[1]) < 0.1 * seen[1] and seen[1] > 3 * seen[2]  # the third at half the size: a quarter of the area
+    column = lambda c: np.nonzero((ids == 0) & (copies == c))[1].mean()
+    assert column(0) < column(1) < column(2)  # left to right, as placed
+    assert set(np.unique(copies[ids == -1])) == {-1}
+    assert set(np.unique(copies[ids == 1])) <= {0}  # an object drawn once is its copy 0
+    again = chiaro.Scene.from_toml(s.to_toml())
+    assert np.array_equal(again.render().array, s.render().array)

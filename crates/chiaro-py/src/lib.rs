@@ -210,8 +210,8 @@ impl Engine {
 
     /// One frame: (width, height, RGB8 pixels as a flat uint8 array, passes),
     /// `passes` a dict of the flat arrays asked for in `names` ("rgba",
-    /// "depth", "id", "normal"); "id" gives "object" and "triangle", -1 where
-    /// no surface is seen. The GIL is released while it renders.
+    /// "depth", "id", "normal"); "id" gives "object", "instance" (the
+    /// object's placement) and "triangle", -1 where no surface is seen. The GIL is released while it renders.
     fn render<'py>(&self, py: Python<'py>, names: Vec<String>) -> PyResult<(u32, u32, PyObject, Bound<'py, PyDict>)> {
         let set = if names.is_empty() { PassSet::NONE } else { PassSet::parse(&names.join(",")).map_err(error)? };
         let renderer = &self.renderer;
@@ -235,8 +235,10 @@ impl Engine {
             if let Some(ids) = p.ids {
                 let index = |v: u32| if v == u32::MAX { -1 } else { i64::from(v) };
                 let objects: Vec<i64> = ids.iter().map(|id| index(id.object)).collect();
+                let instances: Vec<i64> = ids.iter().map(|id| index(id.instance)).collect();
                 let triangles: Vec<i64> = ids.iter().map(|id| index(id.triangle)).collect();
                 out.set_item("object", objects.into_pyarray(py))?;
+                out.set_item("instance", instances.into_pyarray(py))?;
                 out.set_item("triangle", triangles.into_pyarray(py))?;
             }
             if let Some(normal) = p.normal {
