@@ -18,11 +18,26 @@ _TOP = ("image", "camera", "render", "shadows", "lights", "materials", "objects"
 _LISTS = ("lights", "objects", "sections")
 # Hidden keys of an object table: the Python mesh and the object's name.
 _MESH, _NAME = "__mesh__", "__name__"
-_ARRAY_KEYS = ("positions", "triangles", "vertex_normals", "uvs", "vertex_colors")
+_ARRAY_KEYS = ("positions", "triangles", "vertex_normals", "uvs", "vertex_colors", "face_ids")
+# Model files the Python layer reads (through `load_step`) for the engine.
+_CAD_EXTENSIONS = (".step", ".stp", ".iges", ".igs")
+_cad_meshes: dict = {}
 # What an object given as a Python mesh is sent as; the engine then swaps in the mesh.
 _PLACEHOLDER = {"positions": [[0, 0, 0], [1, 0, 0], [0, 1, 0]], "triangles": [[0, 1, 2]]}
 _SHADINGS = ("flat", "gouraud", "phong")
 _DEFAULT_EDGES = {"shaded": ("none",), "wireframe": ("all",), "hidden-line": ("feature", "silhouette")}
+
+
+def _cad_mesh(path: str) -> Mesh:
+    """The part at `path` tessellated by `load_step` (default deflections),
+    once per version of the file."""
+    stat = os.stat(path)
+    key = (path, stat.st_mtime_ns, stat.st_size)
+    if key not in _cad_meshes:
+        from .step import load_step
+
+        _cad_meshes[key] = as_mesh(load_step(path))[0]
+    return _cad_meshes[key]
 
 
 def _edges(value) -> tuple:
@@ -234,18 +249,28 @@ class Scene:
         return self._renderer._frame(image, passes, threads)
 
     # Bookkeeping --------------------------------------------------------
-    def _json(self, image=None):
-        """The scene as JSON text for the engine, and (object index, mesh) pairs."""
+    def _json(self, image=None, parts=False):
+        """The scene as JSON text for the engine, and (object index, mesh)
+        pairs; with `parts`, STEP and IGES files are tessellated and sent as
+        meshes (to render), else left as files (to check and write)."""
         doc = dict(self._doc)
         if image:
             doc["image"] = {**doc["image"], **image}
         objects, meshes = [], []
         for i, d in enumerate(doc["objects"]):
             d = {k: v for k, v in d.items() if k not in (_MESH, _NAME)}
-            if _MESH in self._doc["objects"][i]:
+            mesh = self._doc["objects"][i].get(_MESH)
+            cad = d.get("shape") == "mesh" and os.path.splitext(str(d.get("file", "")))[1].lower() in _CAD_EXTENSIONS
+            if cad and parts:
+                # A STEP or IGES part: tessellated here, with its B-rep normals
+                # unless the object asks for others.
+                mesh = _cad_mesh(os.path.join(self._base, d.pop("file")))
+                if d.get("normals", "average") == "average":
+                    d["normals"] = "file"
+            if mesh is not None:
                 d = {k: v for k, v in d.items() if k not in _ARRAY_KEYS}
                 d.update(_PLACEHOLDER)
-                meshes.append((i, self._doc["objects"][i][_MESH]._handle))
+                meshes.append((i, mesh._handle))
             objects.append(d)
         doc["objects"] = objects
         return json.dumps(doc), meshes
@@ -358,7 +383,7 @@ class Renderer:
 
     def __init__(self, scene: Scene, threads=None, _share=False):
         object.__setattr__(self, "scene", scene if _share else scene.copy())
-        text, meshes = self.scene._json()
+        text, meshes = self.scene._json(parts=True)
         engine = _chiaro.Engine(text, self.scene._base, self.scene._origin, meshes, threads)
         object.__setattr__(self, "_engine", engine)
         object.__setattr__(self, "_shown", (self.scene._version, {}))
@@ -408,7 +433,7 @@ class Renderer:
         """Shows the scene's current state (with `image` overrides) in the engine."""
         state = (self.scene._version, image)
         if state != self._shown:
-            text, meshes = self.scene._json(image)
+            text, meshes = self.scene._json(image, parts=True)
             self._engine.update(text, self.scene._base, self.scene._origin, meshes)
             object.__setattr__(self, "_shown", state)
 

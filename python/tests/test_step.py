@@ -4,6 +4,8 @@ them, bounds equal to OpenCASCADE's box of the exact geometry, closed and
 outward-facing solids, each B-rep face with its own normals, and a
 hidden-line drawing that shows the B-rep edges."""
 
+import json
+
 import numpy as np
 import pytest
 
@@ -195,3 +197,23 @@ def test_a_missing_file_and_a_wrong_extension(tmp_path):
     broken.write_text("ISO-10303-21;\nnonsense\n")
     with pytest.raises(chiaro.ChiaroError, match="could not read it as STEP"):
         chiaro.load_step(str(broken))
+
+
+def test_a_scene_file_may_name_a_step_part(tmp_path):
+    path = shared_model(*FEATURETYPE)
+    scene_file = tmp_path / "part.toml"
+    scene_file.write_text(
+        '[image]\nwidth = 160\nheight = 100\n[camera]\nfit = true\n'
+        '[[lights]]\ntype = "ambient"\nintensity = [0.2, 0.2, 0.2]\n[[lights]]\ntype = "point"\nposition = [3, 4, 5]\n'
+        f'[[objects]]\nshape = "mesh"\nfile = {json.dumps(path)}\nrotation = [-90, 0, 0]\n')
+    from_file = chiaro.Scene.load(scene_file)
+    image = from_file.render().array
+    # The same as the part added from Python: tessellated alike, its B-rep normals.
+    s = lit_scene(160, 100)
+    s.add_mesh(chiaro.load_step(path), rotation=[-90, 0, 0])
+    assert np.array_equal(image, s.render().array)
+    assert image.mean() > 10
+    # The scene still names the file: written back, it reads and renders the same.
+    text = from_file.to_toml()
+    assert "featuretype.STEP" in text and "positions" not in text
+    assert np.array_equal(chiaro.Scene.from_toml(text).render().array, image)
