@@ -135,6 +135,28 @@ test('raising Ks brightens the highlight', async () => {
   await page.close();
 });
 
+test("a light's own specular and diffuse intensities switch off its highlight and its diffuse light", async () => {
+  const page = await openPage(browser, sphere.url, 320, 240);
+  await knob(page, 'material-m-ks', 0.9);
+  const shiny = await stillPixels(page);
+  const order = [...Array(shiny.width * shiny.height).keys()].sort((a, b) => brightness(shiny, 4 * b) - brightness(shiny, 4 * a));
+  const top = order.slice(0, Math.floor(order.length / 100));
+  const mean = (img, pixels) => pixels.reduce((s, p) => s + brightness(img, 4 * p), 0) / pixels.length;
+  // A lit pixel far from the highlight (left of the centre, level with it): diffuse only.
+  const side = [120 * 320 + 110];
+  await knob(page, 'light-1-specular', 0);
+  await shot(page, 'light-specular-off.png');
+  const matte = await stillPixels(page);
+  assert.ok(mean(matte, top) < mean(shiny, top) - 90, `highlight ${mean(shiny, top)} → ${mean(matte, top)} without the light's specular`);
+  assert.ok(Math.abs(mean(matte, side) - mean(shiny, side)) <= 6, `the diffuse side stays: ${mean(shiny, side)} → ${mean(matte, side)}`);
+  const light = await page.evaluate(() => window.chiaro.state.lights[1]);
+  assert.deepEqual(light.specular, [0, 0, 0]);
+  await knob(page, 'light-1-diffuse', 0);
+  const dark = await stillPixels(page);
+  assert.ok(mean(dark, side) < mean(matte, side) - 60, `the lit side ${mean(matte, side)} → ${mean(dark, side)} without the light's diffuse`);
+  await page.close();
+});
+
 test('flat shading shows the facets', async () => {
   const page = await openPage(browser, sphere.url, 320, 240);
   await knob(page, 'shading-all', 'phong');

@@ -145,6 +145,12 @@ export class Panels {
           sendLights();
           this.app.redrawHandles();
         };
+        // The light's own diffuse and specular intensities (scene keys
+        // `diffuse`, `specular`; IL when unset), in the light's colour.
+        for (const term of ['diffuse', 'specular']) {
+          const own = Math.max(...(l[term] ?? l.intensity));
+          box.append(row(term, slider(own, 0, 2, 0.01, (s) => { l[term] = tintNow.map((x) => x * s); sendLights(); }), `light-${i}-${term}`));
+        }
         box.append(
           row('azimuth', slider(a.az, -180, 180, 1, (v) => { a.az = v; place(); }), `light-${i}-azimuth`),
           row('elevation', slider(a.el, -89, 89, 1, (v) => { a.el = v; place(); }), `light-${i}-elevation`));
