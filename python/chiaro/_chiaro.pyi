@@ -1,7 +1,7 @@
 """Type stubs of the extension module `chiaro._chiaro` (the Rust engine's
 thin front door; the package's API is in `chiaro`)."""
 
-from typing import Optional, Sequence
+from typing import Callable, Optional, Sequence
 
 import numpy as np
 import numpy.typing as npt
@@ -51,3 +51,7 @@ def load(path: str) -> str: ...
 def to_toml(json: str, base_dir: str, origin: str, meshes: Sequence[tuple[int, Mesh]]) -> str: ...
 def check(json: str, base_dir: str, origin: str, meshes: Sequence[tuple[int, Mesh]]) -> None: ...
 def png_bytes(pixels: npt.NDArray[np.uint8], width: int, height: int) -> bytes: ...
+def run_command_line(
+    args: Sequence[str],
+    read_part: Callable[[str], tuple[npt.NDArray[np.float32], npt.NDArray[np.uint32], npt.NDArray[np.float32], npt.NDArray[np.uint32]]],
+) -> int: ...

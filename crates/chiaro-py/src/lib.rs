@@ -5,6 +5,8 @@
 //! the renderer's buffers. The Python package (`python/chiaro`) builds the
 //! user-facing API on top.
 
+mod command_line;
+
 use chiaro::output::{encode_png, svg_text};
 use chiaro::scene::{MeshArrays, Shape};
 use chiaro::{PassSet, Renderer, RgbImage, Scene, SceneFormat};
@@ -284,6 +286,7 @@ fn _chiaro(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(png_bytes, m)?)?;
     m.add_function(wrap_pyfunction!(check, m)?)?;
     m.add_function(wrap_pyfunction!(load, m)?)?;
+    m.add_function(wrap_pyfunction!(command_line::run_command_line, m)?)?;
     m.add("DEMO_SCENE_TOML", chiaro::scene::DEMO_SCENE_TOML)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())

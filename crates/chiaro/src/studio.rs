@@ -177,10 +177,11 @@ impl ModelFacts {
     }
 }
 
-/// Whether `path` names a model file (by extension, case-insensitively).
+/// Whether `path` names a model file (by extension, case-insensitively;
+/// registered formats included).
 pub fn is_model_file(path: &Path) -> bool {
     let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
-    crate::import::SUPPORTED_EXTENSIONS.contains(&ext.as_str())
+    crate::import::model_extensions().contains(&ext)
 }
 
 /// The studio's settings (see the module comment).

@@ -697,3 +697,26 @@ fn importer_warnings_reach_the_renderer() {
     renderer.update(&changed).expect("rebuilds");
     assert!(said(&renderer).contains("missing.mtl"), "{}", said(&renderer));
 }
+
+/// A program embedding chiaro adds a format: its files load (validated like
+/// any), count as model files, and are named in the unknown-format error.
+#[test]
+fn a_registered_reader_adds_a_model_format() {
+    use chiaro::import::{model_extensions, register_reader};
+    use std::sync::Arc;
+    let reader = Arc::new(|path: &Path| -> chiaro::Result<TriMesh> {
+        if path.to_string_lossy().contains("broken") {
+            return Err(chiaro::Error::file(path, "not a part"));
+        }
+        Ok(TriMesh { positions: vec![Vec3::ZERO, Vec3::X, Vec3::Y], triangles: vec![[0, 1, 2]], face_ids: vec![7], ..TriMesh::default() })
+    });
+    register_reader(&["Part"], reader.clone()).unwrap();
+    let e = register_reader(&["stl"], reader).unwrap_err().to_string();
+    assert!(e.contains(".stl is read by chiaro itself"), "{e}");
+    assert!(model_extensions().contains(&"part".to_string()));
+    assert!(chiaro::studio::is_model_file(Path::new("a/b.PART")));
+    let mesh = load_mesh(Path::new("a.part")).unwrap();
+    assert_eq!((mesh.triangles.len(), mesh.face_ids.clone()), (1, vec![7]));
+    assert_mentions(&load_mesh(Path::new("broken.part")).unwrap_err().to_string(), &["broken.part", "not a part"]);
+    assert_mentions(&load_mesh(Path::new("a.xyz")).unwrap_err().to_string(), &["unknown model format", ".glb, .part"]);
+}

@@ -5,6 +5,8 @@
 //! that were tolerated (a missing .mtl, a malformed MTL line, a missing texture,
 //! a glTF primitive of points or lines).
 //! The extension chooses the format, case-insensitively. Files are only read.
+//! A program embedding chiaro may add formats of its own (`register_reader`:
+//! the Python package reads STEP and IGES parts through OpenCASCADE).
 //!
 //! Every failure is one `Error::File` line: the path, then what is wrong, with
 //! the line, vertex or facet number where there is one. Limits keep memory and
@@ -27,6 +29,7 @@ use crate::geometry::TriMesh;
 use crate::{Error, Result};
 use glam::Vec3;
 use std::path::Path;
+use std::sync::{Arc, RwLock};
 
 /// The largest model file read, in bytes (2 GiB).
 pub const MAX_FILE_BYTES: u64 = 2 << 30;
@@ -36,6 +39,39 @@ pub const MAX_TRIANGLES: usize = 50_000_000;
 pub const MAX_VERTICES: usize = 3 * MAX_TRIANGLES;
 /// The extensions `load_mesh` understands (compared case-insensitively).
 pub const SUPPORTED_EXTENSIONS: [&str; 5] = ["obj", "stl", "ply", "gltf", "glb"];
+
+/// A reader of a model format chiaro does not read itself: a path in, a
+/// mesh or a one-line error out. Its mesh is validated like every other.
+pub type ModelReader = Arc<dyn Fn(&Path) -> Result<TriMesh> + Send + Sync>;
+
+/// The readers added by `register_reader`, by lower-case extension.
+static READERS: RwLock<Vec<(String, ModelReader)>> = RwLock::new(Vec::new());
+
+/// Reads models with extension `extensions` (without the dot, any case)
+/// through `reader` from now on, in this process; it replaces a reader
+/// registered before for one of them. A built-in format cannot be replaced.
+pub fn register_reader(extensions: &[&str], reader: ModelReader) -> Result<()> {
+    let mut readers = READERS.write().unwrap_or_else(|e| e.into_inner());
+    for ext in extensions.iter().map(|e| e.to_ascii_lowercase()) {
+        if SUPPORTED_EXTENSIONS.contains(&ext.as_str()) {
+            return Err(Error::invalid(format!("register_reader: .{ext} is read by chiaro itself")));
+        }
+        readers.retain(|(e, _)| *e != ext);
+        readers.push((ext, reader.clone()));
+    }
+    Ok(())
+}
+
+/// The reader registered for `ext` (lower case), if any.
+fn registered(ext: &str) -> Option<ModelReader> {
+    READERS.read().unwrap_or_else(|e| e.into_inner()).iter().find(|(e, _)| e == ext).map(|(_, r)| r.clone())
+}
+
+/// Every extension a model file may have: the built-in ones, then the registered.
+pub fn model_extensions() -> Vec<String> {
+    let readers = READERS.read().unwrap_or_else(|e| e.into_inner());
+    SUPPORTED_EXTENSIONS.iter().map(|e| e.to_string()).chain(readers.iter().map(|(e, _)| e.clone())).collect()
+}
 
 /// One tolerated problem, as a line "path: what" (like an `Error` line).
 pub type Warning = String;
@@ -57,19 +93,21 @@ pub fn load_mesh_with_warnings(path: &Path) -> Result<(TriMesh, Vec<Warning>)> {
         Format::Stl => stl::read_stl(path)?,
         Format::Ply => ply::read_ply(path, &mut warnings)?,
         Format::Gltf => gltf::read_gltf(path, &mut warnings)?,
+        Format::Registered(reader) => reader(path)?,
     };
     validate(path, &mesh)?;
     Ok((mesh, warnings))
 }
 
 /// The model formats, chosen by extension.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Format {
     Obj,
     Stl,
     Ply,
     /// glTF 2.0: JSON (.gltf) or binary (.glb), told apart by content.
     Gltf,
+    /// A format added by `register_reader`.
+    Registered(ModelReader),
 }
 
 impl Format {
@@ -80,10 +118,9 @@ impl Format {
             "stl" => Ok(Format::Stl),
             "ply" => Ok(Format::Ply),
             "gltf" | "glb" => Ok(Format::Gltf),
-            _ => Err(Error::file(
-                path,
-                format!("unknown model format {:?}; supported extensions: .{}", ext, SUPPORTED_EXTENSIONS.join(", .")),
-            )),
+            other => registered(other).map(Format::Registered).ok_or_else(|| {
+                Error::file(path, format!("unknown model format {:?}; supported extensions: .{}", ext, model_extensions().join(", .")))
+            }),
         }
     }
 }
@@ -122,10 +159,16 @@ fn validate(path: &Path, mesh: &TriMesh) -> Result<()> {
         return Err(Error::file(path, format!("triangle {} has a vertex index out of range", t + 1)));
     }
     let per_vertex_ok = |len: usize| len == 0 || len == n;
+    let faces_ok = mesh.face_ids.is_empty() || mesh.face_ids.len() == mesh.triangles.len();
     let materials_ok = mesh.triangle_materials.is_empty()
         || (mesh.triangle_materials.len() == mesh.triangles.len()
             && mesh.triangle_materials.iter().all(|&m| (m as usize) < mesh.materials.len()));
-    if !per_vertex_ok(mesh.normals.len()) || !per_vertex_ok(mesh.uvs.len()) || !materials_ok {
+    if !per_vertex_ok(mesh.normals.len())
+        || !per_vertex_ok(mesh.uvs.len())
+        || !per_vertex_ok(mesh.colors.len())
+        || !materials_ok
+        || !faces_ok
+    {
         return Err(Error::file(path, "internal error: the importer built an inconsistent mesh"));
     }
     Ok(())
