@@ -4,8 +4,10 @@ models, from Python. Scenes in the scene format (`Scene.load`,
 `add_shape`), meshes from numpy, trimesh and PyVista, STEP and IGES parts
 through OpenCASCADE (`load_step`, the `step` extra), frames as numpy arrays
 (`Scene.render`, `Renderer` for many frames with live changes), and batches
-on any `concurrent.futures` executor, Dask's included (`render_many`).
-Everything that renders is the Rust engine; docs/python.md is the guide."""
+on any `concurrent.futures` executor, Dask's included (`render_many`);
+`Viewer(scene)` in a notebook (the `notebook` extra: anywidget), and
+`python -m chiaro`, the command line. Everything that renders is the Rust
+engine; docs/python.md is the guide."""
 
 from ._chiaro import ChiaroError, __version__
 from ._arrays import Mesh
@@ -31,5 +33,16 @@ __all__ = [
     "load_step",
     "render_many",
     "turntable",
+    "Viewer",
     "__version__",
 ]
+
+
+def __getattr__(name):
+    # chiaro.Viewer: imported when first used, so that `import chiaro` does
+    # not load the notebook's widget machinery.
+    if name == "Viewer":
+        from .widget import Viewer
+
+        return Viewer
+    raise AttributeError(f"module 'chiaro' has no attribute {name!r}")

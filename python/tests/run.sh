@@ -2,7 +2,8 @@
 # The Python tests on a fresh machine: a virtualenv in .venv (git-ignored;
 # CHIARO_VENV chooses another), maturin, numpy, pytest and the optional test
 # dependencies (trimesh, dask[distributed], OpenCASCADE's wheel, mypy, and
-# nbclient, nbformat and ipykernel for the course notebook: tests that
+# nbclient, nbformat and ipykernel for the notebooks, anywidget for the
+# notebook viewer: tests that
 # need one skip when it cannot be installed), the package built in release
 # mode, then pytest. Exits non-zero on any failure. Arguments go to pytest.
 set -eu
@@ -15,7 +16,7 @@ if [ ! -x "$venv/bin/python" ]; then
 fi
 "$venv/bin/python" -m pip install --quiet --upgrade pip
 "$venv/bin/python" -m pip install --quiet "maturin>=1.5,<2" numpy pytest
-for optional in trimesh "dask[distributed]" cadquery-ocp-novtk mypy nbclient nbformat ipykernel; do
+for optional in trimesh "dask[distributed]" cadquery-ocp-novtk mypy nbclient nbformat ipykernel anywidget; do
     "$venv/bin/python" -m pip install --quiet "$optional" ||
         echo "run.sh: could not install $optional; the tests that need it will skip" >&2
 done

@@ -14,8 +14,12 @@ PACKAGE = os.path.dirname(chiaro.__file__)
 
 
 def public_members(obj):
+    """The public functions and properties chiaro defines on `obj` (not those
+    it inherits from other packages, such as the widget's from ipywidgets)."""
     for name, member in inspect.getmembers(obj):
-        if not name.startswith("_") and (inspect.isfunction(member) or isinstance(member, property)):
+        function = member.fget if isinstance(member, property) else member
+        ours = (getattr(function, "__module__", None) or "").startswith("chiaro")
+        if not name.startswith("_") and ours and (inspect.isfunction(member) or isinstance(member, property)):
             yield name, member
 
 

@@ -274,6 +274,14 @@ impl Engine {
     fn bounds(&self) -> Option<([f32; 3], [f32; 3])> {
         self.renderer.bounds().map(|b| (b.min.to_array(), b.max.to_array()))
     }
+
+    /// The camera as the frame sees it (with `fit`, moved to frame every
+    /// object): (eye, target, up, view_height).
+    #[getter]
+    fn fitted_camera(&self) -> ([f32; 3], [f32; 3], [f32; 3], f32) {
+        let c = self.renderer.fitted_camera(&self.renderer.scene().camera);
+        (c.eye.to_array(), c.target.to_array(), c.up.to_array(), c.view_height)
+    }
 }
 
 #[pymodule]
