@@ -95,11 +95,20 @@ pub fn prepare_edges(frame: &Frame, verts: &[DrawVertices], grid: &TileGrid, cha
     let mut segments =
         if chains || settings.hidden == HiddenEdges::Dashed { link_chains(pieces) } else { pieces.into_iter().map(|(s, _)| s).collect() };
     let mut steps = 0u32;
-    for s in &mut segments {
+    let mut counted = segments.len();
+    for (i, s) in segments.iter_mut().enumerate() {
         s.first_step = steps;
         s.steps = (s.length().ceil() as u32).max(1);
-        steps += s.steps;
+        match steps.checked_add(s.steps) {
+            Some(next) => steps = next,
+            None => {
+                // More steps than a u32 counts: the rest are not drawn.
+                counted = i;
+                break;
+            }
+        }
     }
+    segments.truncate(counted);
     let reach = settings.width * 0.5 + 1.0;
     let bins = bin_boxes(segments.len(), |i| pixel_box(&segments[i], reach, grid), |i| i as u32, grid);
     let test_visibility = settings.style != LineStyle::Wireframe;
@@ -149,16 +158,13 @@ fn screen_segment(e: &MeshEdge, draw: u32, v: &DrawVertices, band: (f32, f32), s
         Vec3::new((c.x * inv_w + 1.0) * 0.5 * size.0, (1.0 - c.y * inv_w) * 0.5 * size.1, c.z * inv_w)
     };
     let joint = |t: f32, end: usize| if t == end as f32 { (draw as u64) << 32 | e.welded[end] as u64 } else { NO_JOINT };
-    let segment = Segment {
-        a: project(if t0 == 0.0 { c0 } else { c0.lerp(c1, t0) }),
-        b: project(if t1 == 1.0 { c1 } else { c0.lerp(c1, t1) }),
-        draw,
-        faces: e.faces,
-        first_step: 0,
-        steps: 0,
-        dash_start: 0.0,
-        chain_start: true,
-    };
+    let (a, b) = (project(if t0 == 0.0 { c0 } else { c0.lerp(c1, t0) }), project(if t1 == 1.0 { c1 } else { c0.lerp(c1, t1) }));
+    // Rounding at huge coordinates can leave an end off the band, or not finite: dropped.
+    let inside = |p: Vec3| p.is_finite() && p.x.abs() <= 2.0 * (size.0 + size.1) && p.y.abs() <= 2.0 * (size.0 + size.1);
+    if !(inside(a) && inside(b)) {
+        return None;
+    }
+    let segment = Segment { a, b, draw, faces: e.faces, first_step: 0, steps: 0, dash_start: 0.0, chain_start: true };
     Some((segment, [joint(t0, 0), joint(t1, 1)]))
 }
 
