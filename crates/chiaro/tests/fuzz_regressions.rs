@@ -43,6 +43,7 @@ fn many_degenerate_triangles_at_one_vertex_get_normals_in_linear_time() {
 /// frame's count of edge steps overflowed: an index out of bounds. Now such
 /// a segment is dropped, and the frame renders.
 #[test]
+#[allow(clippy::excessive_precision)] // the fuzz input's floats (subnormals among them) as it holds them
 fn an_edge_to_a_corner_at_minus_1e38_does_not_overflow_the_edge_steps() {
     use chiaro::scene::{EdgeModes, ImageSettings, Light, MeshArrays, Object, Scene, Shape};
     use glam::Vec3;
