@@ -81,7 +81,9 @@ else:
             orbit and zoom move from what is shown."""
             camera = self.renderer.scene.camera
             if camera.fit:
-                self.renderer.render(width=self._size[0], height=self._size[1], samples=1)
+                # The engine shows the scene at the widget's size (the fit
+                # depends on the aspect); no frame is rendered for it.
+                self.renderer._sync({"width": self._size[0], "height": self._size[1]})
                 eye, target, up, view_height = self.renderer._engine.fitted_camera
                 self.renderer.camera = {**camera.to_dict(), "eye": list(eye), "target": list(target),
                                         "up": list(up), "view_height": view_height, "fit": False}
