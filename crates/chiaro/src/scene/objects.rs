@@ -184,17 +184,13 @@ fn points<const N: usize>(s: &Section, key: &str, node: &Node, expected: &str) -
 
 /// `face_ids = [0, 0, 1, ...]`: per triangle, whole numbers from 0 (none: empty).
 fn read_face_ids(s: &Section) -> Result<Vec<u32>> {
-    let Some(node) = s.node(KEY_FACE_IDS) else { return Ok(Vec::new()) };
-    let path = s.key_path(KEY_FACE_IDS);
-    let Value::Array(items) = &node.value else {
-        return Err(type_error(s.ctx, node, &path, "an array of face ids [0, 0, 1, ...]"));
+    let Some(numbers) = s.whole_numbers(KEY_FACE_IDS, "an array of face ids [0, 0, 1, ...]", "a face id (a whole number)")? else {
+        return Ok(Vec::new());
     };
-    let id = |(i, item): (usize, &Node)| match item.value {
-        Value::Int(v) => u32::try_from(v)
-            .map_err(|_| s.error(node.at, format!("`{path}.{i}` = {v}: a face id is a whole number from 0 to {}", u32::MAX))),
-        _ => Err(type_error(s.ctx, &located(item, node), &format!("{path}.{i}"), "a face id (a whole number)")),
+    let id = |(v, key, at): (i64, String, At)| {
+        u32::try_from(v).map_err(|_| s.error(at, format!("`{key}` = {v}: a face id is a whole number from 0 to {}", u32::MAX)))
     };
-    items.iter().enumerate().map(id).collect()
+    numbers.into_iter().map(id).collect()
 }
 
 /// `triangles = [[0, 1, 2], ...]`: vertex indices, whole numbers from 0.

@@ -178,6 +178,28 @@ impl<'a> Section<'a> {
         Ok(u32::try_from(value).expect("the rule admits only u32 values"))
     }
 
+    /// `key = [n, ...]`: an array of whole numbers, each with its key path
+    /// (`key.i`) and where it stands; None when the key is absent. `array`
+    /// and `item` name them in the type errors ("an array of object indices
+    /// [0, 2, ...]", "an object index (a whole number)").
+    pub fn whole_numbers(&self, key: &str, array: &str, item: &str) -> Result<Option<Vec<(i64, String, At)>>> {
+        let Some(node) = self.node(key) else {
+            return Ok(None);
+        };
+        let path = self.key_path(key);
+        let Value::Array(items) = &node.value else {
+            return Err(type_error(self.ctx, node, &path, array));
+        };
+        let number = |(i, n): (usize, &Node)| {
+            let item_path = format!("{path}.{i}");
+            match n.value {
+                Value::Int(v) => Ok((v, item_path, if n.at == At::Unknown { node.at } else { n.at })),
+                _ => Err(type_error(self.ctx, n, &item_path, item)),
+            }
+        };
+        items.iter().enumerate().map(number).collect::<Result<_>>().map(Some)
+    }
+
     /// The string at `key`, which must be present.
     pub fn required_string(&self, key: &str, why: &str) -> Result<&'a str> {
         match self.required(key, why)? {

@@ -5,8 +5,8 @@
 use super::checks::no_object;
 use super::limits::MAX_SECTIONS;
 use super::model::SectionPlane;
-use super::read::{type_error, Section};
-use super::tree::{At, Value};
+use super::read::Section;
+use super::tree::At;
 use super::validate::{check_section, check_section_count};
 use crate::Result;
 use glam::Vec3;
@@ -54,24 +54,10 @@ fn unit(v: Vec3) -> Vec3 {
 
 /// `objects = [0, 2]`: indices into `[[objects]]` (whether they exist is `check_section`'s).
 fn read_object_list(s: &Section, object_count: usize) -> Result<Option<Vec<usize>>> {
-    let Some(node) = s.node("objects") else {
+    let Some(numbers) = s.whole_numbers("objects", "an array of object indices [0, 2, ...]", "an object index (a whole number)")? else {
         return Ok(None);
     };
-    let key = s.key_path("objects");
-    let Value::Array(items) = &node.value else {
-        return Err(type_error(s.ctx, node, &key, "an array of object indices [0, 2, ...]"));
-    };
-    let mut list = Vec::with_capacity(items.len());
-    for (i, item) in items.iter().enumerate() {
-        let item_key = format!("{key}.{i}");
-        let at = if item.at == At::Unknown { node.at } else { item.at };
-        let index = match item.value {
-            Value::Int(n) => n,
-            _ => return Err(type_error(s.ctx, item, &item_key, "an object index (a whole number)")),
-        };
-        // A negative index is reported as any index past the end would be.
-        let index = usize::try_from(index).map_err(|_| s.error(at, no_object(&item_key, index, object_count).why))?;
-        list.push(index);
-    }
-    Ok(Some(list))
+    // A negative index is reported as any index past the end would be.
+    let index = |(n, key, at): (i64, String, At)| usize::try_from(n).map_err(|_| s.error(at, no_object(&key, n, object_count).why));
+    numbers.into_iter().map(index).collect::<Result<_>>().map(Some)
 }
