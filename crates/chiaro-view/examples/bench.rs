@@ -83,6 +83,8 @@ fn drag(url: &str) -> String {
     wait_still(&mut ws, 1);
     let mut sent: Vec<Instant> = vec![Instant::now(); 2];
     let (mut latencies, mut moving) = (Vec::new(), 0u32);
+    // Sums over the moving frames: render ms, encode ms, width.
+    let mut server = [0.0f64; 3];
     let mut shown = 1u64;
     let (start, mut next_event) = (Instant::now(), Instant::now());
     let mut angle = 0.0f32;
@@ -94,8 +96,12 @@ fn drag(url: &str) -> String {
             sent.push(Instant::now());
             next_event += EVENT_PERIOD;
         }
-        if let Some((seq, still)) = read_frame(&mut ws, Duration::from_millis(1)) {
-            moving += u32::from(!still);
+        if let Some((seq, still, header)) = read_frame(&mut ws, Duration::from_millis(1)) {
+            if !still {
+                moving += 1;
+                let ms = |key: &str| header[key].as_f64().unwrap_or(0.0);
+                server = [server[0] + ms("render_ms"), server[1] + ms("encode_ms"), server[2] + ms("width")];
+            }
             if seq > shown {
                 latencies.push(sent[seq as usize].elapsed().as_secs_f64() * 1e3);
                 shown = seq;
@@ -108,11 +114,15 @@ fn drag(url: &str) -> String {
     latencies.sort_by(f64::total_cmp);
     let pick = |q: f64| latencies.get(((latencies.len() as f64 - 1.0) * q) as usize).copied().unwrap_or(f64::NAN);
     format!(
-        "{:.1} frames/s while orbiting, latency median {:.0} ms (90%: {:.0} ms), still {:.0} ms after the last event",
+        "{:.1} frames/s while orbiting, latency median {:.0} ms (90%: {:.0} ms), still {:.0} ms after the last event; \
+         moving frames {:.0} px wide on average, rendered in {:.1} ms and encoded in {:.1} ms",
         moving as f64 / DRAG.as_secs_f64(),
         pick(0.5),
         pick(0.9),
-        still_ms
+        still_ms,
+        server[2] / moving as f64,
+        server[0] / moving as f64,
+        server[1] / moving as f64,
     )
 }
 
@@ -128,8 +138,8 @@ fn send(ws: &mut Client, v: serde_json::Value) {
     ws.send(Message::text(v.to_string())).unwrap();
 }
 
-/// A frame read within `wait` (and acked): its seq and whether it is the still.
-fn read_frame(ws: &mut Client, wait: Duration) -> Option<(u64, bool)> {
+/// A frame read within `wait` (and acked): its seq, whether it is the still, its header.
+fn read_frame(ws: &mut Client, wait: Duration) -> Option<(u64, bool, serde_json::Value)> {
     if let MaybeTlsStream::Plain(s) = ws.get_ref() {
         s.set_read_timeout(Some(wait)).unwrap();
     }
@@ -137,7 +147,7 @@ fn read_frame(ws: &mut Client, wait: Duration) -> Option<(u64, bool)> {
         Ok(Message::Binary(bytes)) => {
             let (header, _) = split_frame(&bytes).unwrap();
             send(ws, json!({"type": "ack", "frame": header["frame"]}));
-            Some((header["seq"].as_u64().unwrap(), header["still"] == true))
+            Some((header["seq"].as_u64().unwrap(), header["still"] == true, header))
         }
         Ok(_) => None,
         Err(tungstenite::Error::Io(e)) if matches!(e.kind(), std::io::ErrorKind::WouldBlock | std::io::ErrorKind::TimedOut) => None,
@@ -148,7 +158,7 @@ fn read_frame(ws: &mut Client, wait: Duration) -> Option<(u64, bool)> {
 /// Reads until the still showing `seq`; when it arrived.
 fn wait_still(ws: &mut Client, seq: u64) -> Instant {
     loop {
-        if let Some((s, true)) = read_frame(ws, Duration::from_secs(30)) {
+        if let Some((s, true, _)) = read_frame(ws, Duration::from_secs(30)) {
             if s >= seq {
                 return Instant::now();
             }

@@ -14,6 +14,8 @@ mod save;
 mod session;
 pub mod state;
 
+pub use session::STILL_DELAY;
+
 use chiaro::scene::Scene;
 use chiaro::CancelToken;
 use std::net::{SocketAddr, TcpListener, TcpStream};

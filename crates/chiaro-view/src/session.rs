@@ -3,9 +3,11 @@
 //! (coalesced: only the latest state counts, nothing queues); frames are
 //! rendered from it one at a time, each sent only after the page acked the
 //! one before: reduced size and 1 sample while changes come, then, once
-//! `STILL_DELAY` passed without one, the full-size anti-aliased still
-//! (cancelled if a change arrives while it renders). Renders run on a
-//! scoped thread while this one keeps reading the socket.
+//! `STILL_DELAY` passed without one, the full-size anti-aliased still.
+//! The still is rendered ahead, from `STILL_START` after the last change,
+//! and held until it is due; a change arriving meanwhile cancels it (or
+//! drops it, when done), so it never shows a state that was left. Renders
+//! run on a scoped thread while this one keeps reading the socket.
 
 use crate::encode::{encode, frame_message, split_view};
 use crate::protocol::{self, ClientMessage};
@@ -21,8 +23,13 @@ use std::time::{Duration, Instant, SystemTime};
 use tungstenite::protocol::{Role, WebSocketConfig};
 use tungstenite::{Message, WebSocket};
 
-/// Quiet time after the last change before the still frame is rendered.
+/// Quiet time after the last change before the still frame is shown.
 pub const STILL_DELAY: Duration = Duration::from_millis(150);
+/// Quiet time after the last change before the still starts rendering:
+/// longer than the gaps between a drag's events, so a drag seldom starts
+/// one, and much shorter than `STILL_DELAY`, so the still's render
+/// overlaps the wait instead of following it.
+const STILL_START: Duration = Duration::from_millis(40);
 /// A frame the page has not acked by then no longer holds the next one back.
 const ACK_TIMEOUT: Duration = Duration::from_secs(2);
 /// A blocked write (a page that stopped reading) ends the view after this.
@@ -62,8 +69,10 @@ struct Session<'a> {
     compare: Option<Vec<ClientMessage>>,
     /// Changed since the last frame.
     dirty: bool,
-    /// When the still is due (None: sent, or nothing to show).
-    still_due: Option<Instant>,
+    /// When the last change came, while its still is owed (None: sent).
+    still_owed: Option<Instant>,
+    /// A still rendered ahead, waiting to be due: its header and image.
+    held: Option<(Value, Vec<u8>)>,
     /// The frame sent and not yet acked, and when.
     in_flight: Option<(u64, Instant)>,
     frames: u64,
@@ -110,7 +119,8 @@ impl<'a> Session<'a> {
             state,
             compare: None,
             dirty: false,
-            still_due: Some(Instant::now()),
+            still_owed: Some(Instant::now() - STILL_DELAY),
+            held: None,
             in_flight: None,
             frames: 0,
             seq: 0,
@@ -140,11 +150,20 @@ impl<'a> Session<'a> {
             if self.in_flight.is_none() {
                 if self.dirty {
                     self.frame(renderer, false)?;
-                } else if self.still_due.is_some_and(|due| due <= Instant::now()) {
+                } else if self.held.is_some() {
+                    if self.still_since(STILL_DELAY) {
+                        self.send_held()?;
+                    }
+                } else if self.still_since(STILL_START) {
                     self.frame(renderer, true)?;
                 }
             }
         }
+    }
+
+    /// The still is owed and no change came for `quiet`.
+    fn still_since(&self, quiet: Duration) -> bool {
+        self.still_owed.is_some_and(|changed| changed.elapsed() >= quiet)
     }
 
     /// How long to wait for a message before something else is due.
@@ -152,8 +171,9 @@ impl<'a> Session<'a> {
         if !self.requests.is_empty() || (self.in_flight.is_none() && self.dirty) {
             return Duration::from_millis(1);
         }
-        match (self.in_flight, self.still_due) {
-            (None, Some(due)) => due.saturating_duration_since(Instant::now()).clamp(Duration::from_millis(1), IDLE_WAIT),
+        let quiet = if self.held.is_some() { STILL_DELAY } else { STILL_START };
+        match (self.in_flight, self.still_owed) {
+            (None, Some(changed)) => (changed + quiet).saturating_duration_since(Instant::now()).clamp(Duration::from_millis(1), IDLE_WAIT),
             _ => IDLE_WAIT,
         }
     }
@@ -211,7 +231,8 @@ impl<'a> Session<'a> {
     fn changed(&mut self, seq: u64) {
         self.seq = self.seq.max(seq);
         self.dirty = true;
-        self.still_due = Some(Instant::now() + STILL_DELAY);
+        self.still_owed = Some(Instant::now());
+        self.held = None;
     }
 
     /// The camera framing everything (from a standard view's direction), sent back to the page.
@@ -254,11 +275,15 @@ impl<'a> Session<'a> {
         Ok(())
     }
 
-    /// Renders and sends a frame of the current state (a still or a moving one).
+    /// Renders a frame of the current state: a moving one is sent, a still
+    /// is held until it is due (`send_held`).
     fn frame(&mut self, renderer: &mut Renderer, still: bool) -> Result<(), Closed> {
         let (seq, start) = (self.seq, Instant::now());
         self.dirty = false;
         let Some((image, samples)) = self.render_view(renderer, still)? else {
+            if still && !self.dirty {
+                self.still_owed = None; // failed (the error was sent): not tried again until a change
+            }
             return Ok(()); // cancelled by a newer change: its frame comes next
         };
         let render_ms = start.elapsed().as_secs_f64() * 1e3;
@@ -269,19 +294,37 @@ impl<'a> Session<'a> {
             Ok(bytes) => bytes,
             Err(e) => return self.error(&e),
         };
-        self.frames += 1;
         let header = json!({
-            "type": "frame", "frame": self.frames, "still": still, "width": image.width, "height": image.height,
+            "type": "frame", "still": still, "width": image.width, "height": image.height,
             "format": if still { "png" } else { "jpeg" }, "samples": samples, "seq": seq,
             "render_ms": render_ms, "encode_ms": start.elapsed().as_secs_f64() * 1e3 - render_ms,
             "compare": self.compare.is_some(),
         });
-        self.ws.send(Message::binary(frame_message(&header, &encoded))).map_err(|_| Closed)?;
-        self.in_flight = Some((self.frames, Instant::now()));
-        if still && !self.dirty {
-            // Done, unless a change came while it rendered (its still is due then).
-            self.still_due = None;
+        if still {
+            // A change that came while it rendered (and did not cancel it in time) makes it stale.
+            if !self.dirty {
+                self.held = Some((header, encoded));
+            }
+            return Ok(());
         }
+        self.send_frame(header, &encoded)
+    }
+
+    /// Sends the held still (it is due, and no change came since it was rendered).
+    fn send_held(&mut self) -> Result<(), Closed> {
+        let Some((header, encoded)) = self.held.take() else {
+            return Ok(());
+        };
+        self.still_owed = None;
+        self.send_frame(header, &encoded)
+    }
+
+    /// Sends a frame under the next number; it is in flight until acked.
+    fn send_frame(&mut self, mut header: Value, encoded: &[u8]) -> Result<(), Closed> {
+        self.frames += 1;
+        header["frame"] = json!(self.frames);
+        self.ws.send(Message::binary(frame_message(&header, encoded))).map_err(|_| Closed)?;
+        self.in_flight = Some((self.frames, Instant::now()));
         Ok(())
     }
 

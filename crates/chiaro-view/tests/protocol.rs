@@ -7,7 +7,7 @@
 use chiaro::scene::{parse_scene, Scene, SceneFormat};
 use chiaro::CancelToken;
 use chiaro_view::encode::split_frame;
-use chiaro_view::{Options, Server};
+use chiaro_view::{Options, Server, STILL_DELAY};
 use serde_json::{json, Value};
 use std::io::{Read, Write};
 use std::net::TcpStream;
@@ -568,5 +568,55 @@ fn a_change_during_a_still_gets_a_still_of_its_own() {
         send(&mut ws, json!({"type": "camera", "eye": [0.5, 1.0, 5.0], "seq": 1}));
         let (header, _) = until_still(&mut ws, 1);
         assert_eq!(header["seq"], 1);
+    }
+}
+
+/// The frame headers that arrive within `period`, each acked.
+fn frames_for(ws: &mut Client, period: Duration) -> Vec<(Value, Instant)> {
+    let end = Instant::now() + period;
+    let mut frames = Vec::new();
+    while let Some(left) = end.checked_duration_since(Instant::now()).filter(|d| !d.is_zero()) {
+        if let MaybeTlsStream::Plain(s) = ws.get_ref() {
+            s.set_read_timeout(Some(left)).unwrap();
+        }
+        match ws.read() {
+            Ok(Message::Binary(b)) => {
+                let (header, _) = split_frame(&b).unwrap();
+                send(ws, json!({"type": "ack", "frame": header["frame"]}));
+                frames.push((header, Instant::now()));
+            }
+            Ok(_) => {}
+            Err(tungstenite::Error::Io(e)) if matches!(e.kind(), std::io::ErrorKind::WouldBlock | std::io::ErrorKind::TimedOut) => {}
+            Err(e) => panic!("{e}"),
+        }
+    }
+    frames
+}
+
+#[test]
+fn a_still_is_shown_only_once_its_state_has_been_still_for_the_delay() {
+    let running = start();
+    let mut ws = open(&running);
+    until_still(&mut ws, 0);
+    // Changes 100 ms apart: the still of each is rendered ahead, and must
+    // not be shown before STILL_DELAY, by when the next change has left it.
+    let mut sent = Vec::new();
+    let mut frames = Vec::new();
+    for seq in 1..=3u64 {
+        send(&mut ws, json!({"type": "camera", "eye": [0.4 * seq as f32, 1.0, 5.0], "seq": seq}));
+        sent.push(Instant::now());
+        if seq < 3 {
+            frames.extend(frames_for(&mut ws, Duration::from_millis(100)));
+        }
+    }
+    if let MaybeTlsStream::Plain(s) = ws.get_ref() {
+        s.set_read_timeout(Some(Duration::from_secs(30))).unwrap();
+    }
+    let (last, _) = until_still(&mut ws, 3);
+    frames.push((last, Instant::now()));
+    for (header, at) in frames.iter().filter(|(h, _)| h["still"] == true) {
+        let seq = header["seq"].as_u64().unwrap() as usize;
+        let quiet = at.duration_since(sent[seq - 1]);
+        assert!(quiet >= STILL_DELAY, "the still of change {seq} came {quiet:?} after it");
     }
 }
