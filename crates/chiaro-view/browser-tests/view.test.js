@@ -1,6 +1,8 @@
 // chiaro view in headless Chromium: the page against `chiaro render` of the
-// same state, orbiting by a drag, Ks, flat shading, a section's cap, and
-// the saved TOML. Screenshots go to artefacts/ (git-ignored).
+// same state, orbiting by a drag, Ks, flat shading, a section's cap, the
+// saved TOML, picking, the wheel, a light's handle, trackball and
+// turntable, touch (a finger orbits, two pinch) and the keyboard.
+// Screenshots go to artefacts/ (git-ignored).
 
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
@@ -309,5 +311,56 @@ test('the trackball turns the up vector with the view, the turntable keeps it', 
   // 100 px at 0.008 rad per px: the view, its up included, turns by 0.8 rad.
   assert.ok(Math.abs(angle(trackball.up, trueUp) - 0.8) < 0.05, `up turned by ${angle(trackball.up, trueUp)}`);
   assert.ok(angle(trackball.up, start.up) > 1, 'no longer the scene up');
+  await page.close();
+});
+
+test('a finger drags to orbit and two fingers pinch to zoom', async () => {
+  const page = await openPage(browser, sphere.url, 320, 240);
+  const cdp = await page.context().newCDPSession(page);
+  await cdp.send('Emulation.setTouchEmulationEnabled', { enabled: true, maxTouchPoints: 2 });
+  const box = await page.locator('#overlay').boundingBox();
+  const touch = (type, points) => cdp.send('Input.dispatchTouchEvent', { type, touchPoints: points.map(([x, y], id) => ({ x: box.x + x, y: box.y + y, id })) });
+  const azimuth = (c) => Math.atan2(c.eye[0] - c.target[0], c.eye[2] - c.target[2]);
+  const dist = (c) => Math.hypot(...c.eye.map((e, i) => e - c.target[i]));
+  const start = await page.evaluate(() => window.chiaro.camera);
+  // One finger, 100 px to the right: the turntable turns the eye by −0.8 rad, as the mouse does.
+  await touch('touchStart', [[160, 120]]);
+  for (let k = 1; k <= 10; k++) await touch('touchMove', [[160 + 10 * k, 120]]);
+  await touch('touchEnd', []);
+  await waitStill(page);
+  const orbited = await page.evaluate(() => window.chiaro.camera);
+  assert.ok(Math.abs(azimuth(orbited) - azimuth(start) + 0.8) < 0.05, `a finger turned the azimuth by ${azimuth(orbited) - azimuth(start)}`);
+  assert.ok(Math.abs(dist(orbited) - dist(start)) < 1e-3, 'the distance to the target stays');
+  // Two fingers moving apart about the centre: closer, the target kept (no pan).
+  await touch('touchStart', [[140, 120], [180, 120]]);
+  for (let k = 1; k <= 8; k++) await touch('touchMove', [[140 - 8 * k, 120], [180 + 8 * k, 120]]);
+  await touch('touchEnd', []);
+  await waitStill(page);
+  await shot(page, 'pinch.png');
+  const pinched = await page.evaluate(() => window.chiaro.camera);
+  assert.ok(dist(pinched) < 0.8 * dist(orbited), `spread fingers zoom in: ${dist(orbited)} → ${dist(pinched)}`);
+  assert.ok(Math.abs(azimuth(pinched) - azimuth(orbited)) < 0.02, 'a pinch does not orbit');
+  await page.close();
+});
+
+test('the keyboard orbits, zooms and fits', async () => {
+  const page = await openPage(browser, sphere.url, 320, 240);
+  const azimuth = (c) => Math.atan2(c.eye[0] - c.target[0], c.eye[2] - c.target[2]);
+  const dist = (c) => Math.hypot(...c.eye.map((e, i) => e - c.target[i]));
+  const start = await page.evaluate(() => window.chiaro.camera);
+  await page.locator('#overlay').focus();
+  await page.keyboard.press('ArrowRight');
+  await page.keyboard.press('ArrowRight');
+  await waitStill(page);
+  const turned = await page.evaluate(() => window.chiaro.camera);
+  assert.ok(azimuth(turned) - azimuth(start) < -0.05, `ArrowRight orbits like a drag to the right: ${azimuth(turned) - azimuth(start)}`);
+  await page.keyboard.press('+');
+  await waitStill(page);
+  const zoomed = await page.evaluate(() => window.chiaro.camera);
+  assert.ok(dist(zoomed) < 0.95 * dist(turned), `'+' zooms in: ${dist(turned)} → ${dist(zoomed)}`);
+  await page.keyboard.press('f');
+  await waitStill(page);
+  const fitted = await page.evaluate(() => window.chiaro.camera);
+  assert.ok(dist(fitted) > dist(zoomed), `'f' fits all, farther than the zoom: ${dist(zoomed)} → ${dist(fitted)}`);
   await page.close();
 });
