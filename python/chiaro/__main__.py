@@ -10,12 +10,11 @@ from ._arrays import Mesh
 
 
 def _read_part(path):
-    """A part's arrays for the engine: vertices, faces, B-rep normals, B-rep face ids."""
+    """A part as the engine's checked mesh: its B-rep normals and face ids."""
     from .step import load_step
 
     part = load_step(path)
-    mesh = Mesh(part.vertices, part.faces, part.normals, face_ids=part.face_ids)
-    return mesh.vertices, mesh.faces, mesh.normals, mesh.face_ids
+    return Mesh(part.vertices, part.faces, part.normals, face_ids=part.face_ids)._handle
 
 
 def main(argv=None) -> int:

@@ -2,10 +2,9 @@
 //! STEP and IGES parts read through a Python function (OpenCASCADE, by the
 //! package's `load_step`).
 
+use crate::Mesh;
 use chiaro::geometry::TriMesh;
 use chiaro::import::register_reader;
-use glam::Vec3;
-use numpy::{PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 use std::path::Path;
 use std::sync::Arc;
@@ -14,9 +13,8 @@ use std::sync::Arc;
 const PART_EXTENSIONS: [&str; 4] = ["step", "stp", "iges", "igs"];
 
 /// Runs the command line `args` (the program's name first) and returns its
-/// exit status. `read_part(path)` returns a part's (vertices n×3 float32,
-/// faces m×3 uint32, normals n×3 float32, face ids m uint32) or raises; the
-/// GIL is released while the command runs.
+/// exit status. `read_part(path)` returns a part as a `Mesh` (its B-rep
+/// normals and face ids) or raises; the GIL is released while the command runs.
 #[pyfunction]
 pub fn run_command_line(py: Python<'_>, args: Vec<String>, read_part: PyObject) -> PyResult<u8> {
     let reader = Arc::new(move |path: &Path| Python::with_gil(|py| part_mesh(py, &read_part, path)));
@@ -32,15 +30,7 @@ fn part_mesh(py: Python<'_>, read_part: &PyObject, path: &Path) -> chiaro::Resul
         let named = format!("{}: ", path.display());
         chiaro::Error::file(path, text.strip_prefix(&named).unwrap_or(&text))
     };
-    let arrays = read_part.call1(py, (path.to_string_lossy().into_owned(),)).map_err(failed)?;
-    let (vertices, faces, normals, face_ids): (PyReadonlyArray2<f32>, PyReadonlyArray2<u32>, PyReadonlyArray2<f32>, PyReadonlyArray1<u32>) =
-        arrays.extract(py).map_err(failed)?;
-    let vec3s = |a: &PyReadonlyArray2<f32>| a.as_array().rows().into_iter().map(|r| Vec3::new(r[0], r[1], r[2])).collect();
-    Ok(TriMesh {
-        positions: vec3s(&vertices),
-        normals: vec3s(&normals),
-        triangles: faces.as_array().rows().into_iter().map(|r| [r[0], r[1], r[2]]).collect(),
-        face_ids: face_ids.as_array().to_vec(),
-        ..TriMesh::default()
-    })
+    let part = read_part.call1(py, (path.to_string_lossy().into_owned(),)).map_err(failed)?;
+    let mesh: PyRef<Mesh> = part.extract(py).map_err(failed)?;
+    Ok(TriMesh::from_arrays(&mesh.arrays))
 }

@@ -1,7 +1,8 @@
 // A benchmark of the page itself (not a test): headless Chromium at a
 // 1280 × 720 canvas, a scripted mouse drag orbiting for 3 s (a move every
 // 16 ms), then the page's own counters (window.chiaro.stats: frames,
-// event-to-frame latency including the browser's decode) and the still's delay.
+// event-to-frame latency including the browser's decode) and the still's delay,
+// with the server's size, render and encode time of the moving frames shown.
 //
 //   node bench.js [SCENE | MODEL ...]     (default: the demo)
 
@@ -16,6 +17,14 @@ try {
   const box = await page.locator('#overlay').boundingBox();
   const [x0, y0] = [box.x + 300, box.y + 360];
   const frames0 = await page.evaluate(() => window.chiaro.stats.frames);
+  // The server's figures of each moving frame shown (its header), collected in the page.
+  await page.evaluate(() => {
+    window.benchFrames = new Map();
+    window.benchTimer = setInterval(() => {
+      const f = window.chiaro.frame;
+      if (f && !f.still) window.benchFrames.set(f.frame, f);
+    }, 2);
+  });
   await page.mouse.move(x0, y0);
   await page.mouse.down();
   const start = Date.now();
@@ -28,6 +37,11 @@ try {
   await page.mouse.up();
   const dragMs = Date.now() - start;
   const moving = await page.evaluate(() => ({ ...window.chiaro.stats }));
+  const server = await page.evaluate(() => {
+    clearInterval(window.benchTimer);
+    const fs = [...window.benchFrames.values()], mean = (k) => fs.reduce((s, f) => s + f[k], 0) / fs.length;
+    return { width: mean('width'), render_ms: mean('render_ms'), encode_ms: mean('encode_ms') };
+  });
   const released = Date.now();
   await waitStill(page);
   const stillMs = Date.now() - released;
@@ -36,6 +50,7 @@ try {
     median_latency_ms: moving.median_latency_ms,
     last_latency_ms: moving.last_latency_ms,
     still_after_release_ms: stillMs,
+    moving_frames_shown: { mean_width_px: server.width, mean_render_ms: server.render_ms, mean_encode_ms: server.encode_ms },
   }));
 } finally {
   await browser.close();

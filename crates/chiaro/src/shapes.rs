@@ -89,16 +89,7 @@ fn tessellate_shape(shape: &Shape, warnings: &mut Vec<String>) -> Result<Surface
             check_mesh(file, &mesh)?;
             Surface::Whole(mesh)
         }
-        // Checked when made (`MeshArrays::new`); normals as a file's.
-        Shape::Arrays(arrays) => Surface::Whole(TriMesh {
-            positions: arrays.positions().to_vec(),
-            normals: arrays.normals().to_vec(),
-            uvs: arrays.uvs().to_vec(),
-            colors: arrays.colors().to_vec(),
-            triangles: arrays.triangles().to_vec(),
-            face_ids: arrays.face_ids().to_vec(),
-            ..TriMesh::default()
-        }),
+        Shape::Arrays(arrays) => Surface::Whole(TriMesh::from_arrays(arrays)),
     })
 }
 

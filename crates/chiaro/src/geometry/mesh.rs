@@ -2,7 +2,7 @@
 //! renderer consumes: indexed triangles with optional per-vertex normals and
 //! UVs, and optional per-triangle material ids into the file's own materials.
 
-use crate::scene::TextureWrap;
+use crate::scene::{MeshArrays, TextureWrap};
 use glam::{Vec2, Vec3};
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -96,6 +96,20 @@ pub struct TriMesh {
 }
 
 impl TriMesh {
+    /// The mesh of `arrays` (checked when they were made, `MeshArrays::new`),
+    /// its normals taken as a file's.
+    pub fn from_arrays(arrays: &MeshArrays) -> TriMesh {
+        TriMesh {
+            positions: arrays.positions().to_vec(),
+            normals: arrays.normals().to_vec(),
+            uvs: arrays.uvs().to_vec(),
+            colors: arrays.colors().to_vec(),
+            triangles: arrays.triangles().to_vec(),
+            face_ids: arrays.face_ids().to_vec(),
+            ..TriMesh::default()
+        }
+    }
+
     /// The bytes its arrays hold.
     pub fn bytes(&self) -> u64 {
         use crate::memory::bytes_of;
