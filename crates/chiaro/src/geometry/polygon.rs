@@ -15,8 +15,11 @@ pub fn triangulate_polygon(corners: &[Vec3], ids: &[u32], out: &mut Vec<[u32; 3]
         return;
     }
     let fan = |out: &mut Vec<[u32; 3]>| out.extend((1..n - 1).map(|i| [ids[0], ids[i], ids[i + 1]]));
+    if n == 3 {
+        return fan(out);
+    }
     let normal = newell_normal(corners);
-    if n == 3 || normal == DVec3::ZERO {
+    if normal == DVec3::ZERO {
         return fan(out);
     }
     let (u, v) = plane_axes(normal);
