@@ -119,7 +119,8 @@ impl<'a> Session<'a> {
             state,
             compare: None,
             dirty: false,
-            still_owed: Some(Instant::now() - STILL_DELAY),
+            // Due at once: the first still is shown as soon as it is rendered.
+            still_owed: Some(Instant::now().checked_sub(STILL_DELAY).unwrap_or_else(Instant::now)),
             held: None,
             in_flight: None,
             frames: 0,
@@ -286,6 +287,9 @@ impl<'a> Session<'a> {
             }
             return Ok(()); // cancelled by a newer change: its frame comes next
         };
+        if still && self.dirty {
+            return Ok(()); // a change came while it rendered, too late to cancel it: stale, not encoded
+        }
         let render_ms = start.elapsed().as_secs_f64() * 1e3;
         if !still {
             self.adapt_moving_scale(render_ms);
@@ -301,10 +305,7 @@ impl<'a> Session<'a> {
             "compare": self.compare.is_some(),
         });
         if still {
-            // A change that came while it rendered (and did not cancel it in time) makes it stale.
-            if !self.dirty {
-                self.held = Some((header, encoded));
-            }
+            self.held = Some((header, encoded));
             return Ok(());
         }
         self.send_frame(header, &encoded)

@@ -114,10 +114,15 @@ fn open_with(url: &str, token: &str, origin: Option<&str>) -> Result<Client, tun
 fn open(running: &Running) -> Client {
     let (host, token) = parts(&running.url);
     let ws = open_with(&running.url, &token, Some(&format!("http://{host}"))).unwrap();
-    if let MaybeTlsStream::Plain(s) = ws.get_ref() {
-        s.set_read_timeout(Some(Duration::from_secs(30))).unwrap();
-    }
+    set_timeout(&ws, Duration::from_secs(30));
     ws
+}
+
+/// How long a read on `ws` waits at most.
+fn set_timeout(ws: &Client, wait: Duration) {
+    if let MaybeTlsStream::Plain(s) = ws.get_ref() {
+        s.set_read_timeout(Some(wait)).unwrap();
+    }
 }
 
 /// The next message: JSON text, or a frame's header and image bytes.
@@ -367,9 +372,7 @@ fn a_pick_names_the_object_under_the_pixel() {
     send(&mut ws, json!({"type": "pick", "x": 2, "y": 2}));
     assert_eq!(until_json(&mut ws, "pick")["object"], Value::Null);
     // A pick changes nothing on screen: no frame follows it.
-    if let MaybeTlsStream::Plain(s) = ws.get_ref() {
-        s.set_read_timeout(Some(Duration::from_millis(600))).unwrap();
-    }
+    set_timeout(&ws, Duration::from_millis(600));
     assert!(matches!(ws.read(), Err(tungstenite::Error::Io(_))), "no frame after a pick");
 }
 
@@ -560,9 +563,7 @@ fn a_change_during_a_still_gets_a_still_of_its_own() {
     let running = start();
     for round in 0..12 {
         let mut ws = open(&running);
-        if let MaybeTlsStream::Plain(s) = ws.get_ref() {
-            s.set_read_timeout(Some(Duration::from_secs(5))).unwrap();
-        }
+        set_timeout(&ws, Duration::from_secs(5));
         // The first still renders as soon as the view opens; the change lands while it does.
         std::thread::sleep(Duration::from_millis(round));
         send(&mut ws, json!({"type": "camera", "eye": [0.5, 1.0, 5.0], "seq": 1}));
@@ -576,9 +577,7 @@ fn frames_for(ws: &mut Client, period: Duration) -> Vec<(Value, Instant)> {
     let end = Instant::now() + period;
     let mut frames = Vec::new();
     while let Some(left) = end.checked_duration_since(Instant::now()).filter(|d| !d.is_zero()) {
-        if let MaybeTlsStream::Plain(s) = ws.get_ref() {
-            s.set_read_timeout(Some(left)).unwrap();
-        }
+        set_timeout(ws, left);
         match ws.read() {
             Ok(Message::Binary(b)) => {
                 let (header, _) = split_frame(&b).unwrap();
@@ -609,9 +608,7 @@ fn a_still_is_shown_only_once_its_state_has_been_still_for_the_delay() {
             frames.extend(frames_for(&mut ws, Duration::from_millis(100)));
         }
     }
-    if let MaybeTlsStream::Plain(s) = ws.get_ref() {
-        s.set_read_timeout(Some(Duration::from_secs(30))).unwrap();
-    }
+    set_timeout(&ws, Duration::from_secs(30));
     let (last, _) = until_still(&mut ws, 3);
     frames.push((last, Instant::now()));
     for (header, at) in frames.iter().filter(|(h, _)| h["still"] == true) {
