@@ -65,8 +65,12 @@ def load_step(path, linear_deflection=None, angular_deflection=0.5, relative=Fal
     except ImportError:
         raise ImportError(_EXTRA) from None
     path = os.fspath(path)
-    if not os.path.isfile(path):
+    if not os.path.exists(path):
         raise ChiaroError(f"{path}: no such file")
+    if os.path.isdir(path):
+        raise ChiaroError(f"{path}: is a directory, not a file")
+    if not os.path.isfile(path):  # a FIFO or a device: never opened (a FIFO would wait for a writer)
+        raise ChiaroError(f"{path}: is not a regular file")
     shape, styles, name = _read(path)
     box = _bounds(shape)
     if linear_deflection is None:

@@ -5,6 +5,7 @@ outward-facing solids, each B-rep face with its own normals, and a
 hidden-line drawing that shows the B-rep edges."""
 
 import json
+import os
 
 import numpy as np
 import pytest
@@ -189,6 +190,12 @@ def test_shaded_step_part_renders():
 def test_a_missing_file_and_a_wrong_extension(tmp_path):
     with pytest.raises(chiaro.ChiaroError, match="no such file"):
         chiaro.load_step(str(tmp_path / "none.step"))
+    (tmp_path / "folder.step").mkdir()
+    with pytest.raises(chiaro.ChiaroError, match="is a directory, not a file"):
+        chiaro.load_step(str(tmp_path / "folder.step"))
+    os.mkfifo(tmp_path / "pipe.step")
+    with pytest.raises(chiaro.ChiaroError, match="is not a regular file"):
+        chiaro.load_step(str(tmp_path / "pipe.step"))
     bad = tmp_path / "part.obj"
     bad.write_text("v 0 0 0\n")
     with pytest.raises(chiaro.ChiaroError, match="not a STEP or IGES file"):
