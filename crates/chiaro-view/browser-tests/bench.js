@@ -8,7 +8,7 @@
 
 import { startViewer, launch, openPage, waitStill } from './lib.js';
 
-const DRAG_MS = 3000, STEP_MS = 16, STEP_PX = 4;
+const DRAG_MS = 3000, STEP_MS = 16, STEP_PX = 2;
 
 const viewer = await startViewer(process.argv.slice(2));
 const browser = await launch();
@@ -19,27 +19,28 @@ try {
   const frames0 = await page.evaluate(() => window.chiaro.stats.frames);
   // The server's figures of each moving frame shown (its header), collected in the page.
   await page.evaluate(() => {
-    window.benchFrames = new Map();
-    window.benchTimer = setInterval(() => {
-      const f = window.chiaro.frame;
-      if (f && !f.still) window.benchFrames.set(f.frame, f);
-    }, 2);
+    window.benchFrames = [];
+    addEventListener('chiaro-frame', (e) => e.detail.still || window.benchFrames.push(e.detail));
   });
-  await page.mouse.move(x0, y0);
-  await page.mouse.down();
+  // Browser input as a mouse gives it: a move every 16 ms on the clock,
+  // each dispatched without waiting for the one before to be handled (a
+  // driver round trip per move would set the rate instead of the mouse).
+  const cdp = await page.context().newCDPSession(page);
+  const mouse = (type, x, extra = {}) => cdp.send('Input.dispatchMouseEvent', { type, x, y: y0, button: 'left', ...extra });
+  await mouse('mouseMoved', x0, { button: 'none' });
+  await mouse('mousePressed', x0, { clickCount: 1 });
   const start = Date.now();
-  let x = x0;
-  while (Date.now() - start < DRAG_MS) {
-    x += STEP_PX;
-    await page.mouse.move(x, y0);
-    await page.waitForTimeout(STEP_MS);
+  const moves = [];
+  for (let k = 1; Date.now() - start < DRAG_MS; k++) {
+    moves.push(mouse('mouseMoved', x0 + k * STEP_PX, { buttons: 1 }));
+    await new Promise((r) => setTimeout(r, start + k * STEP_MS - Date.now()));
   }
-  await page.mouse.up();
+  await Promise.all(moves);
+  await mouse('mouseReleased', x0 + moves.length * STEP_PX, { clickCount: 1 });
   const dragMs = Date.now() - start;
   const moving = await page.evaluate(() => ({ ...window.chiaro.stats }));
   const server = await page.evaluate(() => {
-    clearInterval(window.benchTimer);
-    const fs = [...window.benchFrames.values()], mean = (k) => fs.reduce((s, f) => s + f[k], 0) / fs.length;
+    const fs = window.benchFrames, mean = (k) => fs.reduce((s, f) => s + f[k], 0) / fs.length;
     return { width: mean('width'), render_ms: mean('render_ms'), encode_ms: mean('encode_ms') };
   });
   const released = Date.now();

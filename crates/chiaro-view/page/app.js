@@ -8,10 +8,11 @@ import { Panels } from './panels.js';
 
 const canvas = document.getElementById('view');
 const overlay = document.getElementById('overlay');
+const handleLayer = document.getElementById('handles');
 const status = document.getElementById('status');
 const info = document.getElementById('info');
 const context = canvas.getContext('2d');
-const HANDLE_PX = 7;
+const HANDLE_PX = 7; // the handle's radius in CSS pixels (style.css)
 
 const app = {
   state: null,
@@ -39,18 +40,14 @@ const app = {
     return app.state.lights.map((l, i) => ({ l, i })).filter(({ l }) => l.kind === 'point')
       .map(({ l, i }) => ({ i, p: project(app.cam, l.position, canvas.width, canvas.height) })).filter((h) => h.p);
   },
+  // Handles are small elements moved over the canvas (no canvas repaint per move).
   redrawHandles() {
-    const g = overlay.getContext('2d');
-    g.clearRect(0, 0, overlay.width, overlay.height);
-    for (const h of app.handles()) {
-      g.beginPath();
-      g.arc(h.p.x, h.p.y, HANDLE_PX * devicePixelRatio, 0, 2 * Math.PI);
-      g.fillStyle = 'rgba(255, 220, 90, 0.85)';
-      g.strokeStyle = '#222';
-      g.lineWidth = 2;
-      g.fill();
-      g.stroke();
-    }
+    const shown = app.handles();
+    while (handleLayer.children.length < shown.length) handleLayer.append(Object.assign(document.createElement('div'), { className: 'handle' }));
+    [...handleLayer.children].forEach((el, k) => {
+      el.hidden = k >= shown.length;
+      if (!el.hidden) el.style.transform = `translate(${shown[k].p.x / devicePixelRatio}px, ${shown[k].p.y / devicePixelRatio}px)`;
+    });
   },
 };
 
@@ -106,6 +103,7 @@ const connection = new Connection(`ws://${location.host}${location.pathname}ws`,
     context.imageSmoothingEnabled = true;
     context.drawImage(bitmap, 0, 0, canvas.width, canvas.height);
     app.frame = header;
+    dispatchEvent(new CustomEvent('chiaro-frame', { detail: header }));
     if (header.still) {
       app.stills += 1;
       app.stillBlob = blob;
