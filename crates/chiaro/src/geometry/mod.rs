@@ -4,6 +4,7 @@ pub mod bezier;
 pub mod edges;
 pub mod mesh;
 pub mod normals;
+pub(crate) mod partition;
 pub mod polygon;
 pub mod primitives;
 pub mod solid;

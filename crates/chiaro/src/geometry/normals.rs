@@ -17,10 +17,12 @@
 //! only). 1 M triangles take about 0.1–0.5 s in a release build.
 
 use crate::geometry::mesh::TriMesh;
+use crate::geometry::partition::partition;
 use crate::scene::NormalMode;
 use glam::Vec3;
 use rayon::prelude::*;
 use std::collections::HashMap;
+use std::sync::atomic::{AtomicU32, Ordering};
 
 /// The normal given where none is defined: an isolated zero-area triangle,
 /// a vertex no triangle uses. Unit length, so shading never sees NaN.
@@ -298,52 +300,40 @@ pub fn weld_positions(positions: &[Vec3]) -> (Vec<u32>, usize) {
 /// Welds vertices whose positions are bitwise equal and, with `sheets`,
 /// whose sheet ids are equal too. Returns (welded id per vertex, count).
 ///
-/// A one-pass radix partition by the top bits of a hash of the key into
-/// buckets of about `WELD_BUCKET_SIZE` vertices, then a sort of each bucket
-/// (small, cache-resident, in parallel): O(n log b), cheaper than one big sort.
+/// A parallel partition by a hash of the key into buckets of about
+/// `WELD_BUCKET_SIZE` vertices, then a sort of each bucket (small,
+/// cache-resident, in parallel): O(n log b), cheaper than one big sort.
+/// Ids follow the buckets, and the keys' order within each.
 pub fn weld_vertices(positions: &[Vec3], sheets: Option<&[u32]>) -> (Vec<u32>, usize) {
     let n = positions.len();
     let key = |i: usize| {
         let [x, y, z] = position_key(positions[i]);
         [x, y, z, sheets.map_or(0, |s| s[i])]
     };
-    let bits = (n / WELD_BUCKET_SIZE).max(1).next_power_of_two().trailing_zeros().min(MAX_WELD_BUCKET_BITS);
-    let bucket_of = |k: [u32; 4]| hash_key(k).checked_shr(64 - bits).unwrap_or(0) as usize;
-    let mut offsets = vec![0usize; (1 << bits) + 1];
-    for i in 0..n {
-        offsets[bucket_of(key(i)) + 1] += 1;
-    }
-    for b in 1..offsets.len() {
-        offsets[b] += offsets[b - 1];
-    }
-    let mut cursor = offsets.clone();
-    let mut entries = vec![([0u32; 4], 0u32); n];
-    for i in 0..n {
-        let k = key(i);
-        let slot = &mut cursor[bucket_of(k)];
-        entries[*slot] = (k, i as u32);
-        *slot += 1;
-    }
-    let mut buckets = Vec::with_capacity(offsets.len() - 1);
-    let mut rest = entries.as_mut_slice();
-    for w in offsets.windows(2) {
-        let (bucket, tail) = rest.split_at_mut(w[1] - w[0]);
-        buckets.push(bucket);
-        rest = tail;
-    }
-    buckets.par_iter_mut().for_each(|bucket| bucket.sort_unstable());
-    let mut ids = vec![0u32; n];
-    let mut count = 0u32;
-    for bucket in &buckets {
-        for run in bucket.chunk_by(|a, b| a.0 == b.0) {
-            for &(_, i) in run {
-                ids[i as usize] = count;
-            }
-            count += 1;
+    let keys = partition(n, WELD_BUCKET_SIZE, MAX_WELD_BUCKET_BITS, key, |k| hash_key(*k));
+    // Per bucket: its (key, vertex) sorted, and its count of distinct keys.
+    let sorted: Vec<(Vec<(WeldKey, u32)>, u32)> = (0..keys.buckets())
+        .into_par_iter()
+        .map(|b| {
+            let mut bucket: Vec<_> = keys.bucket(b).copied().collect();
+            bucket.sort_unstable();
+            let runs = bucket.chunk_by(|a, b| a.0 == b.0).count() as u32;
+            (bucket, runs)
+        })
+        .collect();
+    let bases: Vec<u32> = sorted.iter().scan(0u32, |sum, (_, runs)| Some(std::mem::replace(sum, *sum + runs))).collect();
+    let ids: Vec<AtomicU32> = (0..n).into_par_iter().map(|_| AtomicU32::new(0)).collect();
+    sorted.par_iter().zip(&bases).for_each(|((bucket, _), &base)| {
+        for (id, run) in (base..).zip(bucket.chunk_by(|a, b| a.0 == b.0)) {
+            run.iter().for_each(|&(_, i)| ids[i as usize].store(id, Ordering::Relaxed));
         }
-    }
-    (ids, count as usize)
+    });
+    let count = sorted.iter().map(|(_, runs)| *runs as usize).sum();
+    (ids.into_iter().map(AtomicU32::into_inner).collect(), count)
 }
+
+/// A weld key: a position's bits and a sheet id.
+type WeldKey = [u32; 4];
 
 /// A 64-bit hash of a weld key: two multiply-xorshift rounds (splitmix64's finaliser).
 pub(crate) fn hash_key(key: [u32; 4]) -> u64 {

@@ -9,17 +9,19 @@
 //! 0.0 in one facet and −2.7e-16 in the next, and bit-exact welding would
 //! report hundreds of false boundary edges (as on featuretype.STL).
 //!
-//! Nothing is O(n²) and nothing hashes: welding sorts packed grid cells,
+//! Nothing is O(n²): welding partitions packed grid cells by their hash,
 //! edges are bucketed by their lower vertex (a counting sort), duplicates sort
 //! the triangles' vertex sets, components use a union-find. A million
 //! triangles take a few hundred milliseconds.
 
 use crate::geometry::normals::hash_key;
+use crate::geometry::partition::partition;
 use crate::geometry::TriMesh;
 use glam::{DVec3, Vec3};
 use rayon::prelude::*;
 use rustc_hash::FxHashMap;
 use std::fmt;
+use std::sync::atomic::{AtomicU32, Ordering};
 
 /// Counts, bounds and topology of one mesh; `Display` prints the report.
 #[derive(Clone, Debug, PartialEq)]
@@ -119,59 +121,46 @@ pub const WELD_TOLERANCE: f64 = 1e-6;
 /// the distinct positions, in order of first appearance (each keeps the exact
 /// value it first had), and for every input position its distinct index.
 ///
-/// Like `geometry::normals::weld_vertices`: one pass partitions the
-/// positions by a hash of their cell into buckets of about
-/// `WELD_BUCKET_SIZE`, and each bucket (small, cache-resident, in
-/// parallel) finds the first position of each cell with a hash map.
+/// The positions are partitioned by a hash of their cell into buckets of
+/// about `WELD_BUCKET_SIZE` (in input order), each bucket (small,
+/// cache-resident, in parallel) finds the first position of each cell with
+/// a hash map, and a prefix count numbers the first appearances.
 pub fn weld_positions(positions: &[Vec3]) -> (Vec<Vec3>, Vec<u32>) {
     let n = positions.len();
-    let key = &grid_key(positions);
-    let bits = (n / WELD_BUCKET_SIZE).max(1).next_power_of_two().trailing_zeros().min(MAX_WELD_BUCKET_BITS);
-    let bucket_of = |k: u64| hash_key([k as u32, (k >> 32) as u32, 0, 0]).checked_shr(64 - bits).unwrap_or(0) as usize;
-    let keys: Vec<u64> = positions.par_iter().map(|&p| key(p)).collect();
-    let mut offsets = vec![0usize; (1 << bits) + 1];
-    for &k in &keys {
-        offsets[bucket_of(k) + 1] += 1;
-    }
-    for b in 1..offsets.len() {
-        offsets[b] += offsets[b - 1];
-    }
-    let mut cursor = offsets.clone();
-    let mut entries = vec![(0u64, 0u32); n];
-    for (i, &k) in keys.iter().enumerate() {
-        let slot = &mut cursor[bucket_of(k)];
-        entries[*slot] = (k, i as u32);
-        *slot += 1;
-    }
-    drop(keys);
-    // Within a bucket entries keep input order: the first of a cell is its
-    // first appearance, which every later copy points at.
-    let firsts: Vec<u32> = offsets
-        .par_windows(2)
-        .flat_map_iter(|w| {
-            let bucket = &entries[w[0]..w[1]];
-            let mut cells: FxHashMap<u64, u32> = FxHashMap::with_capacity_and_hasher(bucket.len() / 4, Default::default());
-            bucket.iter().map(move |&(k, i)| *cells.entry(k).or_insert(i)).collect::<Vec<_>>()
+    let key = grid_key(positions);
+    let hash = |&k: &u64| hash_key([k as u32, (k >> 32) as u32, 0, 0]);
+    let cells = partition(n, WELD_BUCKET_SIZE, MAX_WELD_BUCKET_BITS, |i| key(positions[i]), hash);
+    // first[i]: the first position of i's cell (i itself when i is the first).
+    let first: Vec<AtomicU32> = (0..n).into_par_iter().map(|_| AtomicU32::new(0)).collect();
+    (0..cells.buckets()).into_par_iter().for_each(|b| {
+        let mut firsts: FxHashMap<u64, u32> = FxHashMap::with_capacity_and_hasher(cells.bucket_len(b) / 4, Default::default());
+        for &(k, i) in cells.bucket(b) {
+            first[i as usize].store(*firsts.entry(k).or_insert(i), Ordering::Relaxed);
+        }
+    });
+    let first: Vec<u32> = first.into_iter().map(AtomicU32::into_inner).collect();
+    let is_first = |i: usize| first[i] as usize == i;
+    // The welded index of a first appearance i: the first appearances before i.
+    let chunks: Vec<usize> = (0..n).step_by(RANK_CHUNK).collect();
+    let counts: Vec<u32> = chunks.par_iter().map(|&c| (c..(c + RANK_CHUNK).min(n)).filter(|&i| is_first(i)).count() as u32).collect();
+    let bases = counts.iter().scan(0u32, |sum, &c| Some(std::mem::replace(sum, *sum + c)));
+    let index: Vec<u32> = chunks
+        .par_iter()
+        .zip(bases.collect::<Vec<_>>())
+        .flat_map_iter(|(&c, mut next)| {
+            (c..(c + RANK_CHUNK).min(n)).map(move |i| {
+                next += u32::from(is_first(i));
+                next.wrapping_sub(1)
+            })
         })
         .collect();
-    let mut first = vec![0u32; n];
-    for (&(_, i), &rep) in entries.iter().zip(&firsts) {
-        first[i as usize] = rep;
-    }
-    drop(entries);
-    let mut welded = Vec::new();
-    let mut remap = vec![0u32; n];
-    for i in 0..n {
-        let rep = first[i] as usize;
-        remap[i] = if rep == i {
-            welded.push(positions[i]);
-            (welded.len() - 1) as u32
-        } else {
-            remap[rep]
-        };
-    }
+    let remap = first.par_iter().map(|&f| index[f as usize]).collect();
+    let welded = (0..n).into_par_iter().filter(|&i| is_first(i)).map(|i| positions[i]).collect();
     (welded, remap)
 }
+
+/// Positions per chunk of the prefix count that numbers the welded positions.
+const RANK_CHUNK: usize = 1 << 16;
 
 /// Positions per weld bucket, and at most 2^10 buckets (so the partition
 /// writes to few enough places at once to stay in cache).
@@ -186,8 +175,8 @@ const _: () = assert!(1.0 / WELD_TOLERANCE < (1u64 << CELL_BITS) as f64);
 /// The grid cell of a position, (p − min) / step rounded per axis, packed.
 /// Non-finite coordinates (never in an imported mesh) land on the border.
 fn grid_key(positions: &[Vec3]) -> impl Fn(Vec3) -> u64 {
-    let finite = positions.iter().filter(|p| p.is_finite()).map(|p| p.as_dvec3());
-    let (lo, hi) = finite.fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), p| (lo.min(p), hi.max(p)));
+    let finite = positions.par_iter().filter(|p| p.is_finite()).map(|p| (p.as_dvec3(), p.as_dvec3()));
+    let (lo, hi) = finite.reduce(|| (DVec3::INFINITY, DVec3::NEG_INFINITY), |a, b| (a.0.min(b.0), a.1.max(b.1)));
     let step = (hi - lo).length() * WELD_TOLERANCE;
     // One distinct point (or none): every position is in cell 0.
     let scale = if step.is_finite() && step > 0.0 { 1.0 / step } else { 0.0 };
@@ -371,4 +360,52 @@ fn vec3(v: Vec3) -> String {
         }
     };
     format!("({}, {}, {})", c(v.x), c(v.y), c(v.z))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Welding by one pass over the positions with one hash map: the meaning
+    /// `weld_positions` must keep.
+    fn weld_serially(positions: &[Vec3]) -> (Vec<Vec3>, Vec<u32>) {
+        let key = grid_key(positions);
+        let (mut welded, mut index) = (Vec::new(), std::collections::HashMap::new());
+        let remap = positions
+            .iter()
+            .map(|&p| {
+                *index.entry(key(p)).or_insert_with(|| {
+                    welded.push(p);
+                    welded.len() as u32 - 1
+                })
+            })
+            .collect();
+        (welded, remap)
+    }
+
+    #[test]
+    fn welding_in_parallel_gives_the_positions_and_indices_of_one_serial_pass() {
+        // A soup of several parts' worth of corners: each of 40k points
+        // appears about 6 times, in scattered order, some copies off by
+        // noise far below the tolerance, a few by far more.
+        let n = 250_000;
+        let mut state = 12345u64;
+        let mut next = || {
+            state = state.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+            (state >> 33) as u32
+        };
+        let points: Vec<Vec3> = (0..40_000).map(|_| Vec3::new(next() as f32, next() as f32, next() as f32) / 2e6).collect();
+        let positions: Vec<Vec3> = (0..n)
+            .map(|_| {
+                let p = points[next() as usize % points.len()];
+                match next() % 10 {
+                    0 => p + Vec3::splat(1e-4),
+                    1 => p + Vec3::new(0.0, 0.01, 0.0),
+                    _ => p,
+                }
+            })
+            .collect();
+        let (welded, remap) = weld_positions(&positions);
+        assert_eq!((welded, remap), weld_serially(&positions));
+    }
 }
