@@ -20,6 +20,7 @@ mod info;
 mod mtl;
 mod obj;
 mod ply;
+mod ply_binary;
 mod stl;
 
 pub use info::{mesh_info, weld_positions, Defects, MeshInfo, WELD_TOLERANCE};

@@ -11,6 +11,7 @@
 //! against the file size, so a header that declares billions of elements
 //! fails at once instead of looping or allocating.
 
+use super::ply_binary::{size, Entries};
 use super::{too_many_triangles, too_many_vertices, Warning, MAX_TRIANGLES, MAX_VERTICES};
 use crate::geometry::polygon::triangulate_polygon;
 use crate::geometry::TriMesh;
@@ -21,6 +22,8 @@ use ply_rs_bw::ply::{BeginList, ElementDef, Encoding, Header, Property, Property
 use std::io::{BufRead, BufReader};
 use std::path::Path;
 
+/// The read buffer: binary entries are decoded in place from it.
+const READ_BUFFER_BYTES: usize = 1 << 16;
 /// The names a face's index list may have.
 const INDEX_LISTS: [&str; 2] = ["vertex_indices", "vertex_index"];
 /// The (u, v) property name pairs accepted for texture coordinates.
@@ -29,7 +32,7 @@ const UV_NAMES: [(&str, &str); 4] = [("u", "v"), ("s", "t"), ("texture_u", "text
 /// Reads the PLY file at `path`.
 pub(super) fn read_ply(path: &Path, warnings: &mut Vec<Warning>) -> Result<TriMesh> {
     let (file, file_len) = crate::files::open_regular(path, super::MODEL_FILE_LIMIT).map_err(|r| r.at(path))?;
-    let mut reader = Reader::new(BufReader::new(file));
+    let mut reader = Reader::new(BufReader::with_capacity(READ_BUFFER_BYTES, file));
     check_magic(path, &mut reader)?;
     let header = Parser::<Skip>::new().read_header(&mut reader).map_err(|e| ply_error(path, e))?;
     let layout = Layout::from_header(path, &header, file_len)?;
@@ -91,42 +94,115 @@ fn for_each_entry<E: PropertyAccess>(
 
 /// Appends the vertex element's positions, normals and UVs to `mesh`.
 fn read_vertices(input: &Input, reader: &mut BufReader<std::fs::File>, layout: &Layout, mesh: &mut TriMesh) -> Result<()> {
-    let path = input.path;
-    for_each_entry(input, reader, |i, v: PlyVertex| {
-        let p = Vec3::from(v.position);
-        let uv = Vec2::from(v.uv);
-        if !p.is_finite() || !uv.is_finite() {
-            let what = if p.is_finite() { "texture coordinate" } else { "coordinate" };
-            let why = format!("vertex {i} (counting from 0) has a non-finite {what}");
-            return Err(Error::file(path, why));
-        }
-        mesh.positions.push(p);
-        if layout.has_normals {
-            mesh.normals.push(Vec3::from(v.normal).normalize_or_zero());
-        }
-        if layout.uv_names.is_some() {
-            mesh.uvs.push(uv);
-        }
-        Ok(())
-    })
+    let Some(big_endian) = binary(input.encoding) else {
+        return for_each_entry(input, reader, |i, v: PlyVertex| add_vertex(input.path, layout, mesh, i, &v));
+    };
+    let mut entries = Entries::new(reader, big_endian, input.def, vertex_slot);
+    let (mut values, mut list) = ([0.0f64; 8], Vec::new());
+    for i in 0..input.def.count {
+        entries.read(&mut values, &mut list).map_err(|e| binary_error(input, i, e))?;
+        let v = values.map(|x| x as f32);
+        let v = PlyVertex { position: [v[0], v[1], v[2]], normal: [v[3], v[4], v[5]], uv: [v[6], v[7]] };
+        add_vertex(input.path, layout, mesh, i, &v)?;
+    }
+    Ok(())
+}
+
+/// Vertex `i` checked and appended to `mesh`.
+fn add_vertex(path: &Path, layout: &Layout, mesh: &mut TriMesh, i: usize, v: &PlyVertex) -> Result<()> {
+    let p = Vec3::from(v.position);
+    let uv = Vec2::from(v.uv);
+    if !p.is_finite() || !uv.is_finite() {
+        let what = if p.is_finite() { "texture coordinate" } else { "coordinate" };
+        let why = format!("vertex {i} (counting from 0) has a non-finite {what}");
+        return Err(Error::file(path, why));
+    }
+    mesh.positions.push(p);
+    if layout.has_normals {
+        mesh.normals.push(Vec3::from(v.normal).normalize_or_zero());
+    }
+    if layout.uv_names.is_some() {
+        mesh.uvs.push(uv);
+    }
+    Ok(())
 }
 
 /// Appends the face element's polygons, triangulated (`geometry::polygon`),
 /// to `mesh` (whose vertices are read already).
 fn read_faces(input: &Input, reader: &mut BufReader<std::fs::File>, layout: &Layout, mesh: &mut TriMesh) -> Result<()> {
-    let path = input.path;
-    let mut corners = Vec::new();
-    for_each_entry(input, reader, |f, face: PlyFace| {
-        let ids =
-            face_indices(&face, layout.vertex_count).map_err(|why| Error::file(path, format!("face {f} (counting from 0): {why}")))?;
-        corners.clear();
-        corners.extend(ids.iter().map(|&i| mesh.positions.get(i as usize).copied().unwrap_or_default()));
-        triangulate_polygon(&corners, &ids, &mut mesh.triangles);
+    let mut face = Face::default();
+    let Some(big_endian) = binary(input.encoding) else {
+        return for_each_entry(input, reader, |f, entry: PlyFace| {
+            let ids: Vec<i64> = match entry.signed.is_empty() {
+                true => entry.unsigned.iter().map(|&i| i64::from(i)).collect(),
+                false => entry.signed.iter().map(|&i| i64::from(i)).collect(),
+            };
+            face.add(input.path, layout, mesh, f, &ids)
+        });
+    };
+    let index_list = |name: &str| INDEX_LISTS.contains(&name).then_some(0);
+    let mut entries = Entries::new(reader, big_endian, input.def, index_list);
+    let mut list = Vec::new();
+    let mut ids = Vec::new();
+    for f in 0..input.def.count {
+        entries.read(&mut [], &mut list).map_err(|e| binary_error(input, f, e))?;
+        ids.clear();
+        ids.extend(list.iter().map(|&i| i as i64));
+        face.add(input.path, layout, mesh, f, &ids)?;
+    }
+    Ok(())
+}
+
+/// A face's indices and corners, kept between faces (no allocation per face).
+#[derive(Default)]
+struct Face {
+    ids: Vec<u32>,
+    corners: Vec<Vec3>,
+}
+
+impl Face {
+    /// Face `f` (its vertex indices `ids`) checked and triangulated into `mesh`.
+    fn add(&mut self, path: &Path, layout: &Layout, mesh: &mut TriMesh, f: usize, ids: &[i64]) -> Result<()> {
+        checked_indices(ids, layout.vertex_count, &mut self.ids)
+            .map_err(|why| Error::file(path, format!("face {f} (counting from 0): {why}")))?;
+        self.corners.clear();
+        self.corners.extend(self.ids.iter().map(|&i| mesh.positions.get(i as usize).copied().unwrap_or_default()));
+        triangulate_polygon(&self.corners, &self.ids, &mut mesh.triangles);
         if mesh.triangles.len() > MAX_TRIANGLES {
             return Err(too_many_triangles(path, format!("more than {MAX_TRIANGLES}")));
         }
         Ok(())
-    })
+    }
+}
+
+/// Some(big endian) for the binary encodings, None for ASCII.
+fn binary(encoding: &Encoding) -> Option<bool> {
+    match encoding {
+        Encoding::Ascii => None,
+        Encoding::BinaryLittleEndian => Some(false),
+        Encoding::BinaryBigEndian => Some(true),
+    }
+}
+
+/// Where a vertex property goes in the values of `PlyVertex` order: x y z, nx ny nz, u v.
+fn vertex_slot(name: &str) -> Option<usize> {
+    match name {
+        "x" => Some(0),
+        "y" => Some(1),
+        "z" => Some(2),
+        "nx" => Some(3),
+        "ny" => Some(4),
+        "nz" => Some(5),
+        _ => UV_NAMES.iter().find_map(|(u, v)| (*u == name).then_some(6).or((*v == name).then_some(7))),
+    }
+}
+
+/// A binary entry that could not be read, as a one-line error with its place.
+fn binary_error(input: &Input, index: usize, e: std::io::Error) -> Error {
+    let name = &input.def.name;
+    let why =
+        if e.kind() == std::io::ErrorKind::UnexpectedEof { "the file ends inside it (truncated?)".to_string() } else { e.to_string() };
+    ply_error(input.path, format!("{name} {index} (counting from 0): {why}"))
 }
 
 /// Drops the file's normals (with a warning) when one is zero or not finite,
@@ -210,7 +286,7 @@ fn check_data_size(header: &Header, file_len: u64) -> Result<(), String> {
             .map(|p| match (&header.encoding, &p.data_type) {
                 // At least one digit and one separator per value.
                 (Encoding::Ascii, _) => 2,
-                (_, PropertyType::Scalar(t)) | (_, PropertyType::List(t, _)) => scalar_bytes(t),
+                (_, PropertyType::Scalar(t)) | (_, PropertyType::List(t, _)) => size(t) as u64,
             })
             .sum();
         if per_entry == 0 && def.count > 0 {
@@ -224,29 +300,17 @@ fn check_data_size(header: &Header, file_len: u64) -> Result<(), String> {
     Ok(())
 }
 
-fn scalar_bytes(t: &ScalarType) -> u64 {
-    match t {
-        ScalarType::Char | ScalarType::UChar => 1,
-        ScalarType::Short | ScalarType::UShort => 2,
-        ScalarType::Int | ScalarType::UInt | ScalarType::Float => 4,
-        ScalarType::Double => 8,
-    }
-}
-
-/// The checked vertex indices of one face (PLY indices are 0-based).
-fn face_indices(face: &PlyFace, vertex_count: usize) -> Result<Vec<u32>, String> {
-    let ids: Vec<i64> = if face.signed.is_empty() {
-        face.unsigned.iter().map(|&i| i as i64).collect()
-    } else {
-        face.signed.iter().map(|&i| i as i64).collect()
-    };
+/// The vertex indices of one face (PLY indices are 0-based) into `out`, checked.
+fn checked_indices(ids: &[i64], vertex_count: usize, out: &mut Vec<u32>) -> Result<(), String> {
     if ids.len() < 3 {
         return Err(format!("a face needs at least 3 vertices, found {}", ids.len()));
     }
     if let Some(&bad) = ids.iter().find(|&&i| i < 0 || i >= vertex_count as i64) {
         return Err(format!("vertex index {bad} is out of range (the file has {vertex_count} vertices)"));
     }
-    Ok(ids.into_iter().map(|i| i as u32).collect())
+    out.clear();
+    out.extend(ids.iter().map(|&i| i as u32));
+    Ok(())
 }
 
 /// An element whose entries are read and dropped.
