@@ -537,6 +537,29 @@ fn indices_out_of_range_are_refused() {
 }
 
 #[test]
+fn a_face_scalar_named_like_the_index_list_is_skipped_in_every_encoding() {
+    let dir = Scratch::new();
+    let header = |format: &str| {
+        format!(
+            "ply\nformat {format} 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n\
+             element face 1\nproperty uchar vertex_index\nproperty list uchar int vertex_indices\nend_header\n"
+        )
+    };
+    let mut binary = header("binary_little_endian").into_bytes();
+    for v in [0.0f32, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0] {
+        binary.extend(v.to_le_bytes());
+    }
+    binary.extend([7, 3]);
+    for i in [0i32, 1, 2] {
+        binary.extend(i.to_le_bytes());
+    }
+    let ascii = header("ascii") + "0 0 0\n1 0 0\n0 1 0\n7 3 0 1 2\n";
+    let from_binary = load_model(&dir.write("scalar.ply", binary));
+    assert_eq!(from_binary.triangles, vec![[0, 1, 2]]);
+    assert_eq!(from_binary, load_model(&dir.write("scalar_ascii.ply", ascii)));
+}
+
+#[test]
 fn ply_headers_that_lie_fail_fast() {
     let dir = Scratch::new();
     let header = |counts: &str| format!("ply\nformat binary_little_endian 1.0\n{counts}end_header\n");

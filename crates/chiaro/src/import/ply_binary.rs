@@ -76,7 +76,8 @@ impl<'a, R: BufRead> Entries<'a, R> {
         Entries { reader, big_endian, fields }
     }
 
-    /// Reads the next entry: each slotted scalar into `values[slot]`, the
+    /// Reads the next entry: each slotted scalar into `values[slot]` (a slot
+    /// past the values is skipped), the
     /// wanted list's items into `list` (cleared first). Decoded in place
     /// from the reader's buffer when the whole entry is there, else number
     /// by number (which reports where the data ends).
@@ -90,8 +91,8 @@ impl<'a, R: BufRead> Entries<'a, R> {
             match self.fields[k] {
                 Field::Scalar(t, slot) => {
                     let v = self.number(t)?;
-                    if let Some(s) = slot {
-                        values[s] = v;
+                    if let Some(value) = slot.and_then(|s| values.get_mut(s)) {
+                        *value = v;
                     }
                 }
                 Field::List(count_type, t, wanted) => {
@@ -129,8 +130,8 @@ fn decode(fields: &[Field], big_endian: bool, bytes: &[u8], values: &mut [f64], 
         match field {
             Field::Scalar(t, slot) => {
                 let v = take(bytes, &mut at, t, big_endian)?;
-                if let Some(s) = slot {
-                    values[s] = v;
+                if let Some(value) = slot.and_then(|s| values.get_mut(s)) {
+                    *value = v;
                 }
             }
             Field::List(count_type, t, wanted) => {
